@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(usvtune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(USVTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(USVTUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(USVTUNE_BUILD_APPS "Build the usvtune command-line tool" ON)
+option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(USVTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(NLopt REQUIRED CONFIG)
+find_package(Ceres REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+function(usvtune_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(optimizers)
+if(USVTUNE_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(USVTUNE_BUILD_TESTS)
+  find_package(GTest REQUIRED CONFIG)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(USVTUNE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED CONFIG)
+  add_subdirectory(benchmarks)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(EXPORT usvtuneTargets NAMESPACE usvtune:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/usvtune)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake
+  "include(CMakeFindDependencyMacro)\nfind_dependency(Eigen3)\nfind_dependency(nlohmann_json)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/usvtuneTargets.cmake)\n")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/usvtune)

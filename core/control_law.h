@@ -1,0 +1,30 @@
+// Bandwidth-parameterized ADRC law, eqs. (31)–(32) with (21), SPEC §5:
+//
+//   u0 = r̈ + Kp (r − p̂) + Kd (ṙ − v̂),   Kp = ωc²,  Kd = 2 ωc
+//   U  = (u0 − f̂) / b0
+//
+// `feedforward = false` drops r̈ and ṙ (the paper's bare PD).
+#pragma once
+
+namespace usvtune {
+
+struct ChannelLaw {
+  double kp = 4.0;  // ωc² [1/s²]
+  double kd = 4.0;  // 2 ωc [1/s]
+  double b0 = 1.0;
+  bool feedforward = true;
+
+  static ChannelLaw FromBandwidth(double omegac, double b0, bool feedforward) {
+    return {omegac * omegac, 2.0 * omegac, b0, feedforward};
+  }
+
+  double VirtualInput(double r, double rd, double rdd, double p_hat, double v_hat,
+                      double f_hat) const {
+    const double ff_acc = feedforward ? rdd : 0.0;
+    const double ff_vel = feedforward ? rd : 0.0;
+    const double u0 = ff_acc + kp * (r - p_hat) + kd * (ff_vel - v_hat);
+    return (u0 - f_hat) / b0;
+  }
+};
+
+}  // namespace usvtune

@@ -1,0 +1,241 @@
+// The closed-loop (or open-loop) simulation of one Scenario, in the step
+// order of SPEC §6. Per controller period k (t_k = k Ts):
+//
+//   1. y_k = η(t_k) + N_k   (N-variants: y_I,k = y_I,k−1 + Ts (y_k + y_k−1)/2)
+//   2. current form: ẑ_k = z̄_k + L_c (y_k − C z̄_k); at k = 0, ẑ_0 = [y_0, 0, …]
+//   3. U_k from ẑ_k and r(t_k); saturate and map to τ_k
+//   4. hold τ_k over [t_k, t_k+1), `substeps` RK4 steps, τ_w at every stage
+//   5. z̄_k+1 = A_d ẑ_k + B_d U_k (or the predictive recursion)
+//
+// Each period is handed to a sink as a StepSample; the sink is a template
+// parameter, so a cost evaluation can accumulate its sums without storing
+// a trajectory, and the whole step is inlined: no allocation, no virtual call.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "core/control_law.h"
+#include "core/disturbance.h"
+#include "core/eso.h"
+#include "core/input_mapping.h"
+#include "core/open_loop_input.h"
+#include "core/random.h"
+#include "core/reference.h"
+#include "core/rk4.h"
+#include "core/scenario.h"
+#include "core/vessel_model.h"
+
+namespace usvtune {
+
+using State6 = Eigen::Matrix<double, 6, 1>;
+
+// What one logged row holds (SPEC §6): η(t_k), ν(t_k), the reference at
+// t_k, τ_k, and the estimates ẑ_k that U_k used.
+struct StepSample {
+  long k = 0;
+  double t = 0.0;
+  State6 x = State6::Zero();  // [η; ν]
+  ReferenceSample ref;
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();          // measured pose
+  Eigen::Vector3d tau_b = Eigen::Vector3d::Zero();      // applied force
+  Eigen::Vector3d u_applied = Eigen::Vector3d::Zero();  // its virtual input
+  Eigen::Vector3d p_hat = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_hat = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_hat = Eigen::Vector3d::Zero();  // earth-frame channel units
+  // τ_w(t_k, x_k): computed only for sinks that declare kWantsDisturbance.
+  Eigen::Vector3d tau_w = Eigen::Vector3d::Zero();
+};
+
+enum class RunFailure { kNone, kNonFinite, kErrorBound, kVelocityBound };
+const char* RunFailureName(RunFailure f);
+
+struct RunStatus {
+  bool stable = true;
+  RunFailure failure = RunFailure::kNone;
+  double t_fail = 0.0;  // time of the first failing sample [s]
+  long samples = 0;     // samples handed to the sink
+};
+
+template <typename Sink>
+concept WantsDisturbance = requires { requires Sink::kWantsDisturbance; };
+
+class Simulator {
+ public:
+  // Validates (throws std::invalid_argument naming the field) and designs
+  // the discrete observers once.
+  explicit Simulator(const Scenario& scenario);
+
+  const Scenario& scenario() const { return s_; }
+  int observer_states() const { return n_; }
+  const DiscreteEso<double>& design(int channel) const { return designs_[channel]; }
+
+  // Runs the whole horizon, handing each sample to `sink(const StepSample&)`.
+  template <typename Sink>
+  RunStatus Run(Sink&& sink) const;
+
+  // Plant step over one period with τ held (step 4): `substeps` RK4 steps.
+  State6 StepPlant(double t, const State6& x, const Eigen::Vector3d& tau_b) const {
+    const double h = s_.sim.Ts / s_.sim.substeps;
+    const HullParams& p = s_.plant;
+    auto f = [&](double ts, const State6& xs) -> State6 {
+      const Eigen::Vector3d nu = xs.tail<3>();
+      return VesselDerivative<double>(p, xs, tau_b + disturbance_.Evaluate(ts, xs[2], nu));
+    };
+    State6 out = x;
+    for (int i = 0; i < s_.sim.substeps; ++i) out = Rk4Step(f, t + i * h, out, h);
+    return out;
+  }
+
+  Eigen::Vector3d Disturbance(double t, const State6& x) const {
+    return disturbance_.Evaluate(t, x[2], x.tail<3>());
+  }
+
+ private:
+  template <int N, typename Sink>
+  RunStatus RunAdrc(Sink& sink) const;
+  template <typename Sink>
+  RunStatus RunOpenLoop(Sink& sink) const;
+  // Bounds and finiteness (SPEC §7); kNone when the sample is fine.
+  RunFailure Check(const StepSample& s) const;
+
+  Scenario s_;
+  DisturbanceSum disturbance_;
+  std::array<DiscreteEso<double>, 3> designs_;
+  std::array<ChannelLaw, 3> laws_;
+  int n_ = 0;
+};
+
+// ---------------------------------------------------------------------------
+
+inline RunFailure Simulator::Check(const StepSample& s) const {
+  if (!s.x.allFinite() || !s.tau_b.allFinite() || !s.f_hat.allFinite())
+    return RunFailure::kNonFinite;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(s.ref.r[i] - s.x[i]) > s_.sim.error_bound[i]) return RunFailure::kErrorBound;
+  for (int i = 3; i < 6; ++i)
+    if (std::abs(s.x[i]) > s_.sim.velocity_bound) return RunFailure::kVelocityBound;
+  return RunFailure::kNone;
+}
+
+template <typename Sink>
+RunStatus Simulator::Run(Sink&& sink) const {
+  if (s_.controller.type == ControllerOptions::Type::kOpenLoop) return RunOpenLoop(sink);
+  // One instantiation per observer size, chosen once per run.
+  return [&]<int... Ns>(std::integer_sequence<int, Ns...>) {
+    RunStatus status;
+    ((n_ == Ns + 3 ? (status = RunAdrc<Ns + 3>(sink), true) : false) || ...);
+    return status;
+  }(std::make_integer_sequence<int, kMaxObserverStates - 2>{});
+}
+
+template <int N, typename Sink>
+RunStatus Simulator::RunAdrc(Sink& sink) const {
+  const AdrcOptions& o = s_.controller.adrc;
+  const double Ts = s_.sim.Ts;
+  const long K = s_.sim.steps();
+  const bool integral = IsIntegralVariant(o.observer);
+  const Reference reference(s_.reference);
+  const Eigen::Vector3d mass(s_.nominal.m11, s_.nominal.m22, s_.nominal.m33);
+  const InputMapper mapper(o.mapping, mass, o.tau_max.has_value(),
+                           o.tau_max.value_or(Eigen::Vector3d::Zero()));
+  const bool noisy = s_.noise.enabled();
+  Rng rng(s_.noise.seed);
+
+  EsoBank<N> eso(designs_, PositionIndex(o.observer));
+  StepSample smp;
+  smp.x = s_.sim.initial_state;
+  Eigen::Vector3d y_prev = Eigen::Vector3d::Zero(), y_int = Eigen::Vector3d::Zero();
+  RunStatus status;
+  for (long k = 0; k <= K; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    smp.k = k;
+    smp.t = t;
+    // 1. Measure.
+    smp.y = smp.x.template head<3>();
+    if (noisy)
+      for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
+    if (integral && k > 0) y_int += 0.5 * Ts * (smp.y + y_prev);  // trapezoid, SPEC §6
+    const Eigen::Vector3d& y_obs = integral ? y_int : smp.y;
+    // 2. Measurement update.
+    if (k == 0) {
+      eso.Reset(smp.y);
+    } else if (eso.is_current()) {
+      eso.Correct(y_obs);
+    }
+    // 3. Control law and mapping.
+    smp.ref = reference.Evaluate(t);
+    Eigen::Vector3d u;
+    for (int i = 0; i < 3; ++i) {
+      smp.p_hat[i] = eso.position(i);
+      smp.v_hat[i] = eso.velocity(i);
+      smp.f_hat[i] = eso.disturbance(i);
+      u[i] = laws_[i].VirtualInput(smp.ref.r[i], smp.ref.rd[i], smp.ref.rdd[i], smp.p_hat[i],
+                                   smp.v_hat[i], smp.f_hat[i]);
+    }
+    const MappedInput in = mapper.Map(u, smp.y[2]);
+    smp.tau_b = in.tau_b;
+    smp.u_applied = in.u_applied;
+    if constexpr (WantsDisturbance<std::remove_cvref_t<Sink>>) smp.tau_w = Disturbance(t, smp.x);
+    sink(std::as_const(smp));
+    ++status.samples;
+    if (const RunFailure f = Check(smp); f != RunFailure::kNone) {
+      status.stable = false;
+      status.failure = f;
+      status.t_fail = t;
+      return status;
+    }
+    if (k == K) break;
+    // 4. Plant over [t_k, t_k+1).
+    smp.x = StepPlant(t, smp.x, smp.tau_b);
+    // 5. Time update.
+    eso.Advance(smp.u_applied, y_obs);
+    y_prev = smp.y;
+  }
+  return status;
+}
+
+template <typename Sink>
+RunStatus Simulator::RunOpenLoop(Sink& sink) const {
+  const double Ts = s_.sim.Ts;
+  const long K = s_.sim.steps();
+  const Reference reference(s_.reference);
+  const OpenLoopOptions& ol = s_.controller.open_loop;
+  OpenLoopInput input = ol.schedule ? OpenLoopInput(*ol.schedule)
+                                    : OpenLoopInput(ol.excitation, s_.sim.T);
+  const bool noisy = s_.noise.enabled();
+  Rng rng(s_.noise.seed);
+  StepSample smp;
+  smp.x = s_.sim.initial_state;
+  RunStatus status;
+  for (long k = 0; k <= K; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    smp.k = k;
+    smp.t = t;
+    smp.y = smp.x.template head<3>();
+    if (noisy)
+      for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
+    smp.ref = reference.Evaluate(t);
+    smp.tau_b = input.Evaluate(t);
+    if constexpr (WantsDisturbance<std::remove_cvref_t<Sink>>) smp.tau_w = Disturbance(t, smp.x);
+    sink(std::as_const(smp));
+    ++status.samples;
+    // Open loop has no tracking task: only finiteness and velocity count.
+    if (!smp.x.allFinite() || !smp.tau_b.allFinite() ||
+        (smp.x.tail<3>().array().abs() > s_.sim.velocity_bound).any()) {
+      status.stable = false;
+      status.failure = smp.x.allFinite() && smp.tau_b.allFinite() ? RunFailure::kVelocityBound
+                                                                 : RunFailure::kNonFinite;
+      status.t_fail = t;
+      return status;
+    }
+    if (k == K) break;
+    smp.x = StepPlant(t, smp.x, smp.tau_b);
+  }
+  return status;
+}
+
+}  // namespace usvtune

@@ -1,0 +1,104 @@
+// 3-DOF surface-vessel model (SPEC §1, Fossen):
+//
+//   η̇ = J(ψ) ν
+//   M ν̇ + C(ν) ν + D(ν) ν = τ + τ_w
+//
+// with M = diag(m11, m22, m33), the skew-symmetric Coriolis term
+//   C(ν) ν = [−m22 v r, m11 u r, (m22 − m11) u v]   (SPEC §1 fix of eq. (7))
+// and the linear plus |·|·-quadratic damping
+//   D(ν) ν = [Xu u + Xuu |u| u, Yv v + Yvv |v| v, Nr r + Nrr |r| r].
+//
+// Everything is templated on the scalar type so that the same code runs on
+// double in the simulator and on ceres::Jet in identification.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace usvtune {
+
+template <typename T>
+using Vec3 = Eigen::Matrix<T, 3, 1>;
+template <typename T>
+using Vec6 = Eigen::Matrix<T, 6, 1>;
+
+// The nine positive hull coefficients (SPEC §1, §9 θ ordering).
+template <typename T>
+struct HullParamsT {
+  T m11, m22, m33;  // rigid-body plus added mass [kg], [kg], [kg m²]
+  T Xu, Yv, Nr;     // linear damping [kg/s], [kg/s], [kg m²/s]
+  T Xuu, Yvv, Nrr;  // quadratic damping [kg/m], [kg/m], [kg m²]
+
+  static constexpr int kSize = 9;
+  static constexpr std::array<std::string_view, kSize> kNames = {
+      "m11", "m22", "m33", "Xu", "Yv", "Nr", "Xuu", "Yvv", "Nrr"};
+
+  // Access by θ index, in kNames order.
+  T& operator[](int i) { return (&m11)[i]; }
+  const T& operator[](int i) const { return (&m11)[i]; }
+};
+using HullParams = HullParamsT<double>;
+static_assert(sizeof(HullParams) == 9 * sizeof(double));
+
+// Index of a coefficient name in kNames, or nullopt.
+std::optional<int> HullParamIndex(std::string_view name);
+
+// Presets of SPEC §1. `paper` is the paper's Table 2; `cybership2` is the
+// diagonal part of CyberShip II (Skjetne, Smogeli, Fossen 2004).
+HullParams PaperHull();
+HullParams Cybership2Hull();
+std::optional<HullParams> HullPreset(std::string_view name);
+
+// Earth-fixed velocity η̇ = J(ψ) ν, eq. (5).
+template <typename T>
+Vec3<T> RotateBodyToEarth(const T& psi, const Vec3<T>& nu_b) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(psi), s = sin(psi);
+  return Vec3<T>(c * nu_b[0] - s * nu_b[1], s * nu_b[0] + c * nu_b[1], nu_b[2]);
+}
+
+// Sum of Coriolis and damping forces, C(ν)ν + D(ν)ν (SPEC §1).
+template <typename T>
+Vec3<T> CoriolisPlusDamping(const HullParamsT<T>& p, const Vec3<T>& nu_b) {
+  using std::abs;
+  const T& u = nu_b[0];
+  const T& v = nu_b[1];
+  const T& r = nu_b[2];
+  return Vec3<T>(-p.m22 * v * r + (p.Xu + p.Xuu * abs(u)) * u,
+                 p.m11 * u * r + (p.Yv + p.Yvv * abs(v)) * v,
+                 (p.m22 - p.m11) * u * v + (p.Nr + p.Nrr * abs(r)) * r);
+}
+
+// Body-frame acceleration ν̇ = M⁻¹ (τ − C(ν)ν − D(ν)ν), eq. (9); `tau_b`
+// is the sum of control and environmental forces.
+template <typename T>
+Vec3<T> BodyAcceleration(const HullParamsT<T>& p, const Vec3<T>& nu_b,
+                         const Vec3<T>& tau_b) {
+  const Vec3<T> rhs = tau_b - CoriolisPlusDamping(p, nu_b);
+  return Vec3<T>(rhs[0] / p.m11, rhs[1] / p.m22, rhs[2] / p.m33);
+}
+
+// Full state derivative for x = [η; ν].
+template <typename T>
+Vec6<T> VesselDerivative(const HullParamsT<T>& p, const Vec6<T>& x,
+                         const Vec3<T>& tau_b) {
+  const Vec3<T> nu_b = x.template tail<3>();
+  Vec6<T> dx;
+  dx.template head<3>() = RotateBodyToEarth(x[2], nu_b);
+  dx.template tail<3>() = BodyAcceleration(p, nu_b, tau_b);
+  return dx;
+}
+
+// ½ νᵀ M ν; conserved when D = 0 and τ = 0 because νᵀ C(ν) ν = 0.
+template <typename T>
+T KineticEnergy(const HullParamsT<T>& p, const Vec3<T>& nu_b) {
+  return T(0.5) * (p.m11 * nu_b[0] * nu_b[0] + p.m22 * nu_b[1] * nu_b[1] +
+                   p.m33 * nu_b[2] * nu_b[2]);
+}
+
+}  // namespace usvtune

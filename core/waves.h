@@ -1,0 +1,47 @@
+// Wave force as a seeded sum of sinusoids drawn from a JONSWAP spectrum
+// (SPEC §2 "waves"): the disturbance that is not a single sinusoid.
+//
+//   S(ω) = α ω⁻⁵ exp(−1.25 (ω_p/ω)⁴) γ^{exp(−(ω−ω_p)²/(2σ²ω_p²))}
+//   ζ(t) = Σ_j √(2 S(ω_j) Δω) cos(ω_j t + φ_j)
+//   τ_wave = ζ(t) [K_x cos β_r, K_y sin β_r, K_n sin 2β_r],  β_r = β_wave − ψ
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace usvtune {
+
+struct WaveOptions {
+  double hs_m = 0.05;           // significant wave height H_s [m]
+  double tp_s = 1.5;            // peak period T_p [s]
+  double gamma = 3.3;           // JONSWAP peak enhancement γ [-]
+  double direction_rad = 0.0;   // β_wave, earth-frame direction of travel
+  Eigen::Vector3d gain{240.0, 240.0, 24.0};  // K = [K_x, K_y, K_n] [N/m, N/m, N]
+  int components = 50;          // N sinusoids, one per equal bin of [0.5, 3] ω_p
+  std::uint64_t seed = 1;
+};
+
+// JONSWAP spectral density with α = 1 (SPEC §2); multiply by α.
+double JonswapShape(double omega, double omega_p, double gamma);
+
+// The sampled wave train: frequencies, amplitudes and phases fixed at
+// construction from the seed, so evaluation is allocation-free.
+class WaveTrain {
+ public:
+  explicit WaveTrain(const WaveOptions& options);
+
+  double Elevation(double t) const;
+  Eigen::Vector3d Force(double t, double psi) const;
+
+  const std::vector<double>& omegas() const { return omega_; }
+  const std::vector<double>& amplitudes() const { return amplitude_; }
+  double alpha() const { return alpha_; }
+
+ private:
+  WaveOptions options_;
+  double alpha_ = 0.0;
+  std::vector<double> omega_, amplitude_, phase_;
+};
+
+}  // namespace usvtune

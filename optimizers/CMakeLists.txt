@@ -1,0 +1,2 @@
+# Tuning (NLopt) and identification (Ceres) land here; they see only cost
+# functions and the core model, never files.
