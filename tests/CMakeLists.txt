@@ -1,15 +1,24 @@
 include(GoogleTest)
-# usvtune_test(name [LIBS ...]): builds tests/<name>_test.cc into one test
-# binary and registers its cases with CTest.
-function(usvtune_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  add_executable(${name}_test ${name}_test.cc)
-  target_link_libraries(${name}_test PRIVATE usvtune::core ${ARG_LIBS} GTest::gtest_main)
-  target_compile_definitions(${name}_test PRIVATE
+# Every tests/<name>_test.cc is one GoogleTest binary, registered with CTest
+# case by case (the Ceres `ceres_test(name)` pattern, with the list taken
+# from the folder so that adding a test is adding a file).
+file(GLOB USVTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${USVTUNE_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE usvtune::core GTest::gtest_main Threads::Threads)
+  foreach(lib usvtune_io usvtune_optimizers)
+    if(TARGET ${lib})
+      target_link_libraries(${name} PRIVATE ${lib})
+    endif()
+  endforeach()
+  target_compile_definitions(${name} PRIVATE
     USVTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     USVTUNE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  usvtune_warnings(${name}_test)
-  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
-endfunction()
-
-usvtune_test(conformance)
+  if(TARGET usvtune)
+    target_compile_definitions(${name} PRIVATE USVTUNE_CLI="$<TARGET_FILE:usvtune>")
+    add_dependencies(${name} usvtune)
+  endif()
+  usvtune_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()
