@@ -164,32 +164,68 @@ struct DiscreteEso {
   ObserverForm form = ObserverForm::kCurrent;
 };
 
-// Exact ZOH discretization from one exponential of [[A, B], [0, 0]] Ts.
+// Exact ZOH discretization. With Φ1 = ∫₀¹ e^{A Ts s} ds (one exponential of
+// [[A Ts, I], [0, 0]]): Δ = A_d − I = A Ts Φ1 and B_d = Ts Φ1 B. Δ is kept
+// because forming A_d − I by subtraction would cancel digits: for small
+// Ts, A_d is I plus entries of order Ts.
 template <typename S>
-void DiscretizeZoh(const MatX<S>& A, const VecX<S>& B, S Ts, MatX<S>* Ad, VecX<S>* Bd) {
+void DiscretizeZoh(const MatX<S>& A, const VecX<S>& B, S Ts, MatX<S>* Ad, VecX<S>* Bd,
+                   MatX<S>* Delta = nullptr) {
   const int n = static_cast<int>(A.rows());
-  MatX<S> aug = MatX<S>::Zero(n + 1, n + 1);
+  MatX<S> aug = MatX<S>::Zero(2 * n, 2 * n);
   aug.topLeftCorner(n, n) = A * Ts;
-  aug.topRightCorner(n, 1) = B * Ts;
-  const MatX<S> e = aug.exp();
-  *Ad = e.topLeftCorner(n, n);
-  *Bd = e.topRightCorner(n, 1);
+  aug.topRightCorner(n, n) = MatX<S>::Identity(n, n);
+  const MatX<S> phi1 = MatX<S>(aug.exp()).topRightCorner(n, n);
+  const MatX<S> delta = (A * Ts) * phi1;
+  *Ad = MatX<S>::Identity(n, n) + delta;
+  *Bd = Ts * (phi1 * B);
+  if (Delta) *Delta = delta;
 }
 
 // Discrete design of SPEC §6: every eigenvalue of the error dynamics at
-// β = e^{−ω0 Ts}, for either form.
+// β = e^{−ω0 Ts}, for either form, by Ackermann's formula.
+//
+// Conditioning: the observability matrix O = [C; C A_d; …] of a sampled
+// chain has rows that agree to O(Ts), so its condition number grows like
+// Ts^{1−n} (≈1e15 for n = 6 at Ts = 1 ms, where the textbook formula returns
+// an unstable observer). Rows C Δ^k = C (A_d − I)^k span the same space
+// through a unit lower-triangular (binomial) change of basis T, whose last
+// column is eₙ, so O⁻¹ eₙ = O_Δ⁻¹ eₙ exactly; after column equilibration O_Δ
+// is close to triangular with unit diagonal. φ(A_d) = (Δ + (1 − β) I)ⁿ is
+// formed without cancellation (1 − β = −expm1(−ω0 Ts)). For the current
+// form O_c = O A_d, so L_c = φ(A_d) A_d⁻¹ O_Δ⁻¹ eₙ and L_p = A_d L_c.
 template <typename S>
 DiscreteEso<S> DesignDiscreteEso(const ObserverSpec& spec, S omega0, S Ts, ObserverForm form) {
+  using std::exp;
+  using std::expm1;
   const EsoModel<S> m = ContinuousEsoModel<S>(spec);
+  const int n = static_cast<int>(m.A.rows());
   DiscreteEso<S> d;
   d.form = form;
-  DiscretizeZoh<S>(m.A, m.B, Ts, &d.Ad, &d.Bd);
-  const int n = static_cast<int>(m.A.rows());
-  using std::exp;
-  const S beta = exp(-omega0 * Ts);
-  Eigen::Matrix<S, 1, Eigen::Dynamic> c = OutputRow<S>(n);
-  if (form == ObserverForm::kCurrent) c = c * d.Ad;
-  d.L = AckermannGain<S>(d.Ad, c, beta);
+  MatX<S> delta;
+  DiscretizeZoh<S>(m.A, m.B, Ts, &d.Ad, &d.Bd, &delta);
+
+  Eigen::Matrix<S, 1, Eigen::Dynamic> row = OutputRow<S>(n);
+  MatX<S> O(n, n);
+  for (int i = 0; i < n; ++i) {
+    O.row(i) = row;
+    row = row * delta;
+  }
+  VecX<S> col_scale(n);
+  for (int j = 0; j < n; ++j) {
+    const S c = O.col(j).cwiseAbs().maxCoeff();
+    col_scale[j] = c > S(0) ? c : S(1);
+    O.col(j) /= col_scale[j];
+  }
+  VecX<S> en = VecX<S>::Zero(n);
+  en[n - 1] = S(1);
+  VecX<S> q = O.fullPivLu().solve(en).cwiseQuotient(col_scale);
+  if (form == ObserverForm::kCurrent) q = d.Ad.partialPivLu().solve(q);
+
+  const S one_minus_beta = -expm1(-omega0 * Ts);
+  const MatX<S> shifted = delta + one_minus_beta * MatX<S>::Identity(n, n);
+  d.L = q;
+  for (int i = 0; i < n; ++i) d.L = shifted * d.L;
   return d;
 }
 
