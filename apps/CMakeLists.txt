@@ -1,1 +1,9 @@
-
+# The `usvtune` executable: one file per subcommand, wired in usvtune.cc.
+include(GNUInstallDirs)
+add_executable(usvtune
+  usvtune.cc
+  simulate_command.cc)
+target_link_libraries(usvtune PRIVATE usvtune::io CLI11::CLI11)
+target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
+usvtune_warnings(usvtune)
+install(TARGETS usvtune EXPORT usvtuneTargets)

@@ -1,1 +1,22 @@
-
+# Config, CSV and summary I/O: the only code that touches nlohmann-json or
+# CSV (STYLE.md "The dependency arrows point one way").
+include(GNUInstallDirs)
+add_library(usvtune_io
+  atomic_file.cc
+  closest_match.cc
+  config_overrides.cc
+  config_reader.cc
+  csv_table.cc
+  json_path.cc
+  json_reader.cc
+  run_log_writer.cc
+  summary_writer.cc)
+add_library(usvtune::io ALIAS usvtune_io)
+target_include_directories(usvtune_io PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>)
+target_link_libraries(usvtune_io PUBLIC usvtune::core nlohmann_json::nlohmann_json)
+target_compile_features(usvtune_io PUBLIC cxx_std_20)
+usvtune_warnings(usvtune_io)
+install(TARGETS usvtune_io EXPORT usvtuneTargets)
+install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/io FILES_MATCHING PATTERN "*.h")

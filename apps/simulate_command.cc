@@ -1,0 +1,136 @@
+#include "apps/simulate_command.h"
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "apps/exit_codes.h"
+#include "core/run_metrics.h"
+#include "core/simulator.h"
+#include "io/atomic_file.h"
+#include "io/config_reader.h"
+#include "io/run_log_writer.h"
+#include "io/summary_writer.h"
+
+namespace usvtune::cli {
+namespace {
+
+// One pass feeds both the metrics and the log. Declaring
+// kWantsDisturbance makes the simulator compute τ_w for the log's tauw_*
+// columns, a cost the metrics-only run does not pay.
+struct LoggingSink {
+  static constexpr bool kWantsDisturbance = true;
+  MetricsAccumulator* metrics;
+  RunLogRecorder* log;
+  void operator()(const StepSample& s) const {
+    (*metrics)(s);
+    (*log)(s);
+  }
+};
+
+bool SameFile(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
+}  // namespace
+
+Subcommand AddSimulateCommand(CLI::App& parent) {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* cmd = parent.add_subcommand(
+      "simulate",
+      "Run one simulation of a config: the closed loop of SPEC §6 (or an open-loop input), "
+      "once, with the metrics of the run summary.");
+  cmd->add_option("-c,--config", flags->config,
+                  "JSON scenario config (docs/config_reference.md), e.g. configs/paper.json")
+      ->required()
+      ->type_name("FILE");
+  cmd->add_option("--set", flags->sets,
+                  "Override one config value before validation; repeatable, applied in order. "
+                  "PATH is dotted, numeric segments index arrays (disturbance.0.amplitude); "
+                  "VALUE is JSON, or a plain string when it is not valid JSON "
+                  "(--set controller.observer=GESO --set sim.T=200 "
+                  "--set controller.omega0=[5,5,5])")
+      ->type_name("PATH=VALUE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("-o,--out", flags->out,
+                  "Write the run log CSV here: one row per controller period, columns "
+                  "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,"
+                  "fhat_x,fhat_y,fhat_n")
+      ->type_name("FILE");
+  cmd->add_option("-s,--summary", flags->summary,
+                  "Write the run summary JSON here: per-channel rms_error, max_steady_error, "
+                  "iae, effort, tau_rms; stability status; the resolved config")
+      ->type_name("FILE");
+  cmd->add_flag("-q,--quiet", flags->quiet, "Do not print the summary table on stdout");
+  cmd->footer(
+      "Outputs are written atomically (a temporary file, then a rename). A config error exits "
+      "with status 2 and writes nothing; an unstable run still writes its outputs and exits 0, "
+      "its status being in the summary.");
+  return {cmd, [flags] { return RunSimulate(*flags); }};
+}
+
+int RunSimulate(const SimulateFlags& flags) {
+  std::optional<LoadedConfig> config;
+  try {
+    config = LoadConfigFile(flags.config, flags.sets);
+  } catch (const ConfigError& e) {
+    std::cerr << "usvtune simulate: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  if (!flags.out.empty() && !flags.summary.empty() && SameFile(flags.out, flags.summary)) {
+    std::cerr << "usvtune simulate: error: --out and --summary name the same file: " << flags.out
+              << "\n";
+    return kExitUsage;
+  }
+
+  // Temporaries are created before the run, so that an unwritable
+  // directory fails in a second rather than after the simulation.
+  std::optional<AtomicFile> csv_file, summary_file;
+  try {
+    if (!flags.out.empty()) csv_file.emplace(flags.out);
+    if (!flags.summary.empty()) summary_file.emplace(flags.summary);
+  } catch (const OutputError& e) {
+    std::cerr << "usvtune simulate: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  const Simulator simulator(config->scenario);
+  const SimOptions& sim = config->scenario.sim;
+  MetricsAccumulator metrics(sim.Ts, sim.steps(), config->steady_start);
+  std::optional<RunLogRecorder> log;
+  RunStatus status;
+  if (csv_file) {
+    log.emplace(sim.steps());
+    status = simulator.Run(LoggingSink{&metrics, &*log});
+  } else {
+    status = simulator.Run(metrics);
+  }
+  const RunSummary summary = metrics.Finish(status);
+
+  try {
+    if (csv_file) {
+      WriteRunLogCsv(log->rows(), csv_file->stream());
+      csv_file->Commit();
+    }
+    if (summary_file) {
+      summary_file->stream() << SummaryToJson(summary, *config).dump(2) << "\n";
+      summary_file->Commit();
+    }
+  } catch (const OutputError& e) {
+    std::cerr << "usvtune simulate: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  if (!flags.quiet) {
+    std::cout << "config: " << flags.config << "\n" << FormatSummaryTable(summary, *config);
+    if (csv_file) std::cout << "wrote " << flags.out << " (" << log->rows().size() << " rows)\n";
+    if (summary_file) std::cout << "wrote " << flags.summary << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace usvtune::cli

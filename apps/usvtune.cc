@@ -1,0 +1,49 @@
+// The `usvtune` command line: subcommands over the core and io libraries
+// (STYLE.md: "The CLI (apps/) only wires these together").
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "apps/exit_codes.h"
+#include "apps/simulate_command.h"
+#include "apps/subcommand.h"
+
+#ifndef USVTUNE_VERSION
+#define USVTUNE_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace usvtune::cli;
+  CLI::App app(
+      "usvtune: active disturbance rejection control (ADRC) of unmanned surface vessels: "
+      "simulation of the closed loop with LESO/GESO/HESO observers and their N-variants.",
+      "usvtune");
+  app.set_version_flag("--version", USVTUNE_VERSION);
+  app.require_subcommand(0, 1);
+  app.footer(
+      "Run `usvtune <command> --help` for a command's flags.\n"
+      "Exit status: 0 success (an unstable run included), 1 output or internal error, "
+      "2 usage or config error.");
+
+  // Later subcommands (tune, identify, bench) register here.
+  std::vector<Subcommand> commands = {AddSimulateCommand(app)};
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints help (--help) or the error; its own codes are not ours.
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  for (const Subcommand& c : commands) {
+    if (!c.app->parsed()) continue;
+    try {
+      return c.run();
+    } catch (const std::exception& e) {
+      std::cerr << "usvtune " << c.app->get_name() << ": internal error: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+  std::cout << app.help();
+  return kExitOk;
+}

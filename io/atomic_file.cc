@@ -1,0 +1,87 @@
+#include "io/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace usvtune {
+namespace {
+
+std::string Errno() { return std::strerror(errno); }
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  namespace fs = std::filesystem;
+  const fs::path target(path_);
+  if (target.filename().empty()) throw OutputError(path_ + ": not a file name");
+  // `.name.tmp-<pid>-<n>`: hidden, unique per process and call; O_EXCL
+  // guards against a leftover of another process. Created with 0666 so
+  // that the umask, not mkstemp's 0600, sets the final permissions.
+  static std::atomic<unsigned> counter{0};
+  for (int attempt = 0;; ++attempt) {
+    const fs::path temp =
+        target.parent_path() / (std::string(".").append(target.filename().string()) + ".tmp-" +
+                                std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      temp_ = temp.string();
+      break;
+    }
+    if (errno != EEXIST || attempt > 100)
+      throw OutputError(
+          path_ + ": cannot create a file in " +
+          (target.parent_path().empty() ? std::string(".") : target.parent_path().string()) + ": " +
+          Errno());
+  }
+  out_.open(temp_, std::ios::binary | std::ios::trunc);
+  if (!out_) {
+    std::remove(temp_.c_str());
+    throw OutputError(path_ + ": cannot open " + temp_ + " for writing");
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    out_.close();
+    std::remove(temp_.c_str());
+  }
+}
+
+void AtomicFile::Commit() {
+  out_.flush();
+  const bool written = out_.good();
+  out_.close();
+  if (!written || out_.fail()) {
+    std::remove(temp_.c_str());
+    committed_ = true;
+    throw OutputError(path_ + ": write failed");
+  }
+  // Sync the content before the rename, so a crash cannot leave the new
+  // name pointing at an empty file.
+  if (const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+    const std::string why = Errno();
+    std::remove(temp_.c_str());
+    committed_ = true;
+    throw OutputError(path_ + ": cannot rename " + temp_ + ": " + why);
+  }
+  committed_ = true;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  AtomicFile f(path);
+  f.stream() << content;
+  f.Commit();
+}
+
+}  // namespace usvtune

@@ -1,0 +1,525 @@
+#include "io/config_reader.h"
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "io/closest_match.h"
+#include "io/config_overrides.h"
+#include "io/csv_table.h"
+#include "io/json_reader.h"
+
+namespace usvtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Keys = std::span<const std::string_view>;
+
+json ToJson(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+json ToJson(const std::array<double, 3>& v) {
+  return json(std::vector<double>(v.begin(), v.end()));
+}
+
+std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
+
+std::string Quoted(std::string_view s) { return std::string("\"").append(s).append("\""); }
+
+bool Contains(Keys keys, std::string_view key) {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+// ---- key sets, in the order docs/config_reference.md lists them ----------
+
+constexpr std::array<std::string_view, 6> kTopKeys = {"vessel",    "disturbance", "noise",
+                                                      "reference", "controller",  "sim"};
+constexpr std::array<std::string_view, 3> kVesselKeys = {"preset", "params", "plant_scale"};
+constexpr std::array<std::string_view, 2> kPresets = {"paper", "cybership2"};
+
+constexpr std::array<std::string_view, 5> kDisturbanceTypes = {"bias", "sinusoid", "polynomial",
+                                                               "wind", "waves"};
+constexpr std::array<std::string_view, 2> kBiasKeys = {"type", "value"};
+constexpr std::array<std::string_view, 4> kSinusoidKeys = {"type", "amplitude", "omega", "phase"};
+constexpr std::array<std::string_view, 4> kPolynomialKeys = {"type", "d0", "d1", "d2"};
+constexpr std::array<std::string_view, 10> kWindKeys = {
+    "type", "speed", "direction", "rho",          "cx",
+    "cy",   "cn",    "length",    "frontal_area", "lateral_area"};
+constexpr std::array<std::string_view, 8> kWavesKeys = {"type",      "hs",   "tp",         "gamma",
+                                                        "direction", "gain", "components", "seed"};
+const std::array<Keys, 5> kDisturbanceKeys = {
+    Keys(kBiasKeys), Keys(kSinusoidKeys), Keys(kPolynomialKeys), Keys(kWindKeys), Keys(kWavesKeys)};
+
+constexpr std::array<std::string_view, 2> kNoiseKeys = {"std", "seed"};
+
+constexpr std::array<std::string_view, 3> kReferenceTypes = {"paper", "circle", "line"};
+constexpr std::array<std::string_view, 1> kPaperRefKeys = {"type"};
+constexpr std::array<std::string_view, 7> kCircleKeys = {"type", "radius", "speed",    "x0",
+                                                         "y0",   "psi0",   "clockwise"};
+constexpr std::array<std::string_view, 5> kLineKeys = {"type", "x0", "y0", "psi0", "speed"};
+const std::array<Keys, 3> kReferenceKeys = {Keys(kPaperRefKeys), Keys(kCircleKeys),
+                                            Keys(kLineKeys)};
+
+constexpr std::array<std::string_view, 2> kControllerTypes = {"adrc", "open_loop"};
+constexpr std::array<std::string_view, 11> kAdrcKeys = {
+    "type",          "observer", "geso_order",  "omega0",  "omegac", "omegad",
+    "observer_form", "mapping",  "feedforward", "tau_max", "b0"};
+constexpr std::array<std::string_view, 3> kOpenLoopKeys = {"type", "input_csv", "excitation"};
+// Same order as ObserverKind, ObserverForm, InputMapping, ExcitationOptions::Type.
+constexpr std::array<std::string_view, 6> kObservers = {"LESO",  "GESO",  "HESO",
+                                                        "NLESO", "NGESO", "NHESO"};
+constexpr std::array<std::string_view, 2> kForms = {"current", "predictive"};
+constexpr std::array<std::string_view, 2> kMappings = {"rotated", "diagonal"};
+constexpr std::array<std::string_view, 7> kExcitationKeys = {
+    "type", "offset", "amplitude", "omega_min", "omega_max", "components", "seed"};
+constexpr std::array<std::string_view, 2> kExcitationTypes = {"multisine", "chirp"};
+
+constexpr std::array<std::string_view, 7> kSimKeys = {
+    "T", "Ts", "substeps", "error_bound", "velocity_bound", "initial_state", "steady_start"};
+
+// A key that belongs to another variant of the same object (another
+// disturbance type, reference type or controller type) deserves a better
+// message than "unknown key".
+std::function<std::optional<std::string>(std::string_view)> MisplacedKey(
+    std::span<const Keys> variants, std::span<const std::string_view> variant_names, int chosen,
+    std::string what) {
+  return [=](std::string_view key) -> std::optional<std::string> {
+    for (std::size_t v = 0; v < variants.size(); ++v)
+      if (static_cast<int>(v) != chosen && Contains(variants[v], key))
+        return "not used by " + what + " of type " + Quoted(variant_names[chosen]) +
+               " (it takes: " + JoinNames(variants[chosen]) + ")";
+    return std::nullopt;
+  };
+}
+
+class ConfigReader {
+ public:
+  ConfigReader(std::string source, fs::path base_dir)
+      : r_(std::move(source)), base_dir_(std::move(base_dir)) {}
+
+  LoadedConfig Read(const json& document) {
+    const JsonNode root = r_.Root(document);
+    r_.CheckKeys(root, kTopKeys);
+    ReadVessel(r_.Child(root, "vessel"));
+    ReadDisturbances(r_.Child(root, "disturbance"));
+    ReadNoise(r_.Child(root, "noise"));
+    ReadReference(r_.Child(root, "reference"));
+    ReadController(r_.Child(root, "controller"));
+    ReadSim(r_.Child(root, "sim"));
+    // The cross-field rules live in the core (e.g. T a whole number of Ts);
+    // its messages already start with the path.
+    std::string why;
+    if (!out_.scenario.IsValid(&why)) throw ConfigError(r_.source() + ": " + why);
+    return std::move(out_);
+  }
+
+ private:
+  void ReadVessel(const JsonNode& node) {
+    r_.ExpectObject(node);
+    r_.CheckKeys(node, kVesselKeys);
+    const int preset = r_.Choice(r_.Child(node, "preset"), kPresets, 0);
+    HullParams nominal = *HullPreset(kPresets[preset]);
+
+    const JsonNode params = r_.Child(node, "params");
+    r_.ExpectObject(params, "an object of hull coefficients (m11, …, Nrr)");
+    r_.CheckKeys(params, HullParams::kNames);
+    for (int i = 0; i < HullParams::kSize; ++i)
+      nominal[i] = r_.Number(r_.Child(params, HullParams::kNames[i]), nominal[i], Bound::kPositive);
+
+    // The plant is the nominal vessel with its true parameters scaled
+    // (SPEC §1 "Model uncertainty"); a single number scales the masses, as
+    // the paper's "m = m + 0.2 m" does.
+    std::array<double, HullParams::kSize> factor;
+    factor.fill(1.0);
+    const JsonNode scale = r_.Child(node, "plant_scale");
+    if (scale.present() && scale.value->is_number()) {
+      const double s = r_.Number(scale, 1.0, Bound::kPositive);
+      factor[0] = factor[1] = factor[2] = s;
+    } else if (scale.present()) {
+      r_.ExpectObject(
+          scale, "a number > 0 (scaling m11, m22, m33) or an object of per-coefficient factors");
+      r_.CheckKeys(scale, HullParams::kNames);
+      for (int i = 0; i < HullParams::kSize; ++i)
+        factor[i] = r_.Number(r_.Child(scale, HullParams::kNames[i]), 1.0, Bound::kPositive);
+    }
+    HullParams plant = nominal;
+    for (int i = 0; i < HullParams::kSize; ++i) plant[i] = nominal[i] * factor[i];
+
+    out_.scenario.nominal = nominal;
+    out_.scenario.plant = plant;
+    json& v = out_.resolved["vessel"];
+    v["preset"] = kPresets[preset];
+    for (int i = 0; i < HullParams::kSize; ++i) {
+      const std::string name(HullParams::kNames[i]);
+      v["params"][name] = nominal[i];
+      v["plant_scale"][name] = factor[i];
+    }
+  }
+
+  void ReadDisturbances(const JsonNode& node) {
+    r_.ExpectArray(node, "an array of disturbance objects");
+    json& list = out_.resolved["disturbance"] = json::array();
+    if (!node.present()) return;
+    for (std::size_t i = 0; i < node.value->size(); ++i) {
+      const JsonNode d{&(*node.value)[i], node.path.Index(i)};
+      if (!d.value->is_object()) r_.Fail(d.path, JsonReader::Show(*d.value) + " must be an object");
+      r_.Require(d, "type");
+      const int type = r_.Choice(r_.Child(d, "type"), kDisturbanceTypes, 0);
+      r_.CheckKeys(d, kDisturbanceKeys[type],
+                   MisplacedKey(kDisturbanceKeys, kDisturbanceTypes, type, "a disturbance"));
+      json resolved = {{"type", kDisturbanceTypes[type]}};
+      const auto vec = [&](std::string_view key, const Eigen::Vector3d& fallback, Bound bound,
+                           bool scalar_ok) {
+        const Eigen::Vector3d x = r_.Vector3(r_.Child(d, key), fallback, bound, scalar_ok);
+        resolved[std::string(key)] = ToJson(x);
+        return x;
+      };
+      const auto num = [&](std::string_view key, double fallback, Bound bound) {
+        const double x = r_.Number(r_.Child(d, key), fallback, bound);
+        resolved[std::string(key)] = x;
+        return x;
+      };
+      const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+      switch (type) {
+        case 0: {
+          r_.Require(d, "value");
+          out_.scenario.disturbances.push_back(
+              BiasDisturbance{vec("value", zero, Bound::kAny, false)});
+          break;
+        }
+        case 1: {
+          r_.Require(d, "amplitude");
+          SinusoidDisturbance s;
+          s.amplitude = vec("amplitude", zero, Bound::kAny, false);
+          s.omega = vec("omega", s.omega, Bound::kPositive, true);
+          s.phase = vec("phase", s.phase, Bound::kAny, true);
+          out_.scenario.disturbances.push_back(s);
+          break;
+        }
+        case 2: {
+          PolynomialDisturbance p;
+          p.d0 = vec("d0", zero, Bound::kAny, false);
+          p.d1 = vec("d1", zero, Bound::kAny, false);
+          p.d2 = vec("d2", zero, Bound::kAny, false);
+          out_.scenario.disturbances.push_back(p);
+          break;
+        }
+        case 3: {
+          WindOptions w;
+          w.speed_m_s = num("speed", w.speed_m_s, Bound::kNonNegative);
+          w.direction_rad = num("direction", w.direction_rad, Bound::kAny);
+          w.rho_air = num("rho", w.rho_air, Bound::kPositive);
+          w.cx = num("cx", w.cx, Bound::kNonNegative);
+          w.cy = num("cy", w.cy, Bound::kNonNegative);
+          w.cn = num("cn", w.cn, Bound::kNonNegative);
+          w.length_m = num("length", w.length_m, Bound::kPositive);
+          w.frontal_area_m2 = num("frontal_area", w.frontal_area_m2, Bound::kPositive);
+          w.lateral_area_m2 = num("lateral_area", w.lateral_area_m2, Bound::kPositive);
+          out_.scenario.disturbances.push_back(w);
+          break;
+        }
+        case 4: {
+          WaveOptions w;
+          w.hs_m = num("hs", w.hs_m, Bound::kNonNegative);
+          w.tp_s = num("tp", w.tp_s, Bound::kPositive);
+          w.gamma = num("gamma", w.gamma, Bound::kPositive);
+          // γ < 1 would carve a dip at the peak: not a JONSWAP spectrum.
+          if (w.gamma < 1.0)
+            r_.Fail(d.path.Key("gamma"), JsonReader::Show(resolved["gamma"]) + " must be >= 1");
+          w.direction_rad = num("direction", w.direction_rad, Bound::kAny);
+          w.gain = vec("gain", w.gain, Bound::kAny, false);
+          w.components = static_cast<int>(r_.Integer(r_.Child(d, "components"), w.components, 1));
+          resolved["components"] = w.components;
+          w.seed = r_.Seed(r_.Child(d, "seed"), w.seed);
+          resolved["seed"] = w.seed;
+          out_.scenario.disturbances.push_back(w);
+          break;
+        }
+      }
+      list.push_back(std::move(resolved));
+    }
+  }
+
+  void ReadNoise(const JsonNode& node) {
+    r_.ExpectObject(node);
+    r_.CheckKeys(node, kNoiseKeys);
+    NoiseOptions& n = out_.scenario.noise;
+    n.std = r_.Vector3(r_.Child(node, "std"), n.std, Bound::kNonNegative, true);
+    n.seed = r_.Seed(r_.Child(node, "seed"), n.seed);
+    out_.resolved["noise"] = {{"std", ToJson(n.std)}, {"seed", n.seed}};
+  }
+
+  void ReadReference(const JsonNode& node) {
+    r_.ExpectObject(node);
+    ReferenceOptions& o = out_.scenario.reference;
+    const int type = r_.Choice(r_.Child(node, "type"), kReferenceTypes, 0);
+    r_.CheckKeys(node, kReferenceKeys[type],
+                 MisplacedKey(kReferenceKeys, kReferenceTypes, type, "a reference"));
+    o.type = static_cast<ReferenceOptions::Type>(type);
+    json& out = out_.resolved["reference"] = {{"type", kReferenceTypes[type]}};
+    const auto num = [&](std::string_view key, double* x, Bound bound) {
+      *x = r_.Number(r_.Child(node, key), *x, bound);
+      out[std::string(key)] = *x;
+    };
+    if (o.type == ReferenceOptions::Type::kPaper) return;
+    num("x0", &o.x0, Bound::kAny);
+    num("y0", &o.y0, Bound::kAny);
+    num("psi0", &o.psi0, Bound::kAny);
+    if (o.type == ReferenceOptions::Type::kCircle) {
+      num("radius", &o.radius, Bound::kPositive);
+      num("speed", &o.speed, Bound::kPositive);
+      o.clockwise = r_.Bool(r_.Child(node, "clockwise"), o.clockwise);
+      out["clockwise"] = o.clockwise;
+    } else {
+      // Zero speed is a fixed set point: station keeping.
+      num("speed", &o.speed, Bound::kNonNegative);
+    }
+  }
+
+  void ReadController(const JsonNode& node) {
+    r_.ExpectObject(node);
+    ControllerOptions& c = out_.scenario.controller;
+    const int type = r_.Choice(r_.Child(node, "type"), kControllerTypes, 0);
+    c.type = static_cast<ControllerOptions::Type>(type);
+    const std::array<Keys, 2> variants = {Keys(kAdrcKeys), Keys(kOpenLoopKeys)};
+    r_.CheckKeys(node, variants[type],
+                 MisplacedKey(variants, kControllerTypes, type, "a controller"));
+    if (c.type == ControllerOptions::Type::kAdrc) {
+      ReadAdrc(node);
+    } else {
+      ReadOpenLoop(node);
+    }
+  }
+
+  void ReadAdrc(const JsonNode& node) {
+    AdrcOptions& a = out_.scenario.controller.adrc;
+    json& out = out_.resolved["controller"] = {{"type", "adrc"}};
+    a.observer = static_cast<ObserverKind>(
+        r_.Choice(r_.Child(node, "observer"), kObservers, static_cast<int>(a.observer)));
+    // geso_order and omegad are read (and checked) whatever the observer,
+    // so that `--set controller.observer=…` can switch variants on a file
+    // that carries either; each observer uses what it models.
+    const JsonNode order = r_.Child(node, "geso_order");
+    a.geso_order = static_cast<int>(r_.Integer(order, a.geso_order, 1));
+    const auto vec3 = [&](std::string_view key, const std::array<double, 3>& fallback) {
+      const Eigen::Vector3d d(fallback[0], fallback[1], fallback[2]);
+      return ToArray(r_.Vector3(r_.Child(node, key), d, Bound::kPositive, true));
+    };
+    a.omega0 = vec3("omega0", a.omega0);
+    a.omegac = vec3("omegac", a.omegac);
+    const JsonNode omegad = r_.Child(node, "omegad");
+    if (omegad.present()) a.omegad = ReadOmegad(omegad);
+    a.form = static_cast<ObserverForm>(
+        r_.Choice(r_.Child(node, "observer_form"), kForms, static_cast<int>(a.form)));
+    a.mapping = static_cast<InputMapping>(
+        r_.Choice(r_.Child(node, "mapping"), kMappings, static_cast<int>(a.mapping)));
+    a.feedforward = r_.Bool(r_.Child(node, "feedforward"), a.feedforward);
+    const JsonNode tau_max = r_.Child(node, "tau_max");
+    if (tau_max.present())
+      a.tau_max = r_.Vector3(tau_max, Eigen::Vector3d::Zero(), Bound::kPositive, true);
+    a.b0 = r_.Number(r_.Child(node, "b0"), a.b0, Bound::kPositive);
+
+    // The runtime is compiled for at most kMaxObserverStates states; say
+    // which key pushed the observer past it.
+    const int states = StateCount(a.ChannelSpec(0));
+    if (states > kMaxObserverStates) {
+      const bool poly = IsPolynomialVariant(a.observer);
+      const JsonPath where = poly ? order.path : omegad.path;
+      r_.Fail(where,
+              std::string(poly ? "geso_order " + std::to_string(a.geso_order)
+                               : std::to_string(a.omegad[0].size()) + " frequencies per channel") +
+                  " give " + ObserverName(a.observer) + " " + std::to_string(states) +
+                  " states; at most " + std::to_string(kMaxObserverStates) + " are supported");
+    }
+
+    out["observer"] = kObservers[static_cast<int>(a.observer)];
+    out["geso_order"] = a.geso_order;
+    out["omega0"] = ToJson(a.omega0);
+    out["omegac"] = ToJson(a.omegac);
+    out["omegad"] = json::array();
+    for (const std::vector<double>& w : a.omegad) out["omegad"].push_back(w);
+    out["observer_form"] = kForms[static_cast<int>(a.form)];
+    out["mapping"] = kMappings[static_cast<int>(a.mapping)];
+    out["feedforward"] = a.feedforward;
+    out["tau_max"] = a.tau_max ? ToJson(*a.tau_max) : json(nullptr);
+    out["b0"] = a.b0;
+  }
+
+  // omegad: a number (one frequency, all channels); an array of 3 numbers
+  // (one per channel); an array of 3 arrays (a list per channel); or a
+  // flat array of another length (a list shared by the channels).
+  std::array<std::vector<double>, 3> ReadOmegad(const JsonNode& node) {
+    const std::string expected =
+        "a number > 0, an array of numbers > 0, or an array of 3 arrays of numbers > 0";
+    const json& v = *node.value;
+    std::array<std::vector<double>, 3> out;
+    if (v.is_number()) {
+      const double w = r_.Number(node, 1.0, Bound::kPositive);
+      for (auto& c : out) c = {w};
+      return out;
+    }
+    if (!v.is_array()) r_.Fail(node.path, JsonReader::Show(v) + " must be " + expected);
+    if (v.empty()) r_.Fail(node.path, "needs at least one frequency");
+    const auto list = [&](const JsonNode& n) {
+      std::vector<double> w;
+      for (std::size_t j = 0; j < n.value->size(); ++j)
+        w.push_back(r_.Number({&(*n.value)[j], n.path.Index(j)}, 1.0, Bound::kPositive));
+      return w;
+    };
+    const bool nested = v[0].is_array();
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i].is_array() != nested)
+        r_.Fail(node.path.Index(i),
+                JsonReader::Show(v[i]) + " must be " +
+                    (nested ? "an array (omegad mixes numbers and arrays)" : "a number > 0"));
+    if (nested) {
+      if (v.size() != 3)
+        r_.Fail(node.path,
+                "has " + std::to_string(v.size()) + " frequency lists; expected 3 (x, y, psi)");
+      for (int i = 0; i < 3; ++i) {
+        const JsonNode c{&v[i], node.path.Index(i)};
+        if (v[i].empty()) r_.Fail(c.path, "needs at least one frequency");
+        out[i] = list(c);
+      }
+      for (int i = 1; i < 3; ++i)
+        if (out[i].size() != out[0].size())
+          r_.Fail(node.path.Index(i), "has " + std::to_string(out[i].size()) +
+                                          " frequencies; every channel needs the same number (" +
+                                          std::to_string(out[0].size()) + " in channel x)");
+      return out;
+    }
+    const std::vector<double> w = list(node);
+    if (w.size() == 3) {
+      for (int i = 0; i < 3; ++i) out[i] = {w[i]};
+    } else {
+      out.fill(w);
+    }
+    return out;
+  }
+
+  void ReadOpenLoop(const JsonNode& node) {
+    OpenLoopOptions& o = out_.scenario.controller.open_loop;
+    json& out = out_.resolved["controller"] = {{"type", "open_loop"}};
+    const JsonNode csv = r_.Child(node, "input_csv"), ex = r_.Child(node, "excitation");
+    if (csv.present() == ex.present())
+      r_.Fail(node.path, std::string("an open_loop controller needs exactly one of \"input_csv\" "
+                                     "and \"excitation\"; ") +
+                             (csv.present() ? "both are given" : "neither is given"));
+    if (csv.present()) {
+      const fs::path given(r_.String(csv, ""));
+      if (given.empty()) r_.Fail(csv.path, "empty path");
+      const fs::path file =
+          fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+      o.schedule = ReadSchedule(csv.path, file.string());
+      out["input_csv"] = file.string();
+      return;
+    }
+    r_.ExpectObject(ex);
+    r_.CheckKeys(ex, kExcitationKeys);
+    ExcitationOptions& e = o.excitation;
+    e.type = static_cast<ExcitationOptions::Type>(
+        r_.Choice(r_.Child(ex, "type"), kExcitationTypes, static_cast<int>(e.type)));
+    e.offset = r_.Vector3(r_.Child(ex, "offset"), e.offset, Bound::kAny, false);
+    e.amplitude = r_.Vector3(r_.Child(ex, "amplitude"), e.amplitude, Bound::kNonNegative, false);
+    e.omega_min = r_.Number(r_.Child(ex, "omega_min"), e.omega_min, Bound::kPositive);
+    const JsonNode omax = r_.Child(ex, "omega_max");
+    e.omega_max = r_.Number(omax, e.omega_max, Bound::kPositive);
+    if (!(e.omega_max > e.omega_min))
+      r_.Fail(omax.path,
+              json(e.omega_max).dump() + " must be > omega_min (" + json(e.omega_min).dump() + ")");
+    e.components = static_cast<int>(r_.Integer(r_.Child(ex, "components"), e.components, 1));
+    e.seed = r_.Seed(r_.Child(ex, "seed"), e.seed);
+    out["excitation"] = {{"type", kExcitationTypes[static_cast<int>(e.type)]},
+                         {"offset", ToJson(e.offset)},
+                         {"amplitude", ToJson(e.amplitude)},
+                         {"omega_min", e.omega_min},
+                         {"omega_max", e.omega_max},
+                         {"components", e.components},
+                         {"seed", e.seed}};
+  }
+
+  // t,tau_x,tau_y,tau_n (other columns ignored), t strictly increasing.
+  InputSchedule ReadSchedule(const JsonPath& path, const std::string& file) {
+    try {
+      const CsvTable table = CsvTable::ReadFile(file);
+      InputSchedule s;
+      s.t = table.Numeric("t");
+      const std::vector<double> x = table.Numeric("tau_x"), y = table.Numeric("tau_y"),
+                                n = table.Numeric("tau_n");
+      if (s.t.empty()) throw CsvError(file + ": no data rows after the header");
+      for (std::size_t i = 1; i < s.t.size(); ++i)
+        if (!(s.t[i] > s.t[i - 1]))
+          throw CsvError(file + ":" + std::to_string(table.line(i)) +
+                         ": t = " + json(s.t[i]).dump() + " is not greater than the previous t = " +
+                         json(s.t[i - 1]).dump() + " (t must be strictly increasing)");
+      s.tau_b.reserve(s.t.size());
+      for (std::size_t i = 0; i < s.t.size(); ++i) s.tau_b.emplace_back(x[i], y[i], n[i]);
+      return s;
+    } catch (const CsvError& e) {
+      r_.Fail(path, e.what());
+    }
+  }
+
+  void ReadSim(const JsonNode& node) {
+    r_.ExpectObject(node);
+    r_.CheckKeys(node, kSimKeys);
+    SimOptions& s = out_.scenario.sim;
+    s.T = r_.Number(r_.Child(node, "T"), s.T, Bound::kPositive);
+    s.Ts = r_.Number(r_.Child(node, "Ts"), s.Ts, Bound::kPositive);
+    s.substeps = static_cast<int>(r_.Integer(r_.Child(node, "substeps"), s.substeps, 1));
+    s.error_bound =
+        r_.Vector3(r_.Child(node, "error_bound"), s.error_bound, Bound::kPositive, false);
+    s.velocity_bound =
+        r_.Number(r_.Child(node, "velocity_bound"), s.velocity_bound, Bound::kPositive);
+    s.initial_state = r_.Numbers(r_.Child(node, "initial_state"), s.initial_state, 6);
+    const JsonNode steady = r_.Child(node, "steady_start");
+    out_.steady_start = r_.Number(steady, 0.5 * s.T, Bound::kNonNegative);
+    if (!(out_.steady_start < s.T))
+      r_.Fail(steady.path,
+              json(out_.steady_start).dump() + " must be < sim.T (" + json(s.T).dump() + ")");
+    out_.resolved["sim"] = {{"T", s.T},
+                            {"Ts", s.Ts},
+                            {"substeps", s.substeps},
+                            {"error_bound", ToJson(s.error_bound)},
+                            {"velocity_bound", s.velocity_bound},
+                            {"initial_state", ToJson(s.initial_state)},
+                            {"steady_start", out_.steady_start}};
+  }
+
+  JsonReader r_;
+  fs::path base_dir_;
+  LoadedConfig out_;
+};
+
+}  // namespace
+
+LoadedConfig ReadConfig(const json& document, const std::string& source, const fs::path& base_dir) {
+  return ConfigReader(source, base_dir).Read(document);
+}
+
+LoadedConfig LoadConfigText(std::string_view text, const std::string& source,
+                            const fs::path& base_dir, std::span<const std::string> overrides) {
+  // Malformed --set first: it is wrong whatever the file says.
+  std::vector<ConfigOverride> parsed;
+  for (const std::string& a : overrides) parsed.push_back(ParseOverride(a));
+  json document = ParseJsonStrict(text, source);
+  for (const ConfigOverride& o : parsed) ApplyOverride(o, &document);
+  return ReadConfig(document, source, base_dir);
+}
+
+LoadedConfig LoadConfigFile(const std::string& path, std::span<const std::string> overrides) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return LoadConfigText(text.str(), path, fs::path(path).parent_path(), overrides);
+}
+
+}  // namespace usvtune

@@ -1,0 +1,45 @@
+// Where a value sits in a JSON document, and the one error type that config
+// reading throws. Every message about user input names the file and the
+// path of the offending value, so that a user can find it without reading
+// the code (STYLE.md "Options, results, errors": throw at boundaries, with
+// the value and the rule it broke).
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace usvtune {
+
+// A location such as `controller.omega0` or `disturbance[0].amplitude[2]`.
+// The empty path is the document root ("top level" in messages).
+class JsonPath {
+ public:
+  JsonPath() = default;
+
+  JsonPath Key(std::string_view key) const;
+  JsonPath Index(std::size_t index) const;
+
+  bool root() const { return text_.empty(); }
+  const std::string& str() const { return text_; }
+  // "top level" for the root, the path otherwise.
+  std::string Describe() const { return root() ? "top level" : text_; }
+
+ private:
+  explicit JsonPath(std::string text) : text_(std::move(text)) {}
+  std::string text_;
+};
+
+// A problem with user-supplied configuration: bad JSON, a bad key or
+// value, a bad --set, or an input file the config refers to. The CLI maps
+// it to exit status 2.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+
+  // "<source>: <path>: <what>", or "<source>: <what>" at the root.
+  static ConfigError At(std::string_view source, const JsonPath& path, std::string_view what);
+};
+
+}  // namespace usvtune

@@ -1,0 +1,36 @@
+#include "io/run_log_writer.h"
+
+#include <charconv>
+#include <string>
+
+namespace usvtune {
+
+RunLogRow ToRunLogRow(const StepSample& s) {
+  return {s.t,        s.x[0],     s.x[1],     s.x[2],     s.x[3],     s.x[4],     s.x[5],
+          s.ref.r[0], s.ref.r[1], s.ref.r[2], s.tau_b[0], s.tau_b[1], s.tau_b[2], s.tau_w[0],
+          s.tau_w[1], s.tau_w[2], s.f_hat[0], s.f_hat[1], s.f_hat[2]};
+}
+
+void WriteRunLogCsv(const std::vector<RunLogRow>& rows, std::ostream& out) {
+  std::string line;
+  for (std::size_t i = 0; i < kRunLogHeader.size(); ++i) {
+    if (i) line += ',';
+    line += kRunLogHeader[i];
+  }
+  out << line << '\n';
+  // %.17g by to_chars: no locale, no allocation per number.
+  char buf[32];
+  for (const RunLogRow& row : rows) {
+    line.clear();
+    for (int i = 0; i < kRunLogColumns; ++i) {
+      if (i) line += ',';
+      const auto res =
+          std::to_chars(buf, buf + sizeof(buf), row[i], std::chars_format::general, 17);
+      line.append(buf, res.ptr);
+    }
+    line += '\n';
+    out << line;
+  }
+}
+
+}  // namespace usvtune

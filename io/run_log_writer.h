@@ -1,0 +1,51 @@
+// The `simulate --out` CSV: one row per StepSample (SPEC §6 "A logged row
+// at t_k holds η(t_k), ν(t_k), the reference at t_k, τ_k, τ_w(t_k) and the
+// estimates ẑ_k"), with the columns
+//
+//   t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n
+//
+// η earth frame [m, m, rad], ν body frame [m/s, m/s, rad/s], τ and τ_w body
+// frame [N, N, N m], f̂ earth-frame channel units [m/s², m/s², rad/s²].
+// Numbers are printed with 17 significant digits, so they read back to the
+// same double.
+#pragma once
+
+#include <array>
+#include <ostream>
+#include <string_view>
+#include <vector>
+
+#include "core/simulator.h"
+
+namespace usvtune {
+
+inline constexpr int kRunLogColumns = 19;
+inline constexpr std::array<std::string_view, kRunLogColumns> kRunLogHeader = {
+    "t",     "x",     "y",     "psi",    "u",      "v",      "r",      "xd",     "yd",    "psid",
+    "tau_x", "tau_y", "tau_n", "tauw_x", "tauw_y", "tauw_n", "fhat_x", "fhat_y", "fhat_n"};
+
+using RunLogRow = std::array<double, kRunLogColumns>;
+
+RunLogRow ToRunLogRow(const StepSample& s);
+
+// A Simulator sink that keeps every row. It asks for τ_w
+// (kWantsDisturbance), which the simulator otherwise skips.
+class RunLogRecorder {
+ public:
+  static constexpr bool kWantsDisturbance = true;
+
+  // Reserves room for a run of K periods (K + 1 rows), so that recording
+  // does not reallocate inside the step loop.
+  explicit RunLogRecorder(long periods) { rows_.reserve(static_cast<std::size_t>(periods) + 1); }
+
+  void operator()(const StepSample& s) { rows_.push_back(ToRunLogRow(s)); }
+
+  const std::vector<RunLogRow>& rows() const { return rows_; }
+
+ private:
+  std::vector<RunLogRow> rows_;
+};
+
+void WriteRunLogCsv(const std::vector<RunLogRow>& rows, std::ostream& out);
+
+}  // namespace usvtune

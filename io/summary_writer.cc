@@ -1,0 +1,110 @@
+#include "io/summary_writer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace usvtune {
+namespace {
+
+using nlohmann::json;
+
+json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+struct Metric {
+  const char* name;
+  double ChannelMetrics::*field;
+};
+constexpr Metric kMetrics[] = {
+    {"rms_error", &ChannelMetrics::rms_error},
+    {"max_steady_error", &ChannelMetrics::max_steady_error},
+    {"iae", &ChannelMetrics::iae},
+    {"effort", &ChannelMetrics::effort},
+    {"tau_rms", &ChannelMetrics::tau_rms},
+};
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", x);
+  return buf;
+}
+
+// [10, 10, 10] rather than JSON's [10.0,10.0,10.0].
+std::string List(const json& v) {
+  if (v.is_number()) return Num(v.get<double>());
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + List(v[i]);
+  return out + "]";
+}
+
+}  // namespace
+
+nlohmann::ordered_json SummaryToJson(const RunSummary& summary, const LoadedConfig& config) {
+  const Scenario& s = config.scenario;
+  nlohmann::ordered_json out;
+  out["stable"] = summary.status.stable;
+  if (!summary.status.stable) {
+    out["failure"] = RunFailureName(summary.status.failure);
+    out["t_fail"] = summary.status.t_fail;
+  }
+  out["samples"] = summary.status.samples;
+  out["steady_start"] = summary.steady_start;
+  out["T"] = s.sim.T;
+  out["Ts"] = s.sim.Ts;
+  const json& controller = config.resolved.at("controller");
+  out["controller"] = controller.at("type");
+  if (s.controller.type == ControllerOptions::Type::kAdrc) {
+    for (const char* key : {"observer", "observer_form", "omega0", "omegac", "omegad"})
+      out[key] = controller.at(key);
+  }
+  for (int i = 0; i < 3; ++i) {
+    nlohmann::ordered_json& c = out["channels"][kChannelNames[i]];
+    for (const Metric& m : kMetrics) c[m.name] = Finite(summary.channel[i].*m.field);
+  }
+  out["config"] = config.resolved;
+  return out;
+}
+
+std::string FormatSummaryTable(const RunSummary& summary, const LoadedConfig& config) {
+  const Scenario& s = config.scenario;
+  std::ostringstream out;
+  if (s.controller.type == ControllerOptions::Type::kAdrc) {
+    const json& c = config.resolved.at("controller");
+    out << "controller: " << c.at("observer").get<std::string>() << " ("
+        << c.at("observer_form").get<std::string>() << "), omega0 = " << List(c.at("omega0"))
+        << ", omegac = " << List(c.at("omegac")) << ", omegad = " << List(c.at("omegad")) << "\n";
+  } else {
+    out << "controller: open loop\n";
+  }
+  out << "horizon: T = " << Num(s.sim.T) << " s, Ts = " << Num(s.sim.Ts)
+      << " s; steady window from t = " << Num(summary.steady_start) << " s\n\n";
+
+  constexpr int kNameWidth = 8, kWidth = 18;
+  char cell[64];
+  std::snprintf(cell, sizeof(cell), "%-*s", kNameWidth, "channel");
+  out << cell;
+  for (const Metric& m : kMetrics) {
+    std::snprintf(cell, sizeof(cell), "%*s", kWidth, m.name);
+    out << cell;
+  }
+  out << "\n";
+  for (int i = 0; i < 3; ++i) {
+    std::snprintf(cell, sizeof(cell), "%-*s", kNameWidth, kChannelNames[i]);
+    out << cell;
+    for (const Metric& m : kMetrics) {
+      std::snprintf(cell, sizeof(cell), "%*.6g", kWidth, summary.channel[i].*m.field);
+      out << cell;
+    }
+    out << "\n";
+  }
+  out << "(units: x, y in m, N; psi in rad, N m)\n\n";
+  if (summary.status.stable) {
+    out << "status: stable (" << summary.status.samples << " samples)\n";
+  } else {
+    out << "status: UNSTABLE at t = " << Num(summary.status.t_fail) << " s ("
+        << RunFailureName(summary.status.failure) << ")\n";
+  }
+  return out.str();
+}
+
+}  // namespace usvtune

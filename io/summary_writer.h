@@ -1,0 +1,34 @@
+// The `simulate --summary` JSON and the table printed on stdout, both from
+// a RunSummary (core/run_metrics.h) and the config it ran.
+//
+// JSON layout:
+//   { "stable": bool, "failure": "…", "t_fail": s   (the last two only when unstable),
+//     "samples": rows logged, "steady_start": s, "T": s, "Ts": s,
+//     "controller": "adrc" | "open_loop",
+//     "observer", "observer_form", "omega0", "omegac", "omegad"   (adrc only),
+//     "channels": { "x" | "y" | "psi": { "rms_error", "max_steady_error", "iae",
+//                                        "effort", "tau_rms" } },
+//     "config": the resolved config }
+// A non-finite metric (a run that blew up) is written as null, JSON having
+// no NaN.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/run_metrics.h"
+#include "io/config_reader.h"
+
+namespace usvtune {
+
+inline constexpr const char* kChannelNames[3] = {"x", "y", "psi"};
+
+// Keys in the order above (ordered_json), the status first.
+nlohmann::ordered_json SummaryToJson(const RunSummary& summary, const LoadedConfig& config);
+
+// Channel rows × metric columns, aligned, then the status line:
+// "status: stable" or "status: UNSTABLE at t = 12.34 s (tracking error
+// bound exceeded)".
+std::string FormatSummaryTable(const RunSummary& summary, const LoadedConfig& config);
+
+}  // namespace usvtune
