@@ -32,7 +32,9 @@ struct LoggingSink {
 bool SameFile(const std::string& a, const std::string& b) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+  // absolute() first: weakly_canonical leaves a relative path whose first
+  // component does not exist relative.
+  return fs::weakly_canonical(fs::absolute(a), ec) == fs::weakly_canonical(fs::absolute(b), ec);
 }
 
 }  // namespace

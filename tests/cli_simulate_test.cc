@@ -1,0 +1,261 @@
+// `usvtune simulate` through the real binary: outputs, exit statuses, and
+// the promise that a config error writes nothing (docs/cli_reference.md).
+// Every run is short (T ≤ 20 s), so the whole file takes about a second.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/csv_table.h"
+
+namespace usvtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kPaperJson = std::string(USVTUNE_SOURCE_DIR) + "/configs/paper.json";
+constexpr const char* kHeader =
+    "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n";
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+// Each test runs the binary inside its own temporary directory.
+class CliSimulate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#ifndef USVTUNE_CLI
+    GTEST_SKIP() << "the usvtune target is not built";
+#endif
+    std::string tmpl = (fs::temp_directory_path() / "usvtune_cli_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+    dir_ = tmpl;
+    fs::create_directory(dir_ / "work");
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+
+  // `usvtune <args>`, run in work/ with stdout and stderr captured.
+  Result Run(const std::string& args) const {
+#ifdef USVTUNE_CLI
+    const std::string cmd = "cd " + Quote((dir_ / "work").string()) + " && " + Quote(USVTUNE_CLI) +
+                            " " + args + " > " + Quote((dir_ / "stdout").string()) + " 2> " +
+                            Quote((dir_ / "stderr").string());
+    const int raw = std::system(cmd.c_str());
+    Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = Slurp(dir_ / "stdout");
+    r.err = Slurp(dir_ / "stderr");
+    return r;
+#else
+    (void)args;
+    return {};
+#endif
+  }
+
+  fs::path Work(const std::string& name) const { return dir_ / "work" / name; }
+  void WriteWork(const std::string& name, const std::string& text) const {
+    std::ofstream(Work(name)) << text;
+  }
+  // Names in work/, sorted.
+  std::vector<std::string> WorkFiles() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_ / "work"))
+      names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path dir_;
+};
+
+std::string Conf() { return "--config " + Quote(kPaperJson); }
+std::string Sim() { return "simulate " + Conf(); }
+
+TEST_F(CliSimulate, WritesCsvAndSummaryForAShortPaperRun) {
+  const Result r = Run(Sim() + " --set sim.T=2 --out run.csv --summary s.json --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");                                                     // --quiet
+  EXPECT_EQ(WorkFiles(), (std::vector<std::string>{"run.csv", "s.json"}));  // no temporaries left
+
+  const std::string csv = Slurp(Work("run.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), kHeader);
+  const CsvTable table = CsvTable::Parse(csv, "run.csv");
+  EXPECT_EQ(table.rows(), 201u);  // K + 1 = T / Ts + 1
+  EXPECT_EQ(table.Numeric("t").back(), 2.0);
+
+  const json s = json::parse(Slurp(Work("s.json")));
+  EXPECT_EQ(s["stable"], true);
+  EXPECT_FALSE(s.contains("failure"));
+  EXPECT_EQ(s["samples"], 201);
+  EXPECT_EQ(s["steady_start"], 1.0);
+  EXPECT_EQ(s["T"], 2.0);
+  EXPECT_EQ(s["Ts"], 0.01);
+  EXPECT_EQ(s["observer"], "HESO");
+  EXPECT_EQ(s["observer_form"], "current");
+  EXPECT_EQ(s["omega0"], json({10.0, 10.0, 10.0}));
+  EXPECT_EQ(s["omegac"], json({2.0, 2.0, 2.0}));
+  EXPECT_EQ(s["omegad"], json::parse("[[1.0], [1.0], [1.0]]"));
+  for (const char* ch : {"x", "y", "psi"})
+    for (const char* m : {"rms_error", "max_steady_error", "iae", "effort", "tau_rms"}) {
+      ASSERT_TRUE(s["channels"][ch][m].is_number()) << ch << "." << m;
+      EXPECT_GE(s["channels"][ch][m].get<double>(), 0.0) << ch << "." << m;
+    }
+  EXPECT_EQ(s["config"]["sim"]["T"], 2.0);
+  EXPECT_EQ(s["config"]["vessel"]["preset"], "paper");
+}
+
+TEST_F(CliSimulate, CsvReproducesTheConformanceVector) {
+  const Result r = Run(Sim() + " --set sim.T=20 --out run.csv --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CsvTable got = CsvTable::ReadFile(Work("run.csv").string());
+  const CsvTable ref =
+      CsvTable::ReadFile(std::string(USVTUNE_SHARED_DIR) + "/vectors/paper_HESO_current_w0_10.csv");
+  ASSERT_EQ(got.rows(), ref.rows());
+  for (const std::string& name : ref.header()) {
+    const std::vector<double> a = got.Numeric(name), b = ref.Numeric(name);
+    double scale = 0.0, worst = 0.0;
+    for (double x : b) scale = std::max(scale, std::abs(x));
+    for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
+    EXPECT_LE(worst, 1e-9 * std::max(scale, 1e-300)) << "column " << name;
+  }
+  // τ_w is eq. (36), d = [3 sin t, 3 sin(t − π/3), sin t + 3], at t_k.
+  const std::vector<double> t = got.Numeric("t"), wx = got.Numeric("tauw_x"),
+                            wy = got.Numeric("tauw_y"), wn = got.Numeric("tauw_n");
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    EXPECT_NEAR(wx[k], 3 * std::sin(t[k]), 1e-12);
+    EXPECT_NEAR(wy[k], 3 * std::sin(t[k] - std::numbers::pi / 3), 1e-12);
+    EXPECT_NEAR(wn[k], std::sin(t[k]) + 3, 1e-12);
+  }
+}
+
+TEST_F(CliSimulate, PrintsTheSummaryTable) {
+  const Result r = Run(Sim() + " --set sim.T=2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* part : {"rms_error", "max_steady_error", "iae", "effort", "tau_rms", "\nx ",
+                           "\ny ", "\npsi ", "status: stable", "HESO"})
+    EXPECT_NE(r.out.find(part), std::string::npos) << part << " missing from\n" << r.out;
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{});
+}
+
+TEST_F(CliSimulate, SetChangesTheObserver) {
+  const Result r = Run(Sim() + " --set sim.T=1 --set controller.observer=GESO -s s.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(Slurp(Work("s.json")))["observer"], "GESO");
+  EXPECT_NE(r.out.find("GESO"), std::string::npos) << r.out;
+}
+
+TEST_F(CliSimulate, UnstableRunStillWritesItsOutputsAndExitsZero) {
+  // y starts 10 m off the reference (eq. (35)): a 0.1 m bound fails at t = 0.
+  const Result r = Run(Sim() +
+                       " --set sim.T=2 --set 'sim.error_bound=[0.1,0.1,0.1]'"
+                       " -o run.csv -s s.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(Slurp(Work("s.json")));
+  EXPECT_EQ(s["stable"], false);
+  EXPECT_EQ(s["failure"], "tracking error bound exceeded");
+  EXPECT_EQ(s["t_fail"], 0.0);
+  EXPECT_EQ(CsvTable::ReadFile(Work("run.csv").string()).rows(), 1u);
+  EXPECT_NE(r.out.find("UNSTABLE at t = 0 s (tracking error bound exceeded)"), std::string::npos)
+      << r.out;
+}
+
+// Each config error class: exit 2, the message on stderr, no output at all.
+TEST_F(CliSimulate, ConfigErrorsExitTwoAndWriteNothing) {
+  WriteWork("in.csv", "t,tau_x,tau_n\n0,1,2\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"controler": {}})",
+       R"(unknown key "controler" at top level; did you mean "controller"?)"},
+      {R"({"controller": {"omega0": "ten"}})",
+       R"(controller.omega0: "ten" must be a number > 0 or an array of 3 numbers)"},
+      {R"({"controller": {"omega0": -3}})", "controller.omega0: -3 must be > 0"},
+      {R"({"sim": {"initial_state": [0, 0]}})", "sim.initial_state: has 2 elements; expected 6"},
+      {R"({"controller": {"observer": "HES"}})", R"("HES" is not one of LESO, GESO, HESO)"},
+      {"{\n\"sim\": {\"T\": 2,,}}", "bad.json:2:16: invalid JSON"},
+      {R"({"sim": {"T": 1.005}})", "sim.T: "},
+      {R"({"controller": {"type": "open_loop", "input_csv": "in.csv"}})", "controller.input_csv: "},
+  };
+  for (const auto& [config, message] : cases) {
+    WriteWork("bad.json", config);
+    const Result r = Run("simulate --config bad.json --out run.csv --summary s.json");
+    EXPECT_EQ(r.status, 2) << config;
+    EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos)
+        << "stderr: " << r.err << "\nwanted: " << message;
+    EXPECT_EQ(WorkFiles(), (std::vector<std::string>{"bad.json", "in.csv"})) << config;
+  }
+}
+
+TEST_F(CliSimulate, BadSetAndMissingFileExitTwo) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {Conf() + " --set sim.T", "--set sim.T: expected path=value"},
+      {Conf() + " --set controller.omegaa=3", R"(unknown key "omegaa" in controller)"},
+      {Conf() + " --set disturbance.7.value=1", "index 7 is out of range"},
+      {"--config nowhere.json", "nowhere.json: cannot open the config file"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = Run("simulate " + args + " -o run.csv -s s.json");
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << "stderr: " << r.err;
+    EXPECT_EQ(WorkFiles(), std::vector<std::string>{}) << args;
+  }
+}
+
+TEST_F(CliSimulate, UsageErrorsExitTwo) {
+  EXPECT_EQ(Run(Sim() + " --frobnicate").status, 2);
+  EXPECT_EQ(Run("simulate").status, 2);  // --config is required
+  EXPECT_EQ(Run("frobnicate").status, 2);
+  EXPECT_EQ(Run(Sim() + " -o same.json -s ./same.json").status, 2);
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{});
+}
+
+TEST_F(CliSimulate, UnwritableOutputExitsOne) {
+  const Result r = Run(Sim() + " --set sim.T=1 -o no/such/dir/run.csv");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no/such/dir/run.csv"), std::string::npos) << r.err;
+}
+
+TEST_F(CliSimulate, HelpMentionsEveryFlag) {
+  const Result r = Run("simulate --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* flag : {"--config", "--set", "--out", "--summary", "--quiet", "--help"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag << " missing from\n" << r.out;
+
+  const Result top = Run("--help");
+  EXPECT_EQ(top.status, 0);
+  EXPECT_NE(top.out.find("simulate"), std::string::npos) << top.out;
+  // No subcommand: the same help.
+  const Result bare = Run("");
+  EXPECT_EQ(bare.status, 0);
+  EXPECT_NE(bare.out.find("simulate"), std::string::npos) << bare.out;
+  EXPECT_EQ(Run("--version").status, 0);
+}
+
+}  // namespace
+}  // namespace usvtune
