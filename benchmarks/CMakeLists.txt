@@ -1,0 +1,8 @@
+# Google Benchmark programs (Release). Figures go to benchmarks/RESULTS.md.
+function(usvtune_benchmark name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE usvtune::core benchmark::benchmark Threads::Threads)
+  usvtune_warnings(${name})
+endfunction()
+
+usvtune_benchmark(step_benchmark)

@@ -3,6 +3,7 @@ add_library(usvtune_core
   disturbance.cc
   eso_design.cc
   open_loop_input.cc
+  paper_scenario.cc
   scenario.cc
   simulator.cc
   vessel_model.cc

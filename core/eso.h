@@ -6,7 +6,10 @@
 //   predictive:           ẑ_{k+1} = A_d ẑ_k + B_d U_k + L_p (y_k − C ẑ_k)
 //
 // SPEC §6, with y the measured pose (or its trapezoid integral y_I for the
-// N-variants).
+// N-variants). The channels' states are the columns of one N × 3 matrix Z.
+// When the channels share one model (the usual case: same ωd everywhere,
+// only ω0 differs, and ω0 enters only L), the time update is the single
+// product A_d Z, which vectorizes far better than three A_d z products.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,63 +25,63 @@ class EsoBank {
  public:
   using Mat = Eigen::Matrix<double, N, N>;
   using Vec = Eigen::Matrix<double, N, 1>;
+  using Block = Eigen::Matrix<double, N, 3>;
 
   // `designs[i]` is the discrete design of channel i; all are of size N and
   // of one form.
   EsoBank(const std::array<DiscreteEso<double>, 3>& designs, int position_index)
       : ip_(position_index), current_(designs[0].form == ObserverForm::kCurrent) {
+    shared_ = true;
     for (int i = 0; i < 3; ++i) {
       assert(designs[i].Ad.rows() == N);
-      ch_[i].Ad = designs[i].Ad;
-      ch_[i].Bd = designs[i].Bd;
-      ch_[i].L = designs[i].L;
-      ch_[i].z.setZero();
+      Ad_[i] = designs[i].Ad;
+      Bd_.col(i) = designs[i].Bd;
+      L_.col(i) = designs[i].L;
+      shared_ = shared_ && designs[i].Ad == designs[0].Ad && designs[i].Bd == designs[0].Bd;
     }
+    Z_.setZero();
   }
 
   // ẑ_0 = [y_0, 0, …] (N-variants: [0, y_0, 0, …]); no correction (SPEC §6).
   void Reset(const Eigen::Vector3d& y0) {
-    for (int i = 0; i < 3; ++i) {
-      ch_[i].z.setZero();
-      ch_[i].z[ip_] = y0[i];
-    }
+    Z_.setZero();
+    Z_.row(ip_) = y0.transpose();
   }
 
   bool is_current() const { return current_; }
 
   // Current form, step 2: measurement update with y_obs,k.
   void Correct(const Eigen::Vector3d& y_obs) {
-    for (int i = 0; i < 3; ++i) {
-      Channel& c = ch_[i];
-      c.z += c.L * (y_obs[i] - c.z[0]);
-    }
+    const Eigen::RowVector3d innovation = y_obs.transpose() - Z_.row(0);
+    Z_ += L_ * innovation.asDiagonal();
   }
 
   // Step 5: time update with the applied virtual input U_k; the predictive
-  // form also corrects with y_obs,k here.
+  // form also corrects with y_obs,k here (innovation taken before the update).
   void Advance(const Eigen::Vector3d& u_applied, const Eigen::Vector3d& y_obs) {
-    for (int i = 0; i < 3; ++i) {
-      Channel& c = ch_[i];
-      const double innovation = y_obs[i] - c.z[0];
-      Vec next = c.Ad * c.z + c.Bd * u_applied[i];
-      if (!current_) next += c.L * innovation;
-      c.z = next;
+    const Eigen::RowVector3d innovation = y_obs.transpose() - Z_.row(0);
+    Block next;
+    if (shared_) {
+      next.noalias() = Ad_[0] * Z_;
+    } else {
+      for (int i = 0; i < 3; ++i) next.col(i).noalias() = Ad_[i] * Z_.col(i);
     }
+    next.noalias() += Bd_ * u_applied.asDiagonal();
+    if (!current_) next.noalias() += L_ * innovation.asDiagonal();
+    Z_ = next;
   }
 
-  double position(int i) const { return ch_[i].z[ip_]; }
-  double velocity(int i) const { return ch_[i].z[ip_ + 1]; }
-  double disturbance(int i) const { return ch_[i].z[ip_ + 2]; }
-  const Vec& state(int i) const { return ch_[i].z; }
+  double position(int i) const { return Z_(ip_, i); }
+  double velocity(int i) const { return Z_(ip_ + 1, i); }
+  double disturbance(int i) const { return Z_(ip_ + 2, i); }
+  Vec state(int i) const { return Z_.col(i); }
 
  private:
-  struct Channel {
-    Mat Ad;
-    Vec Bd, L, z;
-  };
-  std::array<Channel, 3> ch_;
+  std::array<Mat, 3> Ad_;
+  Block Bd_, L_, Z_;
   int ip_;
   bool current_;
+  bool shared_;
 
  public:
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW

@@ -27,11 +27,13 @@ class InputMapper {
       : mapping_(mapping), mass_(nominal_mass), saturate_(saturate), tau_max_(tau_max) {}
 
   MappedInput Map(const Eigen::Vector3d& u, double psi_meas) const {
+    return Map(u, std::cos(psi_meas), std::sin(psi_meas));
+  }
+
+  // Same, with c = cos ψ_meas and s = sin ψ_meas given.
+  MappedInput Map(const Eigen::Vector3d& u, double c, double s) const {
     MappedInput out;
-    double c = 1.0, s = 0.0;
     if (mapping_ == InputMapping::kRotated) {
-      c = std::cos(psi_meas);
-      s = std::sin(psi_meas);
       out.tau_b = mass_.cwiseProduct(
           Eigen::Vector3d(c * u[0] + s * u[1], -s * u[0] + c * u[1], u[2]));
     } else {

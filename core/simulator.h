@@ -77,17 +77,87 @@ class Simulator {
   template <typename Sink>
   RunStatus Run(Sink&& sink) const;
 
+  // Trigonometric values carried from one plant step to the next, so that
+  // a step needs no sin/cos call at all: cos/sin of the heading and the
+  // disturbance phasors where the previous step ended. Each carried step
+  // adds a rounding or two, so they are recomputed exactly every
+  // kRefreshSteps steps: the drift stays within ~1e-14.
+  struct TrigCarry {
+    static constexpr int kRefreshSteps = 32;
+    int age = kRefreshSteps;  // steps since the exact values; ≥ kRefresh: none
+    double t_end = 0.0, psi = 0.0, cos_psi = 1.0, sin_psi = 0.0;
+    DisturbanceSum::StagePhasors phasors;
+    bool valid_for(double t, double heading) const {
+      // k Ts and (k−1) Ts + Ts may differ in the last bit; phasors 1 ulp of
+      // t apart are the same to rounding.
+      return age < kRefreshSteps && heading == psi && std::abs(t - t_end) <= 4e-16 * std::abs(t);
+    }
+  };
+
   // Plant step over one period with τ held (step 4): `substeps` RK4 steps.
-  State6 StepPlant(double t, const State6& x, const Eigen::Vector3d& tau_b) const {
+  //
+  // Trigonometry dominates the step, so an RK4 step calls no sin/cos: the
+  // disturbance sinusoids come from StagePhasors (exact angle addition), and
+  // the stage headings ψ0 + δ from cos ψ0, sin ψ0 rotated by the small δ,
+  // whose sin/cos a short Taylor series gives to full double precision
+  // (truncation below 1e-18 for |δ| < 0.01). `carry` (optional) holds the
+  // values at the end of the previous step.
+  State6 StepPlant(double t, const State6& x, const Eigen::Vector3d& tau_b,
+                   TrigCarry* carry = nullptr) const {
     const double h = s_.sim.Ts / s_.sim.substeps;
     const HullParams& p = s_.plant;
-    auto f = [&](double ts, const State6& xs) -> State6 {
-      const Eigen::Vector3d nu = xs.tail<3>();
-      return VesselDerivative<double>(p, xs, tau_b + disturbance_.Evaluate(ts, xs[2], nu));
-    };
+    const bool phased = disturbance_.phasable();
+    TrigCarry local;
+    TrigCarry& c = carry ? *carry : local;
+    DisturbanceSum::StagePhasors& phasors = c.phasors;
     State6 out = x;
-    for (int i = 0; i < s_.sim.substeps; ++i) out = Rk4Step(f, t + i * h, out, h);
+    for (int i = 0; i < s_.sim.substeps; ++i) {
+      const double t0 = t + i * h;
+      const double psi0 = out[2];
+      const bool reuse = c.valid_for(t0, psi0);
+      if (!reuse) c.age = 0;
+      if (phased) disturbance_.FillStagePhasors(t0, h, &phasors, reuse ? &phasors : nullptr);
+      const double c0 = reuse ? c.cos_psi : std::cos(psi0);
+      const double s0 = reuse ? c.sin_psi : std::sin(psi0);
+      // Rk4Step evaluates f at t0, t0 + h/2, t0 + h/2, t0 + h, in that order.
+      int call = 0;
+      auto f = [&](double ts, const State6& xs) -> State6 {
+        static constexpr int kStageOfCall[4] = {0, 1, 1, 2};
+        double cs, sn;
+        RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
+        const int stage = kStageOfCall[call++ & 3];
+        const Eigen::Vector3d nu = xs.tail<3>();
+        const Eigen::Vector3d tw = disturbance_.Evaluate(
+            ts, cs, sn, nu, phased && stage >= 0 ? &phasors : nullptr, stage);
+        return VesselDerivative<double>(p, cs, sn, nu, tau_b + tw);
+      };
+      out = Rk4Step(f, t0, out, h);
+      ++c.age;
+      c.t_end = t0 + h;
+      c.psi = out[2];
+      RotateHeading(c0, s0, out[2] - psi0, out[2], &c.cos_psi, &c.sin_psi);
+    }
     return out;
+  }
+
+  // cos and sin of ψ = ψ0 + δ from those of ψ0.
+  static void RotateHeading(double c0, double s0, double delta, double psi, double* c,
+                            double* s) {
+    if (delta == 0.0) {
+      *c = c0;
+      *s = s0;
+    } else if (std::abs(delta) < 1e-2) {
+      constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
+      constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
+      const double d2 = delta * delta;
+      const double sd = delta * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42)));
+      const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56)));
+      *c = c0 * cd - s0 * sd;
+      *s = s0 * cd + c0 * sd;
+    } else {
+      *c = std::cos(psi);
+      *s = std::sin(psi);
+    }
   }
 
   Eigen::Vector3d Disturbance(double t, const State6& x) const {
@@ -146,6 +216,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
   Rng rng(s_.noise.seed);
 
   EsoBank<N> eso(designs_, PositionIndex(o.observer));
+  TrigCarry trig;
   StepSample smp;
   smp.x = s_.sim.initial_state;
   Eigen::Vector3d y_prev = Eigen::Vector3d::Zero(), y_int = Eigen::Vector3d::Zero();
@@ -176,7 +247,10 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
       u[i] = laws_[i].VirtualInput(smp.ref.r[i], smp.ref.rd[i], smp.ref.rdd[i], smp.p_hat[i],
                                    smp.v_hat[i], smp.f_hat[i]);
     }
-    const MappedInput in = mapper.Map(u, smp.y[2]);
+    // Noise-free, ψ_meas is ψ, whose sin/cos the plant step carried over.
+    const bool carried = trig.valid_for(t, smp.y[2]);
+    const MappedInput in = carried ? mapper.Map(u, trig.cos_psi, trig.sin_psi)
+                                   : mapper.Map(u, smp.y[2]);
     smp.tau_b = in.tau_b;
     smp.u_applied = in.u_applied;
     if constexpr (WantsDisturbance<std::remove_cvref_t<Sink>>) smp.tau_w = Disturbance(t, smp.x);
@@ -190,7 +264,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     }
     if (k == K) break;
     // 4. Plant over [t_k, t_k+1).
-    smp.x = StepPlant(t, smp.x, smp.tau_b);
+    smp.x = StepPlant(t, smp.x, smp.tau_b, &trig);
     // 5. Time update.
     eso.Advance(smp.u_applied, y_obs);
     y_prev = smp.y;
@@ -211,6 +285,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
   StepSample smp;
   smp.x = s_.sim.initial_state;
   RunStatus status;
+  TrigCarry trig;
   for (long k = 0; k <= K; ++k) {
     const double t = static_cast<double>(k) * Ts;
     smp.k = k;
@@ -233,7 +308,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
       return status;
     }
     if (k == K) break;
-    smp.x = StepPlant(t, smp.x, smp.tau_b);
+    smp.x = StepPlant(t, smp.x, smp.tau_b, &trig);
   }
   return status;
 }

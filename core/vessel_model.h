@@ -53,13 +53,16 @@ HullParams PaperHull();
 HullParams Cybership2Hull();
 std::optional<HullParams> HullPreset(std::string_view name);
 
-// Earth-fixed velocity η̇ = J(ψ) ν, eq. (5).
+// Earth-fixed velocity η̇ = J(ψ) ν, eq. (5), given c = cos ψ and s = sin ψ.
+template <typename T>
+Vec3<T> RotateBodyToEarth(const T& c, const T& s, const Vec3<T>& nu_b) {
+  return Vec3<T>(c * nu_b[0] - s * nu_b[1], s * nu_b[0] + c * nu_b[1], nu_b[2]);
+}
 template <typename T>
 Vec3<T> RotateBodyToEarth(const T& psi, const Vec3<T>& nu_b) {
   using std::cos;
   using std::sin;
-  const T c = cos(psi), s = sin(psi);
-  return Vec3<T>(c * nu_b[0] - s * nu_b[1], s * nu_b[0] + c * nu_b[1], nu_b[2]);
+  return RotateBodyToEarth(T(cos(psi)), T(sin(psi)), nu_b);
 }
 
 // Sum of Coriolis and damping forces, C(ν)ν + D(ν)ν (SPEC §1).
@@ -83,15 +86,23 @@ Vec3<T> BodyAcceleration(const HullParamsT<T>& p, const Vec3<T>& nu_b,
   return Vec3<T>(rhs[0] / p.m11, rhs[1] / p.m22, rhs[2] / p.m33);
 }
 
-// Full state derivative for x = [η; ν].
+// Full state derivative for x = [η; ν], with cos ψ and sin ψ supplied by a
+// caller that has them already (the simulator's RK4 stages).
+template <typename T>
+Vec6<T> VesselDerivative(const HullParamsT<T>& p, const T& cos_psi, const T& sin_psi,
+                         const Vec3<T>& nu_b, const Vec3<T>& tau_b) {
+  Vec6<T> dx;
+  dx.template head<3>() = RotateBodyToEarth(cos_psi, sin_psi, nu_b);
+  dx.template tail<3>() = BodyAcceleration(p, nu_b, tau_b);
+  return dx;
+}
 template <typename T>
 Vec6<T> VesselDerivative(const HullParamsT<T>& p, const Vec6<T>& x,
                          const Vec3<T>& tau_b) {
+  using std::cos;
+  using std::sin;
   const Vec3<T> nu_b = x.template tail<3>();
-  Vec6<T> dx;
-  dx.template head<3>() = RotateBodyToEarth(x[2], nu_b);
-  dx.template tail<3>() = BodyAcceleration(p, nu_b, tau_b);
-  return dx;
+  return VesselDerivative(p, T(cos(x[2])), T(sin(x[2])), nu_b, tau_b);
 }
 
 // ½ νᵀ M ν; conserved when D = 0 and τ = 0 because νᵀ C(ν) ν = 0.

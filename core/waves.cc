@@ -56,11 +56,17 @@ double WaveTrain::Elevation(double t) const {
 }
 
 Eigen::Vector3d WaveTrain::Force(double t, double psi) const {
+  return Force(t, std::cos(psi), std::sin(psi));
+}
+
+Eigen::Vector3d WaveTrain::Force(double t, double cos_psi, double sin_psi) const {
   const double zeta = Elevation(t);
-  const double beta_r = options_.direction_rad - psi;
-  return {zeta * options_.gain[0] * std::cos(beta_r),
-          zeta * options_.gain[1] * std::sin(beta_r),
-          zeta * options_.gain[2] * std::sin(2.0 * beta_r)};
+  const double cb = std::cos(options_.direction_rad), sb = std::sin(options_.direction_rad);
+  // β_r = β_wave − ψ
+  const double c_r = cb * cos_psi + sb * sin_psi;
+  const double s_r = sb * cos_psi - cb * sin_psi;
+  return {zeta * options_.gain[0] * c_r, zeta * options_.gain[1] * s_r,
+          zeta * options_.gain[2] * (2.0 * s_r * c_r)};
 }
 
 }  // namespace usvtune

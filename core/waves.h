@@ -33,6 +33,8 @@ class WaveTrain {
 
   double Elevation(double t) const;
   Eigen::Vector3d Force(double t, double psi) const;
+  // Same, with the heading given as cos ψ, sin ψ.
+  Eigen::Vector3d Force(double t, double cos_psi, double sin_psi) const;
 
   const std::vector<double>& omegas() const { return omega_; }
   const std::vector<double>& amplitudes() const { return amplitude_; }

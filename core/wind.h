@@ -20,18 +20,28 @@ struct WindOptions {
   double lateral_area_m2 = 0.1;  // A_L [m²]
 };
 
-// Body-frame wind force for heading ψ and body velocity ν = [u, v, r].
-inline Eigen::Vector3d WindForce(const WindOptions& w, double psi,
+// Body-frame wind force for heading ψ (given as cos ψ, sin ψ) and body
+// velocity ν = [u, v, r]. γ enters only through cos γ = u_rw / V_rw and
+// sin γ = −v_rw / V_rw, so no atan2 is needed.
+inline Eigen::Vector3d WindForce(const WindOptions& w, double cos_psi, double sin_psi,
                                  const Eigen::Vector3d& nu_b) {
-  const double rel = w.direction_rad - psi;
-  const double u_rw = nu_b[0] - w.speed_m_s * std::cos(rel);
-  const double v_rw = nu_b[1] - w.speed_m_s * std::sin(rel);
+  const double cb = std::cos(w.direction_rad), sb = std::sin(w.direction_rad);
+  // cos(β_w − ψ), sin(β_w − ψ)
+  const double c_rel = cb * cos_psi + sb * sin_psi;
+  const double s_rel = sb * cos_psi - cb * sin_psi;
+  const double u_rw = nu_b[0] - w.speed_m_s * c_rel;
+  const double v_rw = nu_b[1] - w.speed_m_s * s_rel;
   const double v2 = u_rw * u_rw + v_rw * v_rw;
-  const double gamma = -std::atan2(v_rw, u_rw);
+  if (v2 == 0.0) return Eigen::Vector3d::Zero();
+  const double vr = std::sqrt(v2);
+  const double cos_g = u_rw / vr, sin_g = -v_rw / vr;
   const double q = 0.5 * w.rho_air * v2;
-  return {-w.cx * std::cos(gamma) * w.frontal_area_m2 * q,
-          w.cy * std::sin(gamma) * w.lateral_area_m2 * q,
-          w.cn * std::sin(2.0 * gamma) * w.lateral_area_m2 * w.length_m * q};
+  return {-w.cx * cos_g * w.frontal_area_m2 * q, w.cy * sin_g * w.lateral_area_m2 * q,
+          w.cn * (2.0 * sin_g * cos_g) * w.lateral_area_m2 * w.length_m * q};
+}
+
+inline Eigen::Vector3d WindForce(const WindOptions& w, double psi, const Eigen::Vector3d& nu_b) {
+  return WindForce(w, std::cos(psi), std::sin(psi), nu_b);
 }
 
 }  // namespace usvtune

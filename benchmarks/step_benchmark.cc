@@ -1,0 +1,59 @@
+// Closed-loop controller steps per second (3 channels, substeps = 1, no
+// recording) for every observer variant, and one full configs/paper.json
+// run (T = 100 s, Ts = 0.01 s). Target (issue 2): ≥ 5 M steps/s for NHESO.
+#include <benchmark/benchmark.h>
+
+#include "core/paper_scenario.h"
+#include "core/run_metrics.h"
+#include "core/simulator.h"
+
+namespace usvtune {
+namespace {
+
+// A sink that keeps one number alive so the loop cannot be optimized away,
+// and stores nothing: the cost of the simulation alone.
+struct ChecksumSink {
+  double sum = 0.0;
+  void operator()(const StepSample& s) { sum += s.tau_b[0]; }
+};
+
+void BM_Steps(benchmark::State& state, ObserverKind kind) {
+  Scenario sc = PaperScenario(kind);
+  sc.sim.T = 10.0;
+  // The paper's 10 m initial y offset destabilizes GESO, NGESO and NHESO
+  // at ω0 = 10 (see tests/paper_closed_loop_test.cc); start on the
+  // reference so every variant runs the full horizon.
+  sc.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
+  const Simulator sim(sc);
+  long steps = 0;
+  for (auto _ : state) {
+    ChecksumSink sink;
+    const RunStatus st = sim.Run(sink);
+    benchmark::DoNotOptimize(sink.sum);
+    if (!st.stable) state.SkipWithError("run went unstable");
+    steps += st.samples;
+  }
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_Steps, LESO, ObserverKind::kLeso);
+BENCHMARK_CAPTURE(BM_Steps, GESO, ObserverKind::kGeso);
+BENCHMARK_CAPTURE(BM_Steps, HESO, ObserverKind::kHeso);
+BENCHMARK_CAPTURE(BM_Steps, NLESO, ObserverKind::kNleso);
+BENCHMARK_CAPTURE(BM_Steps, NGESO, ObserverKind::kNgeso);
+BENCHMARK_CAPTURE(BM_Steps, NHESO, ObserverKind::kNheso);
+
+// One whole configs/paper.json run with the summary metrics, design included.
+void BM_PaperRun(benchmark::State& state) {
+  const Scenario sc = PaperScenario(ObserverKind::kHeso);
+  for (auto _ : state) {
+    const Simulator sim(sc);
+    const RunSummary r = Summarize(sim, 50.0);
+    benchmark::DoNotOptimize(r.channel[0].rms_error);
+  }
+}
+BENCHMARK(BM_PaperRun)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace usvtune
+
+BENCHMARK_MAIN();
