@@ -430,8 +430,8 @@ class ConfigReader {
     const JsonNode omax = r_.Child(ex, "omega_max");
     e.omega_max = r_.Number(omax, e.omega_max, Bound::kPositive);
     if (!(e.omega_max > e.omega_min))
-      r_.Fail(omax.path,
-              json(e.omega_max).dump() + " must be > omega_min (" + json(e.omega_min).dump() + ")");
+      r_.Fail(omax.path, JsonReader::ShowNumber(e.omega_max) + " must be > omega_min (" +
+                             JsonReader::ShowNumber(e.omega_min) + ")");
     e.components = static_cast<int>(r_.Integer(r_.Child(ex, "components"), e.components, 1));
     e.seed = r_.Seed(r_.Child(ex, "seed"), e.seed);
     out["excitation"] = {{"type", kExcitationTypes[static_cast<int>(e.type)]},
@@ -454,9 +454,9 @@ class ConfigReader {
       if (s.t.empty()) throw CsvError(file + ": no data rows after the header");
       for (std::size_t i = 1; i < s.t.size(); ++i)
         if (!(s.t[i] > s.t[i - 1]))
-          throw CsvError(file + ":" + std::to_string(table.line(i)) +
-                         ": t = " + json(s.t[i]).dump() + " is not greater than the previous t = " +
-                         json(s.t[i - 1]).dump() + " (t must be strictly increasing)");
+          throw CsvError(file + ":" + std::to_string(table.line(i)) + ": t = " +
+                         JsonReader::ShowNumber(s.t[i]) + " is not greater than the previous t = " +
+                         JsonReader::ShowNumber(s.t[i - 1]) + " (t must be strictly increasing)");
       s.tau_b.reserve(s.t.size());
       for (std::size_t i = 0; i < s.t.size(); ++i) s.tau_b.emplace_back(x[i], y[i], n[i]);
       return s;
@@ -480,8 +480,8 @@ class ConfigReader {
     const JsonNode steady = r_.Child(node, "steady_start");
     out_.steady_start = r_.Number(steady, 0.5 * s.T, Bound::kNonNegative);
     if (!(out_.steady_start < s.T))
-      r_.Fail(steady.path,
-              json(out_.steady_start).dump() + " must be < sim.T (" + json(s.T).dump() + ")");
+      r_.Fail(steady.path, JsonReader::ShowNumber(out_.steady_start) + " must be < sim.T (" +
+                               JsonReader::ShowNumber(s.T) + ")");
     out_.resolved["sim"] = {{"T", s.T},
                             {"Ts", s.Ts},
                             {"substeps", s.substeps},

@@ -1,7 +1,9 @@
 #include "io/json_reader.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -111,6 +113,12 @@ std::string JsonReader::Show(const json& value) {
   constexpr std::size_t kMax = 60;
   if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
   return s;
+}
+
+std::string JsonReader::ShowNumber(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), x);
+  return std::string(buf, res.ptr);
 }
 
 JsonNode JsonReader::Root(const json& document) const {

@@ -50,6 +50,8 @@ class JsonReader {
 
   // The value shown in messages: its JSON text, shortened when long.
   static std::string Show(const nlohmann::json& value);
+  // The shortest text that reads back as x ("10", not JSON's "10.0").
+  static std::string ShowNumber(double x);
 
   JsonNode Root(const nlohmann::json& document) const;
   // The member `key` of an object node (absent when the object is).

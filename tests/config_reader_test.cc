@@ -433,14 +433,14 @@ TEST(ConfigErrors, OutOfRange) {
   EXPECT_EQ(ErrorOf(R"({"disturbance": [{"type": "wind", "speed": -1}]})"),
             "test.json: disturbance[0].speed: -1 must be >= 0");
   EXPECT_EQ(ErrorOf(R"({"sim": {"T": 10, "steady_start": 10}})"),
-            "test.json: sim.steady_start: 10.0 must be < sim.T (10.0)");
+            "test.json: sim.steady_start: 10 must be < sim.T (10)");
   // The core's cross-field rule, reported with its path.
   EXPECT_TRUE(Contains(ErrorOf(R"({"sim": {"T": 1.005, "Ts": 0.01}})"), "test.json: sim.T: "));
   EXPECT_TRUE(Contains(ErrorOf(R"({"sim": {"T": 1.005, "Ts": 0.01}})"),
                        "must be a whole number of periods sim.Ts = 0.01"));
   EXPECT_TRUE(Contains(ErrorOf(R"({"controller": {"type": "open_loop",
                                  "excitation": {"omega_min": 2, "omega_max": 1}}})"),
-                       "controller.excitation.omega_max: 1.0 must be > omega_min (2.0)"));
+                       "controller.excitation.omega_max: 1 must be > omega_min (2)"));
 }
 
 TEST(ConfigErrors, WrongArrayLength) {
