@@ -8,6 +8,7 @@
 #include "apps/exit_codes.h"
 #include "apps/simulate_command.h"
 #include "apps/subcommand.h"
+#include "apps/tune_command.h"
 
 #ifndef USVTUNE_VERSION
 #define USVTUNE_VERSION "unknown"
@@ -27,7 +28,8 @@ int main(int argc, char** argv) {
       "2 usage or config error.");
 
   // Later subcommands (tune, identify, bench) register here.
-  std::vector<Subcommand> commands = {AddSimulateCommand(app)};
+  std::vector<Subcommand> commands = {AddSimulateCommand(app),
+                                      AddTuneCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -10,12 +10,15 @@ add_library(usvtune_io
   json_path.cc
   json_reader.cc
   run_log_writer.cc
-  summary_writer.cc)
+  summary_writer.cc
+  tune_config_reader.cc)
 add_library(usvtune::io ALIAS usvtune_io)
 target_include_directories(usvtune_io PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>)
 target_link_libraries(usvtune_io PUBLIC usvtune::core nlohmann_json::nlohmann_json)
+# tune_config_reader fills the optimizers' option structs.
+target_link_libraries(usvtune_io PUBLIC usvtune::optimizers)
 target_compile_features(usvtune_io PUBLIC cxx_std_20)
 usvtune_warnings(usvtune_io)
 install(TARGETS usvtune_io EXPORT usvtuneTargets)

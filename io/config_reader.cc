@@ -37,8 +37,10 @@ bool Contains(Keys keys, std::string_view key) {
 
 // ---- key sets, in the order docs/config_reference.md lists them ----------
 
-constexpr std::array<std::string_view, 6> kTopKeys = {"vessel",    "disturbance", "noise",
-                                                      "reference", "controller",  "sim"};
+// "tune" is read by io/tune_config_reader.h (strictly); a scenario reader
+// lets it through so that a tune config also simulates as is.
+constexpr std::array<std::string_view, 7> kTopKeys = {"vessel",     "disturbance", "noise", "reference",
+                                                      "controller", "sim",         "tune"};
 constexpr std::array<std::string_view, 3> kVesselKeys = {"preset", "params", "plant_scale"};
 constexpr std::array<std::string_view, 2> kPresets = {"paper", "cybership2"};
 

@@ -1,2 +1,20 @@
-# Tuning (NLopt) and identification (Ceres) land here; they see only cost
-# functions and the core model, never files.
+# Tuning (NLopt) and, later, identification (Ceres): they see only cost
+# functions and the core model, never files (STYLE.md "The dependency
+# arrows point one way").
+include(GNUInstallDirs)
+add_library(usvtune_optimizers
+  cost.cc
+  robust_cost.cc
+  gain_space.cc
+  nlopt_algorithms.cc
+  tuner.cc)
+add_library(usvtune::optimizers ALIAS usvtune_optimizers)
+target_include_directories(usvtune_optimizers PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>)
+# nlopt.hpp is header-only over the C library, so NLopt::nlopt suffices.
+target_link_libraries(usvtune_optimizers PUBLIC usvtune::core NLopt::nlopt Threads::Threads)
+target_compile_features(usvtune_optimizers PUBLIC cxx_std_20)
+usvtune_warnings(usvtune_optimizers)
+install(TARGETS usvtune_optimizers EXPORT usvtuneTargets)
+install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/optimizers FILES_MATCHING PATTERN "*.h")

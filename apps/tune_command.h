@@ -1,0 +1,27 @@
+// `usvtune tune`: tunes ω0, ωc (and ωd) of each observer variant on a tune
+// config (io/tune_config_reader.h) with the global-then-local NLopt search
+// of optimizers/tuner.h; a results table on stdout, progress on stderr,
+// the results and a ready-to-run config for the best variant in --out.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "apps/subcommand.h"
+
+namespace usvtune::cli {
+
+struct TuneFlags {
+  std::string config;             // --config
+  std::string variants;           // --variants LESO,GESO,…; empty: the config's
+  std::vector<std::string> sets;  // --set path=value, in order
+  std::string out;                // --out: results JSON; empty = none
+  double max_time_s = -1.0;       // --max-time over all variants; < 0: the config's
+  bool quiet = false;             // --quiet: no progress on stderr
+};
+
+Subcommand AddTuneCommand(CLI::App& parent);
+
+int RunTune(const TuneFlags& flags);
+
+}  // namespace usvtune::cli
