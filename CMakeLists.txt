@@ -30,6 +30,8 @@ function(usvtune_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endfunction()
 
+include(GNUInstallDirs)
+
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(optimizers)
@@ -46,7 +48,6 @@ if(USVTUNE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(EXPORT usvtuneTargets NAMESPACE usvtune:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/usvtune)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfigVersion.cmake

@@ -28,11 +28,12 @@ bool ObserverSpec::IsValid(std::string* error) const {
     msg << ObserverName(kind) << " with " << StateCount(*this)
         << " states exceeds the maximum of " << kMaxObserverStates;
   } else if (IsHarmonicVariant(kind)) {
-    for (double w : omegad)
-      if (!(w > 0.0) || !std::isfinite(w)) {
-        msg << "omegad: " << w << " must be > 0";
-        break;
-      }
+    for (std::size_t i = 0; i < omegad.size() && msg.str().empty(); ++i) {
+      if (!(omegad[i] > 0.0) || !std::isfinite(omegad[i])) msg << "omegad: " << omegad[i] << " must be > 0";
+      // Two oscillators at one frequency are not observable from y.
+      for (std::size_t j = 0; j < i && msg.str().empty(); ++j)
+        if (omegad[i] == omegad[j]) msg << "omegad: frequency " << omegad[i] << " is listed twice";
+    }
   }
   if (msg.str().empty()) return true;
   if (error) *error = msg.str();

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <type_traits>
 
 namespace usvtune {
 namespace {
@@ -11,15 +13,23 @@ bool Fail(std::string* error, const std::string& msg) {
   return false;
 }
 
+// Shortest form that reads back as the same double (up to 17 digits).
 template <typename T>
 std::string Str(const T& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::ostringstream s;
+    s.precision(digits);
+    s << v;
+    if constexpr (std::is_floating_point_v<T>) {
+      if (std::stod(s.str()) == v || digits == 17) return s.str();
+    } else {
+      return s.str();
+    }
+  }
+  return {};
 }
 
-const char* kChannel[3] = {"x", "y", "n"};
+const char* kChannel[3] = {"x", "y", "psi"};
 
 }  // namespace
 
@@ -57,7 +67,8 @@ bool AdrcOptions::IsValid(std::string* error) const {
     if (!(omegac[i] > 0.0) || !std::isfinite(omegac[i]))
       return Fail(error, std::string("controller.omegac (") + kChannel[i] + "): " + Str(omegac[i]) + " must be > 0");
     std::string why;
-    if (!ChannelSpec(i).IsValid(&why)) return Fail(error, "controller." + why);
+    if (!ChannelSpec(i).IsValid(&why))
+      return Fail(error, std::string("controller (") + kChannel[i] + "): " + why);
   }
   if (IsHarmonicVariant(observer))
     for (int i = 1; i < 3; ++i)
@@ -79,9 +90,28 @@ bool Scenario::IsValid(std::string* error) const {
   }
   if (!sim.IsValid(error)) return false;
   if ((noise.std.array() < 0.0).any()) return Fail(error, "noise.std: must be >= 0");
+  for (std::size_t i = 0; i < disturbances.size(); ++i) {
+    const std::string at = "disturbance[" + Str(i) + "]";
+    if (const auto* w = std::get_if<WaveOptions>(&disturbances[i])) {
+      if (!(w->tp_s > 0.0)) return Fail(error, at + ".tp: " + Str(w->tp_s) + " must be > 0");
+      if (!(w->hs_m >= 0.0)) return Fail(error, at + ".hs: " + Str(w->hs_m) + " must be >= 0");
+      if (!(w->gamma >= 1.0)) return Fail(error, at + ".gamma: " + Str(w->gamma) + " must be >= 1");
+      if (w->components < 1) return Fail(error, at + ".components: " + Str(w->components) + " must be >= 1");
+    } else if (const auto* d = std::get_if<WindOptions>(&disturbances[i])) {
+      if (!(d->speed_m_s >= 0.0)) return Fail(error, at + ".speed: " + Str(d->speed_m_s) + " must be >= 0");
+      if (!(d->rho_air > 0.0 && d->length_m > 0.0 && d->frontal_area_m2 > 0.0 && d->lateral_area_m2 > 0.0))
+        return Fail(error, at + ": rho, length and the areas must be > 0");
+    }
+  }
   if (controller.type == ControllerOptions::Type::kAdrc) {
     if (!controller.adrc.IsValid(error)) return false;
-  } else if (!controller.open_loop.schedule) {
+  } else if (const auto& sch = controller.open_loop.schedule) {
+    if (sch->t.size() != sch->tau_b.size() || sch->t.empty())
+      return Fail(error, "controller.input_csv: needs as many forces as times, and at least one");
+    for (std::size_t i = 1; i < sch->t.size(); ++i)
+      if (!(sch->t[i] > sch->t[i - 1]))
+        return Fail(error, "controller.input_csv: t must increase strictly (row " + Str(i + 1) + ")");
+  } else {
     std::string why;
     if (!controller.open_loop.excitation.IsValid(&why))
       return Fail(error, "controller.excitation." + why);
