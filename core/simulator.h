@@ -182,13 +182,18 @@ class Simulator {
 // ---------------------------------------------------------------------------
 
 inline RunFailure Simulator::Check(const StepSample& s) const {
+  // Fast path: six comparisons, written so that NaN fails them. A NaN or Inf
+  // in τ or f̂ reaches the state within one step and is caught there.
+  bool ok = true;
+  for (int i = 0; i < 3; ++i) ok &= std::abs(s.ref.r[i] - s.x[i]) <= s_.sim.error_bound[i];
+  for (int i = 3; i < 6; ++i) ok &= std::abs(s.x[i]) <= s_.sim.velocity_bound;
+  if (ok && std::isfinite(s.tau_b[0] + s.tau_b[1] + s.tau_b[2])) return RunFailure::kNone;
+  // Slow path, once per failed run: name the reason.
   if (!s.x.allFinite() || !s.tau_b.allFinite() || !s.f_hat.allFinite())
     return RunFailure::kNonFinite;
   for (int i = 0; i < 3; ++i)
     if (std::abs(s.ref.r[i] - s.x[i]) > s_.sim.error_bound[i]) return RunFailure::kErrorBound;
-  for (int i = 3; i < 6; ++i)
-    if (std::abs(s.x[i]) > s_.sim.velocity_bound) return RunFailure::kVelocityBound;
-  return RunFailure::kNone;
+  return RunFailure::kVelocityBound;
 }
 
 template <typename Sink>
