@@ -6,11 +6,11 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/paper_scenario.h"
 #include "core/simulator.h"
 
 namespace usvtune {
@@ -44,21 +44,10 @@ Table ReadCsv(const std::string& path) {
   return t;
 }
 
+// The vectors' settings are the paper scenario's (their README), over 20 s.
 Scenario PaperHesoScenario() {
-  Scenario s;
-  s.nominal = PaperHull();
-  s.plant = PaperHull();
-  s.plant.m11 *= 1.2;
-  s.plant.m22 *= 1.2;
-  s.plant.m33 *= 1.2;
-  SinusoidDisturbance sine;
-  sine.amplitude = {3.0, 3.0, 1.0};
-  sine.omega = {1.0, 1.0, 1.0};
-  sine.phase = {0.0, -std::numbers::pi / 3.0, 0.0};
-  s.disturbances = {sine, BiasDisturbance{{0.0, 0.0, 3.0}}};
-  s.controller.adrc.observer = ObserverKind::kHeso;
+  Scenario s = PaperScenario(ObserverKind::kHeso);
   s.sim.T = 20.0;
-  s.sim.Ts = 0.01;
   return s;
 }
 

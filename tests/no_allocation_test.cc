@@ -25,6 +25,7 @@ void UsvtuneRecordEigenAssert(const char* what, const char* file, int line);
 #include <string>
 #include <vector>
 
+#include "core/paper_scenario.h"
 #include "core/run_metrics.h"
 #include "core/simulator.h"
 
@@ -141,34 +142,24 @@ TEST(NoAllocationInstruments, FireOnDeliberateAllocations) {
   EXPECT_EQ(c3, Counts{});
 }
 
-// SPEC §2 paper scenario (as tests/conformance_test.cc builds it), with the
+// The paper scenario (core/paper_scenario.h), with the
 // JONSWAP waves and a wind term added. It starts on the reference (y = 10 m,
 // u = 0.5 m/s) instead of 10 m off it: from the paper's zero start the
 // transient yaws the vessel through ±1.5 rad, and GESO, NGESO and NHESO at
 // these gains leave the 20 m error bound at t ≈ 1.3–1.6 s, which would end
 // the run before the 10,000 steps this test needs.
 Scenario PaperWithWavesAndWind(ObserverKind kind, ObserverForm form, double T) {
-  Scenario s;
-  s.nominal = PaperHull();
-  s.plant = PaperHull();
-  s.plant.m11 *= 1.2;
-  s.plant.m22 *= 1.2;
-  s.plant.m33 *= 1.2;
-  SinusoidDisturbance sine;
-  sine.amplitude = {3.0, 3.0, 1.0};
-  sine.omega = {1.0, 1.0, 1.0};
-  sine.phase = {0.0, -std::numbers::pi / 3.0, 0.0};
+  Scenario s = PaperScenario(kind);
   WaveOptions waves;
   waves.direction_rad = 0.5;
   waves.seed = 11;
   WindOptions wind;
   wind.speed_m_s = 3.0;
   wind.direction_rad = 2.0;
-  s.disturbances = {sine, BiasDisturbance{{0.0, 0.0, 3.0}}, waves, wind};
-  s.controller.adrc.observer = kind;
+  s.disturbances.push_back(waves);
+  s.disturbances.push_back(wind);
   s.controller.adrc.form = form;
   s.sim.T = T;
-  s.sim.Ts = 0.01;
   s.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
   return s;
 }
