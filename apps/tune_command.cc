@@ -57,7 +57,7 @@ std::string Num(double x) {
   return buf;
 }
 
-// Progress on stderr: a live line on a TTY (10 Hz), plain lines every 5 s
+// Progress on stderr: a live bar on a TTY (10 Hz), plain lines every 5 s
 // otherwise.
 class ProgressPrinter {
  public:
@@ -76,9 +76,16 @@ class ProgressPrinter {
     const double rate = p.elapsed_s > 0 ? p.evaluations / p.elapsed_s : 0.0;
     const double eta = rate > 0 ? std::max(0.0, (p.budget - p.evaluations) / rate) : 0.0;
     std::ostringstream line;
-    line << "tune " << variant_ << ": " << p.phase << " " << p.evaluations << "/" << p.budget
-         << " evals, best " << Num(p.best_cost) << ", " << Num(rate) << " evals/s, ETA "
-         << Num(eta) << " s";
+    line << "tune " << variant_ << ": " << p.phase << " ";
+    if (tty_) {
+      // A 24-cell bar of evaluations against the budget.
+      constexpr int kCells = 24;
+      const double frac = p.budget > 0 ? std::min(1.0, double(p.evaluations) / p.budget) : 0.0;
+      const int full = static_cast<int>(frac * kCells);
+      line << "[" << std::string(full, '#') << std::string(kCells - full, '.') << "] ";
+    }
+    line << p.evaluations << "/" << p.budget << " evals, best " << Num(p.best_cost) << ", "
+         << Num(rate) << " evals/s, ETA " << Num(eta) << " s";
     if (tty_)
       std::cerr << "\r" << line.str() << "\033[K" << std::flush;
     else
