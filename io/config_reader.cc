@@ -514,14 +514,18 @@ LoadedConfig LoadConfigText(std::string_view text, const std::string& source,
   return ReadConfig(document, source, base_dir);
 }
 
-LoadedConfig LoadConfigFile(const std::string& path, std::span<const std::string> overrides) {
+std::string ReadConfigFileText(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open the config file");
   std::ostringstream text;
   text << in.rdbuf();
-  return LoadConfigText(text.str(), path, fs::path(path).parent_path(), overrides);
+  return text.str();
+}
+
+LoadedConfig LoadConfigFile(const std::string& path, std::span<const std::string> overrides) {
+  return LoadConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(), overrides);
 }
 
 }  // namespace usvtune

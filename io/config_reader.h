@@ -29,6 +29,10 @@ struct LoadedConfig {
   nlohmann::json resolved;
 };
 
+// The whole text of a config file; ConfigError when it is a directory or
+// cannot be opened.
+std::string ReadConfigFileText(const std::string& path);
+
 // Reads `path`, applies the `--set` assignments (config_overrides.h) and
 // validates. Relative paths inside the config (controller.input_csv) are
 // resolved against the config file's directory. Throws ConfigError.

@@ -1,7 +1,6 @@
 #include "io/tune_config_reader.h"
 
 #include <array>
-#include <fstream>
 #include <sstream>
 
 #include "io/closest_match.h"
@@ -257,13 +256,8 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
 }
 
 TuneConfig LoadTuneConfigFile(const std::string& path, std::span<const std::string> overrides) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return LoadTuneConfigText(text.str(), path, fs::path(path).parent_path(), overrides);
+  return LoadTuneConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(),
+                            overrides);
 }
 
 }  // namespace usvtune
