@@ -2,7 +2,6 @@
 // the promise that a config error writes nothing (docs/cli_reference.md).
 // Every run is short (T ≤ 20 s), so the whole file takes about a second.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "io/csv_table.h"
+#include "tests/cli_test_util.h"
 
 namespace usvtune {
 namespace {
@@ -26,80 +26,18 @@ const std::string kPaperJson = std::string(USVTUNE_SOURCE_DIR) + "/configs/paper
 constexpr const char* kHeader =
     "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n";
 
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+// Arguments are split on spaces (CliTest::RunLine): the source path must
+// not contain one.
+class CliSimulate : public testing::CliTest {};
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::Slurp;
+using Result = testing::CliResult;
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-// Each test runs the binary inside its own temporary directory.
-class CliSimulate : public ::testing::Test {
- protected:
-  void SetUp() override {
-#ifndef USVTUNE_CLI
-    GTEST_SKIP() << "the usvtune target is not built";
-#endif
-    std::string tmpl = (fs::temp_directory_path() / "usvtune_cli_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
-    fs::create_directory(dir_ / "work");
-  }
-  void TearDown() override {
-    std::error_code ec;
-    if (!dir_.empty()) fs::remove_all(dir_, ec);
-  }
-
-  // `usvtune <args>`, run in work/ with stdout and stderr captured.
-  Result Run(const std::string& args) const {
-#ifdef USVTUNE_CLI
-    const std::string cmd = "cd " + Quote((dir_ / "work").string()) + " && " + Quote(USVTUNE_CLI) +
-                            " " + args + " > " + Quote((dir_ / "stdout").string()) + " 2> " +
-                            Quote((dir_ / "stderr").string());
-    const int raw = std::system(cmd.c_str());
-    Result r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = Slurp(dir_ / "stdout");
-    r.err = Slurp(dir_ / "stderr");
-    return r;
-#else
-    (void)args;
-    return {};
-#endif
-  }
-
-  fs::path Work(const std::string& name) const { return dir_ / "work" / name; }
-  void WriteWork(const std::string& name, const std::string& text) const {
-    std::ofstream(Work(name)) << text;
-  }
-  // Names in work/, sorted.
-  std::vector<std::string> WorkFiles() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_ / "work"))
-      names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
-  fs::path dir_;
-};
-
-std::string Conf() { return "--config " + Quote(kPaperJson); }
+std::string Conf() { return "--config " + kPaperJson; }
 std::string Sim() { return "simulate " + Conf(); }
 
 TEST_F(CliSimulate, WritesCsvAndSummaryForAShortPaperRun) {
-  const Result r = Run(Sim() + " --set sim.T=2 --out run.csv --summary s.json --quiet");
+  const Result r = RunLine(Sim() + " --set sim.T=2 --out run.csv --summary s.json --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, "");                                                     // --quiet
   EXPECT_EQ(WorkFiles(), (std::vector<std::string>{"run.csv", "s.json"}));  // no temporaries left
@@ -132,7 +70,7 @@ TEST_F(CliSimulate, WritesCsvAndSummaryForAShortPaperRun) {
 }
 
 TEST_F(CliSimulate, CsvReproducesTheConformanceVector) {
-  const Result r = Run(Sim() + " --set sim.T=20 --out run.csv --quiet");
+  const Result r = RunLine(Sim() + " --set sim.T=20 --out run.csv --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   const CsvTable got = CsvTable::ReadFile(Work("run.csv").string());
   const CsvTable ref =
@@ -156,7 +94,7 @@ TEST_F(CliSimulate, CsvReproducesTheConformanceVector) {
 }
 
 TEST_F(CliSimulate, PrintsTheSummaryTable) {
-  const Result r = Run(Sim() + " --set sim.T=2");
+  const Result r = RunLine(Sim() + " --set sim.T=2");
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* part : {"rms_error", "max_steady_error", "iae", "effort", "tau_rms", "\nx ",
                            "\ny ", "\npsi ", "status: stable", "HESO"})
@@ -165,7 +103,7 @@ TEST_F(CliSimulate, PrintsTheSummaryTable) {
 }
 
 TEST_F(CliSimulate, SetChangesTheObserver) {
-  const Result r = Run(Sim() + " --set sim.T=1 --set controller.observer=GESO -s s.json");
+  const Result r = RunLine(Sim() + " --set sim.T=1 --set controller.observer=GESO -s s.json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(json::parse(Slurp(Work("s.json")))["observer"], "GESO");
   EXPECT_NE(r.out.find("GESO"), std::string::npos) << r.out;
@@ -173,8 +111,8 @@ TEST_F(CliSimulate, SetChangesTheObserver) {
 
 TEST_F(CliSimulate, UnstableRunStillWritesItsOutputsAndExitsZero) {
   // y starts 10 m off the reference (eq. (35)): a 0.1 m bound fails at t = 0.
-  const Result r = Run(Sim() +
-                       " --set sim.T=2 --set 'sim.error_bound=[0.1,0.1,0.1]'"
+  const Result r = RunLine(Sim() +
+                       " --set sim.T=2 --set sim.error_bound=[0.1,0.1,0.1]"
                        " -o run.csv -s s.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const json s = json::parse(Slurp(Work("s.json")));
@@ -203,7 +141,7 @@ TEST_F(CliSimulate, ConfigErrorsExitTwoAndWriteNothing) {
   };
   for (const auto& [config, message] : cases) {
     WriteWork("bad.json", config);
-    const Result r = Run("simulate --config bad.json --out run.csv --summary s.json");
+    const Result r = RunLine("simulate --config bad.json --out run.csv --summary s.json");
     EXPECT_EQ(r.status, 2) << config;
     EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos)
@@ -220,7 +158,7 @@ TEST_F(CliSimulate, BadSetAndMissingFileExitTwo) {
       {"--config nowhere.json", "nowhere.json: cannot open the config file"},
   };
   for (const auto& [args, message] : cases) {
-    const Result r = Run("simulate " + args + " -o run.csv -s s.json");
+    const Result r = RunLine("simulate " + args + " -o run.csv -s s.json");
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.err.find(message), std::string::npos) << "stderr: " << r.err;
     EXPECT_EQ(WorkFiles(), std::vector<std::string>{}) << args;
@@ -228,33 +166,33 @@ TEST_F(CliSimulate, BadSetAndMissingFileExitTwo) {
 }
 
 TEST_F(CliSimulate, UsageErrorsExitTwo) {
-  EXPECT_EQ(Run(Sim() + " --frobnicate").status, 2);
-  EXPECT_EQ(Run("simulate").status, 2);  // --config is required
-  EXPECT_EQ(Run("frobnicate").status, 2);
-  EXPECT_EQ(Run(Sim() + " -o same.json -s ./same.json").status, 2);
+  EXPECT_EQ(RunLine(Sim() + " --frobnicate").status, 2);
+  EXPECT_EQ(RunLine("simulate").status, 2);  // --config is required
+  EXPECT_EQ(RunLine("frobnicate").status, 2);
+  EXPECT_EQ(RunLine(Sim() + " -o same.json -s ./same.json").status, 2);
   EXPECT_EQ(WorkFiles(), std::vector<std::string>{});
 }
 
 TEST_F(CliSimulate, UnwritableOutputExitsOne) {
-  const Result r = Run(Sim() + " --set sim.T=1 -o no/such/dir/run.csv");
+  const Result r = RunLine(Sim() + " --set sim.T=1 -o no/such/dir/run.csv");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("no/such/dir/run.csv"), std::string::npos) << r.err;
 }
 
 TEST_F(CliSimulate, HelpMentionsEveryFlag) {
-  const Result r = Run("simulate --help");
+  const Result r = RunLine("simulate --help");
   EXPECT_EQ(r.status, 0);
   for (const char* flag : {"--config", "--set", "--out", "--summary", "--quiet", "--help"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag << " missing from\n" << r.out;
 
-  const Result top = Run("--help");
+  const Result top = RunLine("--help");
   EXPECT_EQ(top.status, 0);
   EXPECT_NE(top.out.find("simulate"), std::string::npos) << top.out;
   // No subcommand: the same help.
-  const Result bare = Run("");
+  const Result bare = RunLine("");
   EXPECT_EQ(bare.status, 0);
   EXPECT_NE(bare.out.find("simulate"), std::string::npos) << bare.out;
-  EXPECT_EQ(Run("--version").status, 0);
+  EXPECT_EQ(RunLine("--version").status, 0);
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 // and exits 130. Horizons are short (T = 10 s) and budgets small.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/cli_test_util.h"
+
 namespace usvtune {
 namespace {
 
@@ -27,69 +28,10 @@ using nlohmann::json;
 const std::string kTunePaper = std::string(USVTUNE_SOURCE_DIR) + "/configs/tune_paper.json";
 const std::string kTuneRobust = std::string(USVTUNE_SOURCE_DIR) + "/configs/tune_robust.json";
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+class CliTune : public testing::CliTest {};
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-class CliTune : public ::testing::Test {
- protected:
-  void SetUp() override {
-#ifndef USVTUNE_CLI
-    GTEST_SKIP() << "the usvtune target is not built";
-#else
-    std::string tmpl = (fs::temp_directory_path() / "usvtune_tune_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
-#endif
-  }
-  void TearDown() override {
-    std::error_code ec;
-    if (!dir_.empty()) fs::remove_all(dir_, ec);
-  }
-
-  // fork/exec with stdout and stderr to files; returns the exit status.
-  pid_t Spawn(const std::vector<std::string>& args) {
-#ifdef USVTUNE_CLI
-    std::vector<std::string> argv = {USVTUNE_CLI};
-    argv.insert(argv.end(), args.begin(), args.end());
-    const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
-        ::_exit(127);
-      std::vector<char*> c;
-      for (std::string& a : argv) c.push_back(a.data());
-      c.push_back(nullptr);
-      ::execv(c[0], c.data());
-      ::_exit(127);
-    }
-    return pid;
-#else
-    (void)args;
-    return -1;
-#endif
-  }
-  Result Wait(pid_t pid) {
-    int st = 0;
-    ::waitpid(pid, &st, 0);
-    Result r;
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-    r.out = Slurp(dir_ / "stdout");
-    r.err = Slurp(dir_ / "stderr");
-    return r;
-  }
-  Result Run(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
-
-  fs::path dir_;
-};
+using testing::Slurp;
+using Result = testing::CliResult;
 
 std::vector<std::string> Short(std::vector<std::string> extra) {
   std::vector<std::string> a = {"tune", "--config", kTunePaper, "--quiet",

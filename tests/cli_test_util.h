@@ -1,0 +1,114 @@
+// The fixture every CLI test shares: a private temporary directory with a
+// work/ subdirectory the binary runs in, stdout and stderr captured to
+// files, and helpers to write inputs and list what the run left behind.
+// Runs go through fork/exec with an argv (no shell), so paths need no
+// quoting; RunLine splits a command line on spaces for the simple cases.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace usvtune::testing {
+
+namespace fs = std::filesystem;
+
+inline std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliResult {
+  int status = -1;  // exit status, or 1000 + signal number if killed
+  std::string out, err;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#ifndef USVTUNE_CLI
+    GTEST_SKIP() << "the usvtune target is not built";
+#else
+    std::string tmpl = (fs::temp_directory_path() / "usvtune_cli_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+    dir_ = tmpl;
+    fs::create_directory(dir_ / "work");
+#endif
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+
+  // Starts `usvtune <args>` in work/; stdout and stderr go to files.
+  pid_t Spawn(const std::vector<std::string>& args) const {
+#ifdef USVTUNE_CLI
+    std::vector<std::string> argv = {USVTUNE_CLI};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
+    const std::string work = (dir_ / "work").string();
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (::chdir(work.c_str()) != 0) ::_exit(127);
+      if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
+        ::_exit(127);
+      std::vector<char*> c;
+      for (std::string& a : argv) c.push_back(a.data());
+      c.push_back(nullptr);
+      ::execv(c[0], c.data());
+      ::_exit(127);
+    }
+    return pid;
+#else
+    (void)args;
+    return -1;
+#endif
+  }
+  CliResult Wait(pid_t pid) const {
+    CliResult r;
+    if (pid <= 0) return r;
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+    r.out = Slurp(dir_ / "stdout");
+    r.err = Slurp(dir_ / "stderr");
+    return r;
+  }
+  CliResult Run(const std::vector<std::string>& args) const { return Wait(Spawn(args)); }
+  // "simulate --config a.json --quiet": arguments separated by single
+  // spaces, none containing a space.
+  CliResult RunLine(const std::string& line) const {
+    std::vector<std::string> args;
+    std::istringstream in(line);
+    for (std::string a; in >> a;) args.push_back(a);
+    return Run(args);
+  }
+
+  fs::path Work(const std::string& name) const { return dir_ / "work" / name; }
+  void WriteWork(const std::string& name, const std::string& text) const {
+    std::ofstream(Work(name)) << text;
+  }
+  // Names in work/, sorted.
+  std::vector<std::string> WorkFiles() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_ / "work"))
+      names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace usvtune::testing
