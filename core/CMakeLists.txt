@@ -1,5 +1,6 @@
 # Physics and numerics: no JSON, no CSV, no CLI.
 add_library(usvtune_core
+  cubic_spline.cc
   disturbance.cc
   eso_design.cc
   open_loop_input.cc

@@ -1,9 +1,13 @@
 // Reference trajectories r(t), ṙ(t), r̈(t) for the channels x, y, ψ
-// (SPEC §4), all with analytic derivatives.
+// (SPEC §4): paper, circle and line with analytic derivatives, and a table
+// (from a CSV) through a cubic spline.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+#include <memory>
+
+#include "core/cubic_spline.h"
 
 namespace usvtune {
 
@@ -12,7 +16,7 @@ struct ReferenceSample {
 };
 
 struct ReferenceOptions {
-  enum class Type { kPaper, kCircle, kLine };
+  enum class Type { kPaper, kCircle, kLine, kTable };
   Type type = Type::kPaper;
   // circle: starts at (x0, y0) with heading psi0 and turns with `radius`
   // at `speed`, counter-clockwise unless `clockwise`; the heading follows
@@ -22,6 +26,10 @@ struct ReferenceOptions {
   double radius = 10.0;                  // [m]
   double speed = 0.5;                    // [m/s]
   bool clockwise = false;
+  // table: r(t) through the tabulated (t, x_d, y_d, ψ_d); shared, since
+  // every copy of a scenario (the tuner makes one per evaluation) reads the
+  // same immutable table.
+  std::shared_ptr<const CubicSpline3> table;
 };
 
 class Reference {
@@ -59,6 +67,9 @@ class Reference {
         s.rdd = Eigen::Vector3d::Zero();
         break;
       }
+      case ReferenceOptions::Type::kTable:
+        o_.table->Evaluate(t, &s.r, &s.rd, &s.rdd);
+        break;
     }
     return s;
   }

@@ -90,6 +90,14 @@ bool Scenario::IsValid(std::string* error) const {
   }
   if (!sim.IsValid(error)) return false;
   if ((noise.std.array() < 0.0).any()) return Fail(error, "noise.std: must be >= 0");
+  if (reference.type == ReferenceOptions::Type::kTable) {
+    if (!reference.table) return Fail(error, "reference.file: no table loaded");
+    // Extrapolating a spline past its data is a guess, not a reference.
+    if (reference.table->t_front() > 0.0 || reference.table->t_back() < sim.T)
+      return Fail(error, "reference.file: the table covers t in [" + Str(reference.table->t_front()) +
+                             ", " + Str(reference.table->t_back()) + "] s; the run needs [0, " +
+                             Str(sim.T) + "] (sim.T)");
+  }
   for (std::size_t i = 0; i < disturbances.size(); ++i) {
     const std::string at = "disturbance[" + Str(i) + "]";
     if (const auto* w = std::get_if<WaveOptions>(&disturbances[i])) {

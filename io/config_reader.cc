@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <memory>
+#include <numbers>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -59,13 +62,14 @@ const std::array<Keys, 5> kDisturbanceKeys = {
 
 constexpr std::array<std::string_view, 2> kNoiseKeys = {"std", "seed"};
 
-constexpr std::array<std::string_view, 3> kReferenceTypes = {"paper", "circle", "line"};
+constexpr std::array<std::string_view, 4> kReferenceTypes = {"paper", "circle", "line", "csv"};
 constexpr std::array<std::string_view, 1> kPaperRefKeys = {"type"};
 constexpr std::array<std::string_view, 7> kCircleKeys = {"type", "radius", "speed",    "x0",
                                                          "y0",   "psi0",   "clockwise"};
 constexpr std::array<std::string_view, 5> kLineKeys = {"type", "x0", "y0", "psi0", "speed"};
-const std::array<Keys, 3> kReferenceKeys = {Keys(kPaperRefKeys), Keys(kCircleKeys),
-                                            Keys(kLineKeys)};
+constexpr std::array<std::string_view, 2> kCsvRefKeys = {"type", "file"};
+const std::array<Keys, 4> kReferenceKeys = {Keys(kPaperRefKeys), Keys(kCircleKeys),
+                                            Keys(kLineKeys), Keys(kCsvRefKeys)};
 
 constexpr std::array<std::string_view, 2> kControllerTypes = {"adrc", "open_loop"};
 constexpr std::array<std::string_view, 11> kAdrcKeys = {
@@ -269,6 +273,17 @@ class ConfigReader {
       out[std::string(key)] = *x;
     };
     if (o.type == ReferenceOptions::Type::kPaper) return;
+    if (o.type == ReferenceOptions::Type::kTable) {
+      const JsonNode file_node = r_.Child(node, "file");
+      if (!file_node.present()) r_.Fail(file_node.path, "a csv reference needs a \"file\"");
+      const fs::path given(r_.String(file_node, ""));
+      if (given.empty()) r_.Fail(file_node.path, "empty path");
+      const fs::path file =
+          fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+      o.table = ReadReferenceTable(file_node.path, file.string());
+      out["file"] = file.string();
+      return;
+    }
     num("x0", &o.x0, Bound::kAny);
     num("y0", &o.y0, Bound::kAny);
     num("psi0", &o.psi0, Bound::kAny);
@@ -280,6 +295,40 @@ class ConfigReader {
     } else {
       // Zero speed is a fixed set point: station keeping.
       num("speed", &o.speed, Bound::kNonNegative);
+    }
+  }
+
+  // t,xd,yd,psid (other columns ignored, so a `simulate` log replays its
+  // own reference), t strictly increasing, at least 4 rows. ψ_d is
+  // unwrapped: a table written modulo 2π would otherwise put a ±2π step,
+  // and an impulse in ψ̇_d, into the reference.
+  std::shared_ptr<const CubicSpline3> ReadReferenceTable(const JsonPath& path,
+                                                         const std::string& file) {
+    try {
+      const CsvTable table = CsvTable::ReadFile(file);
+      std::vector<double> t = table.Numeric("t");
+      const std::vector<double> x = table.Numeric("xd"), y = table.Numeric("yd"),
+                                psi = table.Numeric("psid");
+      if (t.size() < 4)
+        throw CsvError(file + ": " + std::to_string(t.size()) +
+                       " data rows; a csv reference needs at least 4 (a cubic spline)");
+      for (std::size_t i = 1; i < t.size(); ++i)
+        if (!(t[i] > t[i - 1]))
+          throw CsvError(file + ":" + std::to_string(table.line(i)) + ": t = " +
+                         JsonReader::ShowNumber(t[i]) + " is not greater than the previous t = " +
+                         JsonReader::ShowNumber(t[i - 1]) + " (t must be strictly increasing)");
+      std::vector<Eigen::Vector3d> r(t.size());
+      double turns = 0.0;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        if (i > 0) {
+          const double jump = psi[i] - psi[i - 1];
+          turns -= 2.0 * std::numbers::pi * std::round(jump / (2.0 * std::numbers::pi));
+        }
+        r[i] = {x[i], y[i], psi[i] + turns};
+      }
+      return std::make_shared<const CubicSpline3>(std::move(t), std::move(r));
+    } catch (const CsvError& e) {
+      r_.Fail(path, e.what());
     }
   }
 

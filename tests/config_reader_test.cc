@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -537,6 +539,114 @@ TEST(OpenLoopInput, CsvProblemsNameFileLineAndColumn) {
                        ":2: column 3 \"tau_y\": \"inf\" is not finite"));
   EXPECT_TRUE(Contains(error("t,tau_x,tau_y,tau_n\n"), "no data rows"));
   EXPECT_TRUE(Contains(ErrorOf(OpenLoopCsvConfig("missing.csv"), {}, dir.path()),
+                       "missing.csv: cannot open file"));
+}
+
+// ---- csv reference ------------------------------------------------------------------
+
+std::string CsvReferenceConfig(const std::string& file, double T = 20.0) {
+  std::ostringstream s;
+  s << R"({"reference": {"type": "csv", "file": ")" << file << R"("}, "sim": {"T": )" << T
+    << "}}";
+  return s.str();
+}
+
+// The paper reference, eq. (35), tabulated every h seconds over [0, T].
+std::string PaperReferenceCsv(double h, double T) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "t,xd,yd,psid,extra\n";
+  const Reference paper;
+  for (int k = 0; k * h <= T + 1e-12; ++k) {
+    const ReferenceSample r = paper.Evaluate(k * h);
+    out << k * h << "," << r.r[0] << "," << r.r[1] << "," << r.r[2] << ",0\n";
+  }
+  return out.str();
+}
+
+TEST(CsvReference, ATabulatedPaperReferenceRunsLikeThePaperOne) {
+  TempDir dir;
+  dir.Write("ref.csv", PaperReferenceCsv(0.05, 20.0));
+  const LoadedConfig c = Load(CsvReferenceConfig("ref.csv"), {}, dir.path());
+  ASSERT_EQ(c.scenario.reference.type, ReferenceOptions::Type::kTable);
+  EXPECT_EQ(c.resolved["reference"]["file"], (dir.path() / "ref.csv").string());
+  // The spline's truncation error on y_d = 10 cos(0.01 t) is about
+  // h^4 |y''''| / 384 ≈ 2e-15 m, and x_d, ψ_d (a line, a constant) are
+  // reproduced exactly. What remains is rounding: the tabulated values
+  // (|r| ≤ 10) carry u = 1.1e-16 relative, and the p-th derivative divides
+  // it by h^p, amplified at the not-a-knot ends; 1000 u |r| / h^p bounds
+  // it (measured: 2e-14, 2e-12, 1.7e-10 for p = 0, 1, 2).
+  Scenario analytic = c.scenario;
+  analytic.reference = ReferenceOptions{};
+  std::vector<StepSample> a, b;
+  Simulator(c.scenario).Run([&](const StepSample& s) { a.push_back(s); });
+  Simulator(analytic).Run([&](const StepSample& s) { b.push_back(s); });
+  ASSERT_EQ(a.size(), b.size());
+  const double u = 1.1e-16, h = 0.05, bound = 1000 * u * 10;
+  double e0 = 0.0, e1 = 0.0, e2 = 0.0, state = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    e0 = std::max(e0, (a[k].ref.r - b[k].ref.r).cwiseAbs().maxCoeff());
+    e1 = std::max(e1, (a[k].ref.rd - b[k].ref.rd).cwiseAbs().maxCoeff());
+    e2 = std::max(e2, (a[k].ref.rdd - b[k].ref.rdd).cwiseAbs().maxCoeff());
+    state = std::max(state, (a[k].x - b[k].x).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(e0, bound);
+  EXPECT_LT(e1, bound / h);
+  EXPECT_LT(e2, bound / (h * h));
+  // Through the loop the reference differences give state differences of
+  // the same size (measured: 7e-12 m), far below any tracking error.
+  EXPECT_LT(state, 1e-9);
+}
+
+TEST(CsvReference, AWrappedHeadingIsUnwrapped) {
+  // ψ_d = 0.5 t written modulo 2π into [−π, π]: ψ̇_d must stay 0.5.
+  TempDir dir;
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t,xd,yd,psid\n";
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.1 * k;
+    csv << t << ",0,0," << std::remainder(0.5 * t, 2 * std::numbers::pi) << "\n";
+  }
+  dir.Write("ref.csv", csv.str());
+  const LoadedConfig c = Load(CsvReferenceConfig("ref.csv"), {}, dir.path());
+  const Reference r(c.scenario.reference);
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = 0.01 * k;
+    const ReferenceSample s = r.Evaluate(t);
+    EXPECT_NEAR(s.r[2], 0.5 * t, 1e-12) << "t = " << t;
+    EXPECT_NEAR(s.rd[2], 0.5, 1e-11) << "t = " << t;
+  }
+}
+
+TEST(CsvReference, ProblemsNameTheFileTheLineAndTheColumn) {
+  TempDir dir;
+  const std::string csv = (dir.path() / "ref.csv").string();
+  const auto error = [&](const std::string& text, double T = 0.3) {
+    dir.Write("ref.csv", text);
+    return ErrorOf(CsvReferenceConfig("ref.csv", T), {}, dir.path());
+  };
+  const std::string rows = "0,0,0,0\n0.1,1,0,0\n0.2,2,0,0\n0.3,3,0,0\n";
+  EXPECT_EQ(error("t,xd,yd\n0,0,0\n"),
+            "test.json: reference.file: " + csv + ":1: missing column \"psid\" (header: t,xd,yd)");
+  EXPECT_EQ(error("t,xd,yd,psid\n0,0,0,0\n0.1,1,0,0\n0.1,2,0,0\n0.3,3,0,0\n"),
+            "test.json: reference.file: " + csv +
+                ":4: t = 0.1 is not greater than the previous t = 0.1 (t must be strictly "
+                "increasing)");
+  EXPECT_EQ(error("t,xd,yd,psid\n0,0,0,0\n0.1,1,0,0\n0.2,2,0,0\n"),
+            "test.json: reference.file: " + csv +
+                ": 3 data rows; a csv reference needs at least 4 (a cubic spline)");
+  EXPECT_TRUE(Contains(error("t,xd,yd,psid\n0,0,0,0\n0.1,nan,0,0\n"), ":3: column 2 \"xd\""));
+  EXPECT_EQ(error("t,xd,yd,psid\n" + rows, 0.5),
+            "test.json: reference.file: the table covers t in [0, 0.3] s; the run needs [0, 0.5] "
+            "(sim.T)");
+  EXPECT_EQ(error("t,xd,yd,psid\n" + rows), "");
+  EXPECT_TRUE(Contains(ErrorOf(R"({"reference": {"type": "csv"}})"),
+                       "reference.file: a csv reference needs a \"file\""));
+  EXPECT_TRUE(
+      Contains(ErrorOf(R"({"reference": {"type": "csv", "file": "ref.csv", "radius": 2}})"),
+               "radius"));
+  EXPECT_TRUE(Contains(ErrorOf(CsvReferenceConfig("missing.csv"), {}, dir.path()),
                        "missing.csv: cannot open file"));
 }
 

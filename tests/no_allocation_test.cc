@@ -20,6 +20,7 @@ void UsvtuneRecordEigenAssert(const char* what, const char* file, int line);
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <new>
 #include <numbers>
 #include <string>
@@ -256,6 +257,28 @@ INSTANTIATE_TEST_SUITE_P(AllVariants, NoAllocation, ::testing::ValuesIn(AllConfi
                                   (info.param.form == ObserverForm::kCurrent ? "_current"
                                                                              : "_predictive");
                          });
+
+TEST(NoAllocationTableReference, SplineReferenceRunAllocatesNothing) {
+  // The csv reference: a binary search and a cubic per step, on a table
+  // built (and allocated) before the run.
+  Scenario s = PaperWithWavesAndWind(ObserverKind::kHeso, ObserverForm::kCurrent, 100.0);
+  const Reference paper;
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> r;
+  for (int k = 0; k <= 1000; ++k) {
+    t.push_back(0.1 * k);
+    r.push_back(paper.Evaluate(0.1 * k).r);
+  }
+  s.reference.type = ReferenceOptions::Type::kTable;
+  s.reference.table = std::make_shared<const CubicSpline3>(std::move(t), std::move(r));
+  const Simulator sim(s);
+  MetricsAccumulator acc(s.sim.Ts, s.sim.steps(), 0.5 * s.sim.T);
+  RunStatus st;
+  const Counts c = Counted([&] { st = sim.Run(acc); });
+  ASSERT_TRUE(st.stable);
+  ASSERT_EQ(st.samples, s.sim.steps() + 1);
+  EXPECT_EQ(c, Counts{});
+}
 
 TEST(NoAllocationOpenLoop, CountIndependentOfHorizon) {
   // Open loop: Run builds its OpenLoopInput (a copy of the multisine's
