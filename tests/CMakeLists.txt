@@ -22,3 +22,16 @@ foreach(src ${USVTUNE_TEST_SOURCES})
   usvtune_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# tools/plot_bench.py, the bench figures: tested with Debian's python3 and
+# matplotlib (python3-matplotlib) when both are there at configure time.
+execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, numpy"
+                RESULT_VARIABLE USVTUNE_PLOT_PYTHON_STATUS OUTPUT_QUIET ERROR_QUIET)
+if(USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
+  add_test(NAME plot_bench_script
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_bench_test.py
+                   ${PROJECT_SOURCE_DIR}/tools/plot_bench.py)
+  set_tests_properties(plot_bench_script PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "usvtune: /usr/bin/python3 with matplotlib not found; plot_bench_script test skipped")
+endif()

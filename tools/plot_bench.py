@@ -1,0 +1,1001 @@
+#!/usr/bin/python3
+"""Draws the figures of a `usvtune bench` output directory.
+
+    tools/plot_bench.py [--quiet] DIR
+
+Reads DIR/bench.json, DIR/results.csv, DIR/logs/<scenario>/<variant>.csv and,
+when present, DIR/omega0_sweep.csv and DIR/discretization.csv (the layout is
+in docs/cli_reference.md, "Bench figures"). Writes DIR/figures/*.png:
+
+    xy_<s>.png         XY trajectory against the reference (paper Fig. 3)
+    positions_<s>.png  x, y, psi against time (Fig. 4)
+    errors_<s>.png     tracking errors per channel, every variant (Figs. 5-7)
+    inputs_<s>.png     control inputs tau_x, tau_y, tau_n (Fig. 8)
+    estimates_<s>.png  f-hat against the true f, each observer beside its
+                       noise-reducing form (Figs. 9-11)
+    table3_<s>.png     the Table 3 metric per variant and channel
+    omega0_sweep.png   the omega0 sweep (when omega0_sweep.csv is present)
+    discretization.png current vs predictive forms over Ts (when
+                       discretization.csv is present)
+
+Every input is read and checked before anything is drawn, and the figures
+are drawn into a hidden directory that replaces DIR/figures only once all
+are written: a bad directory leaves no partial output. Exit status (as
+apps/exit_codes.h): 0 ok, 1 a figure could not be written, 2 a missing or
+malformed input (the message names the file, the line or column, and what
+was expected).
+
+Only the standard library, numpy and matplotlib (Debian's
+python3-matplotlib), with the Agg backend: no display is needed.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import warnings
+
+PROG = "plot_bench.py"
+CHANNELS = ("x", "y", "psi")
+# Row labels, position units, force units and disturbance units per channel
+# (docs/cli_reference.md, "Run log CSV").
+CH_LABEL = {"x": "x", "y": "y", "psi": r"\psi"}
+POS_UNIT = {"x": "m", "y": "m", "psi": "rad"}
+TAU_COL = {"x": "tau_x", "y": "tau_y", "psi": "tau_n"}
+TAU_LABEL = {"x": r"$\tau_x$ [N]", "y": r"$\tau_y$ [N]", "psi": r"$\tau_n$ [N m]"}
+F_COL = {"x": "f_x", "y": "f_y", "psi": "f_n"}
+FHAT_COL = {"x": "fhat_x", "y": "fhat_y", "psi": "fhat_n"}
+F_UNIT = {"x": r"m/s$^2$", "y": r"m/s$^2$", "psi": r"rad/s$^2$"}
+REF_COL = {"x": "xd", "y": "yd", "psi": "psid"}
+
+LOG_COLUMNS = ("t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,"
+               "tauw_n,fhat_x,fhat_y,fhat_n,f_x,f_y,f_n").split(",")
+RESULTS_COLUMNS = ("scenario", "variant", "channel", "metric", "value")
+SWEEP_COLUMNS = ("variant", "omega0", "channel", "max_steady_error")
+DISCRETIZATION_COLUMNS = ("form", "Ts", "variant", "channel", "max_steady_error")
+
+# One colour per variant in every figure: six distinct hues for the paper's
+# variants (tab10), the rest of tab10 for labelled custom variants in order
+# of appearance. Line style says whether the noise-reducing state is there.
+PAPER_COLORS = {"LESO": "#1f77b4", "GESO": "#ff7f0e", "HESO": "#2ca02c",
+                "NLESO": "#9467bd", "NGESO": "#8c564b", "NHESO": "#d62728"}
+CUSTOM_COLORS = ("#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#000080",
+                 "#808000", "#800000", "#008080")
+REFERENCE_STYLE = dict(color="black", linestyle=":", linewidth=1.6)
+TRUE_F_STYLE = dict(color="black", linestyle="-", linewidth=2.2, zorder=1)
+STEADY_SHADE = dict(color="0.90", zorder=0, linewidth=0)
+
+DPI = 150
+# Samples per plotted series. A panel is < 1000 px wide, so 1500 min/max
+# pairs keep every peak and the width of a noise band.
+MAX_BUCKETS = 1500
+
+
+class InputError(Exception):
+    """A missing or malformed input; the message names the file and field."""
+
+
+def fail_input(path, what):
+    raise InputError(f"{path}: {what}")
+
+
+# ---------------------------------------------------------------- reading
+
+def read_csv_rows(path, required):
+    """Returns (header, [(line number, cells as strings)]) of a small CSV table.
+
+    Quoted fields are honoured (a custom variant label may hold a comma).
+    Every row must have as many cells as the header.
+    """
+    if not os.path.isfile(path):
+        fail_input(path, "missing file")
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if header is None:
+            fail_input(path, "empty file (expected a header: " + ",".join(required) + ")")
+        header = [h.strip() for h in header]
+        for col in required:
+            if col not in header:
+                fail_input(path, f'missing column "{col}" (header is "{",".join(header)}", '
+                                 f'expected "{",".join(required)}")')
+        rows = []
+        for row in reader:
+            if not row:
+                continue
+            if len(row) != len(header):
+                fail_input(path, f"line {reader.line_num}: {len(row)} fields, "
+                                 f"expected {len(header)} as in the header")
+            rows.append((reader.line_num, row))
+    return header, rows
+
+
+def parse_float(path, line, column, text):
+    try:
+        return float(text)
+    except ValueError:
+        fail_input(path, f'line {line}: column "{column}": "{text}" is not a number')
+
+
+def read_log(path):
+    """Reads one run log into {column: numpy array}, checking every column."""
+    import numpy as np
+    if not os.path.isfile(path):
+        fail_input(path, "missing run log")
+    with open(path) as f:
+        first = f.readline()
+        if not first:
+            fail_input(path, "empty file (expected the run log header)")
+        header = [h.strip() for h in first.strip().split(",")]
+        for col in LOG_COLUMNS:
+            if col not in header:
+                fail_input(path, f'missing column "{col}" (expected the columns '
+                                 f'{",".join(LOG_COLUMNS)})')
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # "input contained no data": checked below
+                data = np.loadtxt(f, delimiter=",", ndmin=2, dtype=float)
+        except ValueError:
+            data = None
+    if data is None or (data.size and data.shape[1] != len(header)):
+        # Slow path, only to name the offending line and cell.
+        with open(path) as f:
+            lines = f.read().splitlines()[1:]
+        for i, text in enumerate(lines, start=2):
+            cells = text.split(",")
+            if len(cells) != len(header):
+                fail_input(path, f"line {i}: {len(cells)} fields, expected {len(header)}")
+            for name, cell in zip(header, cells):
+                parse_float(path, i, name, cell)
+        fail_input(path, "unreadable numbers")
+    if data.shape[0] == 0:
+        fail_input(path, "no data rows (expected at least one sample)")
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def read_manifest(path):
+    """The scenarios of DIR/bench.json: name, steady_start, variants, noise.
+
+    Unknown keys are ignored: the bench may add its own.
+    """
+    if not os.path.isfile(path):
+        fail_input(path, "missing file")
+    try:
+        with open(path) as f:
+            doc = json.load(f)
+    except json.JSONDecodeError as e:
+        fail_input(path, f"line {e.lineno}: invalid JSON: {e.msg}")
+    if not isinstance(doc, dict) or not isinstance(doc.get("scenarios"), list):
+        fail_input(path, 'scenarios: expected a list of scenario objects')
+    scenarios = []
+    for i, s in enumerate(doc["scenarios"]):
+        where = f"scenarios[{i}]"
+        if not isinstance(s, dict):
+            fail_input(path, f"{where}: expected an object")
+        name = s.get("name")
+        if not isinstance(name, str) or not name or "/" in name or name in (".", ".."):
+            fail_input(path, f"{where}.name: expected a non-empty scenario name usable as a "
+                             f"file name, got {json.dumps(name)}")
+        steady = s.get("steady_start")
+        if not isinstance(steady, (int, float)) or isinstance(steady, bool):
+            fail_input(path, f"{where}.steady_start: expected a number of seconds, "
+                             f"got {json.dumps(steady)}")
+        variants = s.get("variants")
+        if variants is not None and not (isinstance(variants, list) and
+                                         all(isinstance(v, str) and v for v in variants)):
+            fail_input(path, f"{where}.variants: expected a list of variant names")
+        noise = s.get("noise_std", [0, 0, 0])
+        if not (isinstance(noise, list) and len(noise) == 3 and
+                all(isinstance(v, (int, float)) for v in noise)):
+            fail_input(path, f"{where}.noise_std: expected three numbers")
+        if any(o["name"] == name for o in scenarios):
+            fail_input(path, f'{where}.name: scenario "{name}" appears twice')
+        scenarios.append({"name": name, "steady_start": float(steady),
+                          "variants": variants, "noisy": any(v > 0 for v in noise)})
+    if not scenarios:
+        fail_input(path, "scenarios: empty list (expected at least one scenario)")
+    return scenarios
+
+
+def read_results(path, scenario_names):
+    """DIR/results.csv as {(scenario, variant): {(channel, metric): value}}
+    and the variants of each scenario in order of appearance."""
+    header, rows = read_csv_rows(path, RESULTS_COLUMNS)
+    col = {name: header.index(name) for name in RESULTS_COLUMNS}
+    results, order = {}, {}
+    for n, row in rows:
+        scenario, variant = row[col["scenario"]], row[col["variant"]]
+        channel, metric = row[col["channel"]], row[col["metric"]]
+        if scenario not in scenario_names:
+            fail_input(path, f'line {n}: scenario "{scenario}" is not in bench.json '
+                             f'(expected one of {", ".join(scenario_names)})')
+        if channel not in CHANNELS:
+            fail_input(path, f'line {n}: channel "{channel}" (expected x, y or psi)')
+        value = parse_float(path, n, "value", row[col["value"]])
+        results.setdefault((scenario, variant), {})[(channel, metric)] = value
+        order.setdefault(scenario, [])
+        if variant not in order[scenario]:
+            order[scenario].append(variant)
+    if not results:
+        fail_input(path, "no data rows")
+    return results, order
+
+
+def read_study(path, columns, numeric):
+    """An optional study table, or None when the file is absent."""
+    if not os.path.exists(path):
+        return None
+    header, rows = read_csv_rows(path, columns)
+    col = {name: header.index(name) for name in columns}
+    table = []
+    for n, row in rows:
+        rec = {}
+        for name in columns:
+            text = row[col[name]]
+            rec[name] = parse_float(path, n, name, text) if name in numeric else text
+        if rec["channel"] not in CHANNELS:
+            fail_input(path, f'line {n}: channel "{rec["channel"]}" (expected x, y or psi)')
+        table.append(rec)
+    if not table:
+        fail_input(path, "no data rows")
+    return table
+
+
+def read_bench(d):
+    """Reads and checks every input of the bench directory d."""
+    results_path = os.path.join(d, "results.csv")
+    if not os.path.isfile(results_path):
+        fail_input(results_path, "missing file")
+    scenarios = read_manifest(os.path.join(d, "bench.json"))
+    names = [s["name"] for s in scenarios]
+    results, order = read_results(results_path, names)
+    for s in scenarios:
+        listed = s["variants"]
+        found = order.get(s["name"], [])
+        if listed is None:
+            listed = found
+        for v in found:
+            if v not in listed:
+                fail_input(results_path, f'scenario "{s["name"]}": variant "{v}" is not in '
+                                         f'bench.json\'s variants of that scenario')
+        if not listed:
+            fail_input(results_path, f'scenario "{s["name"]}": no rows')
+        for v in listed:
+            metrics = results.get((s["name"], v), {})
+            for ch in CHANNELS:
+                for m in ("stable", "max_steady_error"):
+                    if (ch, m) not in metrics:
+                        fail_input(results_path, f'scenario "{s["name"]}", variant "{v}", '
+                                                 f'channel {ch}: missing metric "{m}"')
+        s["variants"] = list(listed)
+        s["runs"] = {}
+        for v in listed:
+            log = read_log(os.path.join(d, "logs", s["name"], v + ".csv"))
+            stable = results[(s["name"], v)][("x", "stable")] == 1.0
+            s["runs"][v] = {"log": log, "stable": stable,
+                            "metrics": results[(s["name"], v)]}
+    sweep = read_study(os.path.join(d, "omega0_sweep.csv"), SWEEP_COLUMNS,
+                       ("omega0", "max_steady_error"))
+    disc = read_study(os.path.join(d, "discretization.csv"), DISCRETIZATION_COLUMNS,
+                      ("Ts", "max_steady_error"))
+    return scenarios, sweep, disc
+
+
+# ---------------------------------------------------------------- styling
+
+class Styles:
+    """The colour and line style of each variant, the same in every figure."""
+
+    def __init__(self, names):
+        self.color = dict(PAPER_COLORS)
+        k = 0
+        for v in names:
+            if v not in self.color:
+                self.color[v] = CUSTOM_COLORS[k % len(CUSTOM_COLORS)]
+                k += 1
+
+    def line(self, v):
+        # N-variants (NLESO, NGESO, NHESO and custom ones built on them) dashed,
+        # thinner and on top: an N-variant often tracks its base variant to a
+        # few per cent, and the wider solid line then still shows beneath.
+        if v.startswith("N"):
+            return dict(color=self.color[v], linestyle="--", linewidth=1.2, zorder=3)
+        return dict(color=self.color[v], linestyle="-", linewidth=1.7, zorder=2)
+
+
+def variant_label(run_name, run):
+    if run["stable"]:
+        return run_name
+    t = run["log"]["t"]
+    return f"{run_name} (unstable at t = {t[-1]:.3g} s)"
+
+
+# ---------------------------------------------------------------- numerics
+
+def minmax_downsample(t, v, buckets=MAX_BUCKETS):
+    """Keeps the min and the max of v in each of `buckets` equal slices, in
+    time order, and always the last sample (an unstable run's failure)."""
+    import numpy as np
+    n = len(v)
+    if n <= 2 * buckets:
+        return t, v
+    k = -(-n // buckets)
+    nb = -(-n // k)
+    pad = nb * k - n
+    vv = np.concatenate([v, np.full(pad, v[-1])]) if pad else v
+    blocks = vv.reshape(nb, k)
+    base = np.arange(nb) * k
+    i_min = base + np.argmin(blocks, axis=1)
+    i_max = base + np.argmax(blocks, axis=1)
+    idx = np.stack([np.minimum(i_min, i_max), np.maximum(i_min, i_max)], axis=1).ravel()
+    idx = np.minimum(idx, n - 1)
+    idx = np.unique(np.append(idx, n - 1))
+    return t[idx], v[idx]
+
+
+def bucket_max(t, v, buckets):
+    """Upper envelope of |v|: the max of |v| in each of `buckets` slices,
+    placed at the slice's centre time."""
+    import numpy as np
+    n = len(v)
+    a = np.abs(v)
+    if n <= buckets:
+        return t, a
+    k = -(-n // buckets)
+    nb = n // k
+    blocks = a[:nb * k].reshape(nb, k)
+    tc = t[:nb * k].reshape(nb, k).mean(axis=1)
+    return tc, blocks.max(axis=1)
+
+
+def robust_limits(series, lo_q=0.5, hi_q=99.5, margin=0.15):
+    """y-limits covering the bulk of the given arrays, ignoring rare peaks."""
+    import numpy as np
+    parts = [s[np.isfinite(s)] for s in series]
+    parts = [p for p in parts if len(p)]
+    if not parts:
+        return None
+    vals = np.concatenate(parts)
+    lo, hi = np.percentile(vals, [lo_q, hi_q])
+    span = hi - lo
+    if span <= 0:
+        span = max(abs(hi), 1e-12)
+    return lo - margin * span, hi + margin * span
+
+
+# ---------------------------------------------------------------- figures
+
+def new_figure(plt, w, h, title):
+    fig = plt.figure(figsize=(w, h), dpi=DPI)
+    fig.suptitle(title, fontsize=13)
+    return fig
+
+
+def bottom_legend(fig, handles, labels, ncol=None):
+    if ncol is None:
+        # One row when the labels fit the width (about 11 characters per inch
+        # at 9 pt, handle included), else as few rows as balance them.
+        capacity = 11 * fig.get_figwidth()
+        rows = max(1, math.ceil(sum(len(x) + 6 for x in labels) / capacity))
+        ncol = math.ceil(len(labels) / rows)
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=9, frameon=False)
+
+
+def shade_steady(ax, s, t_end):
+    if s["steady_start"] < t_end:
+        return ax.axvspan(s["steady_start"], t_end, **STEADY_SHADE)
+    return None
+
+
+def time_axis(ax, t_hi):
+    # A run that failed at its first sample has t_hi = 0: keep a real span.
+    ax.set_xlim(0, t_hi if t_hi > 0 else 1.0)
+
+
+def t_end_of(s):
+    return max(float(r["log"]["t"][-1]) for r in s["runs"].values())
+
+
+def mark_failure(ax, t, v, style, ylim=None):
+    """An x at an unstable run's last sample, clipped into the axes."""
+    import numpy as np
+    y = v[-1] if np.isfinite(v[-1]) else (ylim[1] if ylim else 0.0)
+    if ylim:
+        y = min(max(y, ylim[0]), ylim[1])
+    ax.plot([t[-1]], [y], marker="x", markersize=9, markeredgewidth=2,
+            color=style["color"], linestyle="none", zorder=5)
+
+
+def run_limits(s, series_of_run, t_max=None):
+    """y-limits over the runs' samples with t <= t_max.
+
+    Unstable runs are included unless their range is more than three times
+    the stable runs' span: a diverged run must not flatten the others (its
+    curve is then clipped, its failure still marked).
+    """
+    import numpy as np
+
+    def extent(runs):
+        lo, hi = math.inf, -math.inf
+        for r in runs:
+            v = series_of_run(r)
+            if t_max is not None:
+                v = v[r["log"]["t"] <= t_max]
+            v = v[np.isfinite(v)]
+            if len(v):
+                lo, hi = min(lo, float(v.min())), max(hi, float(v.max()))
+        return (lo, hi) if lo <= hi else None
+
+    stable = extent([r for r in s["runs"].values() if r["stable"]])
+    every = extent(s["runs"].values())
+    if every is None:
+        return None
+    lo, hi = every
+    if stable is not None:
+        span = max(stable[1] - stable[0], 1e-12)
+        if every[1] - every[0] > 3 * span:
+            lo, hi = stable[0] - span, stable[1] + span
+    span = hi - lo if hi > lo else max(abs(hi), 1e-12)
+    return lo - 0.06 * span, hi + 0.06 * span
+
+
+def start_window(s):
+    """End of the "start" column: the first 10 s, or past the last failure,
+    never beyond the steady window's start or the run."""
+    fails = [float(r["log"]["t"][-1]) for r in s["runs"].values() if not r["stable"]]
+    return min(max([10.0] + [1.25 * f for f in fails]), s["steady_start"], t_end_of(s))
+
+
+def figure_xy(plt, s, styles):
+    """Paper Fig. 3: north x up, east y to the right, equal scale."""
+    import numpy as np
+    first = next(iter(s["runs"].values()))["log"]
+    # Extent of the reference and the stable runs: a diverged run is clipped.
+    runs = [r["log"] for r in s["runs"].values() if r["stable"]] or [first]
+    east = np.concatenate([first["yd"]] + [r["y"] for r in runs])
+    north = np.concatenate([first["xd"]] + [r["x"] for r in runs])
+    east, north = east[np.isfinite(east)], north[np.isfinite(north)]
+    e_lo, e_hi, n_lo, n_hi = east.min(), east.max(), north.min(), north.max()
+    pad = 0.05 * max(e_hi - e_lo, n_hi - n_lo, 1e-9)
+    e_lo, e_hi, n_lo, n_hi = e_lo - pad, e_hi + pad, n_lo - pad, n_hi + pad
+    # Size the axes to the path's aspect (north up), within readable bounds.
+    ax_h = 6.0
+    ax_w = min(max(ax_h * (e_hi - e_lo) / (n_hi - n_lo), 4.5), 11.0)
+    fig_w, fig_h = ax_w + 1.6, ax_h + 2.1
+    fig = new_figure(plt, max(fig_w, 7.0), fig_h, f'XY trajectory, scenario "{s["name"]}"')
+    fig_w = max(fig_w, 7.0)
+    ax = fig.add_axes([1.1 / fig_w, 1.2 / fig_h, ax_w / fig_w, ax_h / fig_h])
+    handles, labels = [], []
+    (h,) = ax.plot(first["yd"], first["xd"], **REFERENCE_STYLE, zorder=4)
+    handles.append(h)
+    labels.append("reference")
+    for v, run in s["runs"].items():
+        log, st = run["log"], styles.line(v)
+        (h,) = ax.plot(log["y"], log["x"], **st)
+        ax.plot([log["y"][0]], [log["x"][0]], marker="o", color=st["color"], markersize=4)
+        if not run["stable"]:
+            mark_failure(ax, log["y"], log["x"], st)
+        handles.append(h)
+        labels.append(variant_label(v, run))
+    ax.set_xlim(e_lo, e_hi)
+    ax.set_ylim(n_lo, n_hi)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("y (east) [m]")
+    ax.set_ylabel("x (north) [m]")
+    ax.grid(True, alpha=0.3)
+    ax.set_title("o: start, x: unstable run stops", fontsize=9)
+    bottom_legend(fig, handles, labels)
+    return fig
+
+
+def figure_positions(plt, s, styles):
+    """Paper Fig. 4: x, y, psi against time, with the reference."""
+    fig = new_figure(plt, 11, 8.5, f'Positions against time, scenario "{s["name"]}"')
+    t_end = t_end_of(s)
+    axes = fig.subplots(3, 1, sharex=True)
+    fig.subplots_adjust(left=0.09, right=0.97, top=0.93, bottom=0.13, hspace=0.12)
+    handles, labels = [], []
+    for ax, ch in zip(axes, CHANNELS):
+        shade = shade_steady(ax, s, t_end)
+        first = next(iter(s["runs"].values()))["log"]
+        lim = run_limits(s, lambda r: r["log"][ch])
+        for v, run in s["runs"].items():
+            log, st = run["log"], styles.line(v)
+            (h,) = ax.plot(*minmax_downsample(log["t"], log[ch]), **st)
+            if not run["stable"]:
+                mark_failure(ax, log["t"], log[ch], st, lim)
+            if ch == "x":
+                handles.append(h)
+                labels.append(variant_label(v, run))
+        (h,) = ax.plot(*minmax_downsample(first["t"], first[REF_COL[ch]]), **REFERENCE_STYLE,
+                       zorder=4)
+        if lim:
+            ref = first[REF_COL[ch]]
+            ax.set_ylim(min(lim[0], float(ref.min())), max(lim[1], float(ref.max())))
+        if ch == "x":
+            handles.append(h)
+            labels.append("reference")
+            if shade is not None:
+                handles.append(shade)
+                labels.append(f"steady window (t ≥ {s['steady_start']:g} s)")
+        ax.set_ylabel(f"${CH_LABEL[ch]}$ [{POS_UNIT[ch]}]")
+        ax.grid(True, alpha=0.3)
+        time_axis(ax, t_end)
+    axes[-1].set_xlabel("t [s]")
+    bottom_legend(fig, handles, labels)
+    return fig
+
+
+def draw_order(s, value_of):
+    """The runs, widest steady spread first, so that under noise a narrow
+    band is drawn over a wide one rather than hidden beneath it. Ties (a
+    variant and its N-form often track alike) put the dashed N-form on top."""
+    import numpy as np
+    keyed = []
+    for v, run in s["runs"].items():
+        log = run["log"]
+        w = log["t"] >= s["steady_start"]
+        val = value_of(log)[w]
+        val = val[np.isfinite(val)]
+        spread = float(np.std(val)) if run["stable"] and len(val) > 1 else 0.0
+        rounded = float(f"{spread:.2g}")
+        keyed.append(((-rounded, v.startswith("N")), v, run))
+    keyed.sort(key=lambda e: e[0])
+    for _, v, run in keyed:
+        yield v, run
+
+
+def channel_columns_figure(plt, s, styles, title, value_of, ylabel_of, steady_log):
+    """Three channel rows; columns: the whole run, its start, the steady window.
+
+    The start column shows the transient and any observer peaking or
+    failure at full scale. The steady column is |value| on a log axis (upper
+    envelope per slice) when steady_log, so steady errors of 1e-4 stay
+    visible beside 1e-2.
+    """
+    import numpy as np
+    fig = new_figure(plt, 16, 9.5, title)
+    axes = fig.subplots(3, 3, gridspec_kw={"width_ratios": [1.35, 0.8, 1]})
+    fig.subplots_adjust(left=0.06, right=0.985, top=0.92, bottom=0.12, hspace=0.28,
+                        wspace=0.24)
+    t_end = t_end_of(s)
+    t0 = s["steady_start"]
+    t_start = start_window(s)
+    handles, labels = [], []
+    for row, ch in enumerate(CHANNELS):
+        ax, a0, az = axes[row]
+        shade = shade_steady(ax, s, t_end)
+        lim = run_limits(s, lambda r: value_of(r["log"], ch))
+        lim0 = run_limits(s, lambda r: value_of(r["log"], ch), t_start)
+        any_steady = False
+        floor = math.inf
+        for v, run in draw_order(s, lambda log: value_of(log, ch)):
+            log, st = run["log"], styles.line(v)
+            val = value_of(log, ch)
+            st = dict(st, zorder=2)  # one zorder: the drawing order decides
+            (h,) = ax.plot(*minmax_downsample(log["t"], val), **st)
+            w0 = log["t"] <= t_start
+            a0.plot(*minmax_downsample(log["t"][w0], val[w0], 800), **st)
+            if not run["stable"]:
+                mark_failure(ax, log["t"], val, st, lim)
+                mark_failure(a0, log["t"], val, st, lim0)
+            if row == 0:
+                handles.append((s["variants"].index(v), h, variant_label(v, run)))
+            w = log["t"] >= t0
+            if run["stable"] and np.count_nonzero(w) > 1:
+                any_steady = True
+                if steady_log:
+                    tt, env = bucket_max(log["t"][w], val[w], 400)
+                    az.plot(tt, env, **st)
+                    pos = env[(env > 0) & np.isfinite(env)]
+                    if len(pos):
+                        floor = min(floor, float(np.max(pos)))
+                else:
+                    az.plot(*minmax_downsample(log["t"][w], val[w], 800), **st)
+        if lim:
+            ax.set_ylim(*lim)
+        if lim0:
+            a0.set_ylim(*lim0)
+        if row == 0:
+            handles.sort(key=lambda e: e[0])  # the legend in the variants' order
+            labels = [e[2] for e in handles]
+            handles = [e[1] for e in handles]
+            if shade is not None:
+                handles.append(shade)
+                labels.append(f"steady window (t ≥ {t0:g} s)")
+        time_axis(ax, t_end)
+        time_axis(a0, t_start)
+        ax.set_ylabel(ylabel_of(ch, False))
+        for a in (ax, a0):
+            a.grid(True, alpha=0.3)
+        az.set_ylabel(ylabel_of(ch, steady_log))
+        az.grid(True, alpha=0.3, which="both" if steady_log else "major")
+        if any_steady:
+            az.set_xlim(t0, t_end)
+            if steady_log:
+                az.set_yscale("log")
+                # Floor a decade below the smallest variant's peak: the dips at
+                # zero crossings would otherwise stretch the axis by decades.
+                if math.isfinite(floor):
+                    az.set_ylim(bottom=floor / 10)
+        else:
+            az.text(0.5, 0.5, "no stable run reaches\nthe steady window",
+                    ha="center", va="center", transform=az.transAxes)
+        if row == 0:
+            ax.set_title("whole run", fontsize=10)
+            a0.set_title(f"start (t ≤ {t_start:.3g} s)", fontsize=10)
+            az.set_title("steady window" + (": |·| (max per slice), log scale"
+                                            if steady_log else ""), fontsize=10)
+        if row == 2:
+            for a in (ax, a0, az):
+                a.set_xlabel("t [s]")
+    bottom_legend(fig, handles, labels)
+    return fig
+
+
+def figure_errors(plt, s, styles):
+    """Paper Figs. 5-7: e = r - eta per channel, every variant overlaid."""
+    def value(log, ch):
+        return log[REF_COL[ch]] - log[ch]
+
+    def ylabel(ch, absolute):
+        e = f"e_{{{CH_LABEL[ch]}}}"
+        return f"$|{e}|$ [{POS_UNIT[ch]}]" if absolute else f"${e}$ [{POS_UNIT[ch]}]"
+    return channel_columns_figure(plt, s, styles,
+                             f'Tracking errors e = r − η, scenario "{s["name"]}"',
+                             value, ylabel, steady_log=True)
+
+
+def figure_inputs(plt, s, styles):
+    """Paper Fig. 8: the applied forces, body frame."""
+    return channel_columns_figure(plt, s, styles,
+                             f'Control inputs (applied, body frame), scenario "{s["name"]}"',
+                             lambda log, ch: log[TAU_COL[ch]],
+                             lambda ch, _: TAU_LABEL[ch], steady_log=False)
+
+
+def observer_pairs(variants):
+    """Columns of the estimates figure: each observer beside its N-form."""
+    cols, used = [], set()
+    for v in variants:
+        if v in used:
+            continue
+        partner = "N" + v
+        if not v.startswith("N") and partner in variants:
+            cols.append((v, partner))
+            used.update((v, partner))
+        elif v.startswith("N") and v[1:] in variants:
+            continue  # drawn with its base variant
+        else:
+            cols.append((v,))
+            used.add(v)
+    return cols
+
+
+def figure_estimates(plt, s, styles):
+    """Paper Figs. 9-11: f-hat against the true total disturbance f.
+
+    The true f is drawn first and wide, each estimate over it: under noise
+    each curve is a band, and the N-form's narrower band then shows on top
+    of its base variant's.
+    """
+    import numpy as np
+    cols = observer_pairs(s["variants"])
+    t_end = t_end_of(s)
+    t0 = s["steady_start"]
+    fig = new_figure(plt, max(6.5, 4.6 * len(cols)), 9.5,
+                     f'Disturbance estimates $\\hat f$ against the true f, '
+                     f'scenario "{s["name"]}"' + (" (measurement noise)" if s["noisy"] else ""))
+    axes = fig.subplots(3, len(cols), squeeze=False)
+    fig.subplots_adjust(left=0.08 if len(cols) > 1 else 0.13, right=0.98, top=0.90,
+                        bottom=0.13, hspace=0.2, wspace=0.25)
+    handles, labels = {}, {}
+    for j, group in enumerate(cols):
+        runs = [s["runs"][v] for v in group]
+        all_failed = not any(r["stable"] for r in runs)
+        # A column of failed runs only: its time axis ends past the failure.
+        t_hi = (min(t_end, 1.25 * max(float(r["log"]["t"][-1]) for r in runs))
+                if all_failed else t_end)
+        for i, ch in enumerate(CHANNELS):
+            ax = axes[i, j]
+            if not all_failed:
+                shade_steady(ax, s, t_end)
+            ref_log = runs[0]["log"]
+            (h,) = ax.plot(*minmax_downsample(ref_log["t"], ref_log[F_COL[ch]]),
+                           **TRUE_F_STYLE)
+            handles["f"], labels["f"] = h, "true f"
+            fitted = []
+            for v, run in zip(group, runs):
+                log, st = run["log"], styles.line(v)
+                (h,) = ax.plot(*minmax_downsample(log["t"], log[FHAT_COL[ch]]),
+                               color=st["color"], linestyle=st["linestyle"], linewidth=1.0,
+                               alpha=0.85, zorder=st["zorder"])
+                if not run["stable"]:
+                    mark_failure(ax, log["t"], log[FHAT_COL[ch]], st)
+                handles[v], labels[v] = h, r"$\hat f$ " + variant_label(v, run)
+                w = log["t"] >= t0
+                if run["stable"] and np.count_nonzero(w) > 1:
+                    fitted += [log[FHAT_COL[ch]][w], log[F_COL[ch]][w]]
+            lim = robust_limits(fitted)
+            if lim:
+                ax.set_ylim(*lim)
+            time_axis(ax, t_hi)
+            ax.grid(True, alpha=0.3)
+            if j == 0:
+                ax.set_ylabel(f"$f_{{{CH_LABEL[ch]}}}$ [{F_UNIT[ch]}]")
+            if i == 0:
+                ax.set_title(" vs ".join(group) + (" (unstable: start only)" if all_failed
+                                                   else ""), fontsize=11)
+            if i == 2:
+                ax.set_xlabel("t [s]")
+    fig.text(0.5, 0.935, f"y-axes fitted to the steady window (t ≥ {t0:g} s, shaded); "
+                         "the start transient may be clipped", ha="center", fontsize=9)
+    order = [v for group in cols for v in group] + ["f"]
+    bottom_legend(fig, [handles[k] for k in order], [labels[k] for k in order])
+    return fig
+
+
+def bar_value_text(x):
+    return f"{x:.2e}" if math.isfinite(x) else "n/a"
+
+
+def figure_table3(plt, s, styles):
+    """The paper's Table 3 metric, max |e| over the steady window."""
+    import numpy as np
+    variants = s["variants"]
+    fig = new_figure(plt, max(10, 2.4 * len(variants) + 1.5), 6.0,
+                     f'Table 3 metric: max |e| over the steady window (t ≥ {s["steady_start"]:g} s), '
+                     f'scenario "{s["name"]}"')
+    axes = fig.subplots(1, 3)
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.86, bottom=0.22, wspace=0.28)
+    xs = np.arange(len(variants))
+    for ax, ch in zip(axes, CHANNELS):
+        vals = []
+        for v in variants:
+            run = s["runs"][v]
+            val = run["metrics"][(ch, "max_steady_error")]
+            vals.append(val if run["stable"] and math.isfinite(val) and val > 0 else None)
+        good = [x for x in vals if x is not None]
+        if good:
+            lo = 10 ** math.floor(math.log10(min(good)) - 0.3)
+            hi = 10 ** math.ceil(math.log10(max(good)) + 0.4)
+        else:
+            lo, hi = 1e-6, 1.0
+        ax.set_yscale("log")
+        ax.set_ylim(lo, hi)
+        for k, v in enumerate(variants):
+            st = styles.line(v)
+            if vals[k] is not None:
+                ax.bar(xs[k], vals[k] - lo, bottom=lo, color=st["color"], width=0.7,
+                       hatch="//" if st["linestyle"] == "--" else None,
+                       edgecolor="white" if st["linestyle"] == "--" else st["color"])
+                ax.text(xs[k], vals[k] * 1.15, bar_value_text(vals[k]), ha="center",
+                        va="bottom", fontsize=7, rotation=90)
+            else:
+                run = s["runs"][v]
+                why = "unstable" if not run["stable"] else "no value"
+                ax.plot([xs[k]], [lo * 1.6], marker="x", color="red", markersize=12,
+                        markeredgewidth=2.5)
+                ax.text(xs[k], lo * 2.6, why, ha="center", va="bottom", color="red",
+                        fontsize=8, rotation=90)
+        ax.set_xticks(xs)
+        ax.set_xticklabels(variants, rotation=45, ha="right", fontsize=9)
+        ax.set_title(f"$e_{{{CH_LABEL[ch]}}}$", fontsize=11)
+        ax.set_ylabel(f"max $|e_{{{CH_LABEL[ch]}}}|$ [{POS_UNIT[ch]}]")
+        ax.grid(True, axis="y", which="both", alpha=0.3)
+        ax.set_axisbelow(True)
+    fig.text(0.5, 0.02, "hatched: noise-reducing (N) variants; red x: unstable run, no value",
+             ha="center", fontsize=9)
+    return fig
+
+
+def plain_log_ticks(ax, values):
+    """Ticks at the swept values themselves, written out (10, 20, 0.005)."""
+    from matplotlib.ticker import NullFormatter, NullLocator
+    ticks = sorted(set(v for v in values if math.isfinite(v) and v > 0))
+    if not ticks or len(ticks) > 12:
+        return
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks(ticks)
+    ax.set_xticklabels([f"{v:g}" for v in ticks])
+
+
+def figure_sweep(plt, sweep, styles):
+    """max |e| against omega0 per variant, log-log, one panel per channel."""
+    fig = new_figure(plt, 14, 5.4, r"$\omega_0$ sweep: max |e| over the steady window against $\omega_0$")
+    axes = fig.subplots(1, 3)
+    fig.subplots_adjust(left=0.06, right=0.98, top=0.87, bottom=0.24, wspace=0.25)
+    variants = list(dict.fromkeys(r["variant"] for r in sweep))
+    handles, labels = [], []
+    for ax, ch in zip(axes, CHANNELS):
+        rows = [r for r in sweep if r["channel"] == ch]
+        good = [r["max_steady_error"] for r in rows
+                if math.isfinite(r["max_steady_error"]) and r["max_steady_error"] > 0]
+        lo = 10 ** math.floor(math.log10(min(good)) - 0.2) if good else 1e-6
+        for v in variants:
+            pts = sorted((r["omega0"], r["max_steady_error"]) for r in rows if r["variant"] == v)
+            if not pts:
+                continue
+            st = styles.line(v)
+            w = [p[0] for p in pts]
+            e = [p[1] if math.isfinite(p[1]) and p[1] > 0 else math.nan for p in pts]
+            (h,) = ax.plot(w, e, marker="s" if v.startswith("N") else "o",
+                           markerfacecolor="white" if v.startswith("N") else st["color"],
+                           markersize=5, **st)
+            bad = [p[0] for p in pts if not (math.isfinite(p[1]) and p[1] > 0)]
+            if bad:
+                ax.plot(bad, [lo * 1.5] * len(bad), marker="x", linestyle="none",
+                        color=st["color"], markersize=9, markeredgewidth=2)
+            if ch == "x":
+                handles.append(h)
+                labels.append(v)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        if good:
+            ax.set_ylim(bottom=lo)
+        plain_log_ticks(ax, [r["omega0"] for r in rows])
+        ax.set_xlabel(r"$\omega_0$ [rad/s]")
+        ax.set_ylabel(f"max $|e_{{{CH_LABEL[ch]}}}|$ [{POS_UNIT[ch]}]")
+        ax.set_title(f"$e_{{{CH_LABEL[ch]}}}$", fontsize=11)
+        ax.grid(True, which="both", alpha=0.3)
+    fig.text(0.5, 0.02, "x at the bottom: unstable or undefined (no value)", ha="center",
+             fontsize=9)
+    bottom_legend(fig, handles, labels)
+    # bottom_legend sits at the very bottom; keep the note below it readable.
+    fig.legends[-1].set_bbox_to_anchor((0.5, 0.05))
+    return fig
+
+
+def figure_discretization(plt, disc, styles):
+    """The Table 3 metric against Ts, current vs predictive observer forms."""
+    from matplotlib.lines import Line2D
+    fig = new_figure(plt, 14, 5.6, "Discretization study: max |e| over the steady window against Ts")
+    axes = fig.subplots(1, 3)
+    fig.subplots_adjust(left=0.06, right=0.98, top=0.87, bottom=0.27, wspace=0.25)
+    variants = list(dict.fromkeys(r["variant"] for r in disc))
+    forms = list(dict.fromkeys(r["form"] for r in disc))
+    form_style = {}
+    for k, form in enumerate(forms):
+        form_style[form] = [dict(linestyle="-", marker="o"), dict(linestyle="--", marker="s"),
+                            dict(linestyle=":", marker="^"),
+                            dict(linestyle="-.", marker="D")][k % 4]
+    for ax, ch in zip(axes, CHANNELS):
+        rows = [r for r in disc if r["channel"] == ch]
+        good = [r["max_steady_error"] for r in rows
+                if math.isfinite(r["max_steady_error"]) and r["max_steady_error"] > 0]
+        lo = 10 ** math.floor(math.log10(min(good)) - 0.2) if good else 1e-6
+        for v in variants:
+            for form in forms:
+                pts = sorted((r["Ts"], r["max_steady_error"]) for r in rows
+                             if r["variant"] == v and r["form"] == form)
+                if not pts:
+                    continue
+                e = [p[1] if math.isfinite(p[1]) and p[1] > 0 else math.nan for p in pts]
+                ax.plot([p[0] for p in pts], e, color=styles.color[v], linewidth=1.3,
+                        markersize=5, **form_style[form])
+                bad = [p[0] for p in pts if not (math.isfinite(p[1]) and p[1] > 0)]
+                if bad:
+                    ax.plot(bad, [lo * 1.5] * len(bad), marker="x", linestyle="none",
+                            color=styles.color[v], markersize=9, markeredgewidth=2)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        if good:
+            ax.set_ylim(bottom=lo)
+        plain_log_ticks(ax, [r["Ts"] for r in rows])
+        ax.set_xlabel(r"$T_s$ [s]")
+        ax.set_ylabel(f"max $|e_{{{CH_LABEL[ch]}}}|$ [{POS_UNIT[ch]}]")
+        ax.set_title(f"$e_{{{CH_LABEL[ch]}}}$", fontsize=11)
+        ax.grid(True, which="both", alpha=0.3)
+    handles = [Line2D([], [], color=styles.color[v], linewidth=2.5) for v in variants]
+    handles += [Line2D([], [], color="0.3", **form_style[f]) for f in forms]
+    labels = variants + [f'form "{f}"' for f in forms]
+    bottom_legend(fig, handles, labels)
+    fig.legends[-1].set_bbox_to_anchor((0.5, 0.05))
+    fig.text(0.5, 0.02, "colour: variant; line style and marker: observer form; "
+                        "x at the bottom: unstable or undefined", ha="center", fontsize=9)
+    return fig
+
+
+# ---------------------------------------------------------------- driver
+
+def draw_all(scenarios, sweep, disc, out_dir, processes):
+    """Writes every figure into out_dir; returns the file names in order."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = []
+    for s in scenarios:
+        names += s["variants"]
+    for table in (sweep or [], disc or []):
+        names += [r["variant"] for r in table]
+    styles = Styles(list(dict.fromkeys(names)))
+    jobs = []
+    for s in scenarios:
+        for stem, fn in (("xy", figure_xy), ("positions", figure_positions),
+                         ("errors", figure_errors), ("inputs", figure_inputs),
+                         ("estimates", figure_estimates), ("table3", figure_table3)):
+            jobs.append((f"{stem}_{s['name']}.png", fn, s))
+    if sweep:
+        jobs.append(("omega0_sweep.png", figure_sweep, sweep))
+    if disc:
+        jobs.append(("discretization.png", figure_discretization, disc))
+    global _JOBS
+    _JOBS = (plt, styles, out_dir, jobs)
+    if processes > 1 and len(jobs) > 1:
+        # Figures are independent: forked workers share the logs read above.
+        import multiprocessing
+        with multiprocessing.get_context("fork").Pool(min(processes, len(jobs))) as pool:
+            return pool.map(_draw_job, range(len(jobs)), chunksize=1)
+    return [_draw_job(k) for k in range(len(jobs))]
+
+
+_JOBS = None
+
+
+def _draw_job(k):
+    plt, styles, out_dir, jobs = _JOBS
+    name, fn, arg = jobs[k]
+    fig = fn(plt, arg, styles)
+    fig.savefig(os.path.join(out_dir, name), dpi=DPI)
+    plt.close(fig)
+    return name
+
+
+def replace_dir(tmp, final):
+    """Puts tmp in place of final (the previous figures go only on success)."""
+    old = None
+    if os.path.exists(final):
+        old = tempfile.mkdtemp(prefix=".figures.old.", dir=os.path.dirname(final))
+        os.rmdir(old)
+        os.rename(final, old)
+    os.rename(tmp, final)
+    if old:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(
+        prog=PROG, description="Draws the figures of a `usvtune bench` directory "
+                               "into DIR/figures/.")
+    parser.add_argument("dir", metavar="DIR", help="the bench output directory")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="do not list the written figures on stdout")
+    parser.add_argument("-j", "--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                        metavar="N", help="draw with N processes (default: 2, or 1 on one core)")
+    args = parser.parse_args(argv)
+    if args.jobs < 1:
+        parser.error("--jobs must be >= 1")
+    d = args.dir
+    try:
+        if not os.path.isdir(d):
+            fail_input(d, "not a directory (expected a usvtune bench output directory)")
+        scenarios, sweep, disc = read_bench(d)
+    except InputError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
+    final = os.path.join(d, "figures")
+    try:
+        tmp = tempfile.mkdtemp(prefix=".figures.", dir=d)
+    except OSError as e:
+        print(f"{PROG}: error: {d}: cannot create the figures directory: {e}", file=sys.stderr)
+        return 1
+    try:
+        written = draw_all(scenarios, sweep, disc, tmp, args.jobs)
+        replace_dir(tmp, final)
+    except Exception as e:  # a figure that cannot be written: no partial output
+        shutil.rmtree(tmp, ignore_errors=True)
+        print(f"{PROG}: error: {final}: {type(e).__name__}: {e}", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        for name in written:
+            print(os.path.join(final, name))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
