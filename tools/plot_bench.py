@@ -970,6 +970,14 @@ def main(argv):
     args = parser.parse_args(argv)
     if args.jobs < 1:
         parser.error("--jobs must be >= 1")
+    try:
+        import matplotlib  # noqa: F401  (checked here, used in draw_all)
+        import numpy  # noqa: F401
+    except ImportError as e:
+        print(f"{PROG}: error: {sys.executable} cannot import {e.name}: the figures need "
+              "numpy and matplotlib (Debian: apt-get install python3-matplotlib; "
+              "then run /usr/bin/python3)", file=sys.stderr)
+        return 1
     d = args.dir
     try:
         if not os.path.isdir(d):
