@@ -404,6 +404,21 @@ class PlotBenchTest(unittest.TestCase):
         idx = np.searchsorted(t, ts)
         np.testing.assert_array_equal(v[idx], vs)
 
+    def test_unstable_run_gets_no_table3_bar(self):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(SCRIPT)))
+        import plot_bench
+        scenarios, _, _ = plot_bench.read_bench(self.good)
+        paper = scenarios[0]
+        # The fixture's unstable NHESO reports its whole-run max |e| (metres):
+        # a finite value that must not become a bar.
+        self.assertGreater(paper["runs"]["NHESO"]["metrics"][("y", "max_steady_error")], 1.0)
+        for ch in CHANNELS:
+            bars = plot_bench.table3_bars(paper, ch)
+            self.assertEqual([b[1] for b in bars], ["", "", "unstable"])
+            self.assertIsNone(bars[2][0])
+            for (height, _), v in zip(bars[:2], ("LESO", "HESO")):
+                self.assertEqual(height, paper["runs"][v]["metrics"][(ch, "max_steady_error")])
+
     def test_estimate_columns_pair_each_observer_with_its_n_form(self):
         sys.path.insert(0, os.path.dirname(os.path.abspath(SCRIPT)))
         import plot_bench

@@ -743,6 +743,25 @@ def bar_value_text(x):
     return f"{x:.2e}" if math.isfinite(x) else "n/a"
 
 
+def table3_bars(s, ch):
+    """Per variant: (bar height or None, note). An unstable run gets no bar
+    whatever its value (it may hold the diverged error), nor does a value a
+    log axis cannot show (0, nan)."""
+    bars = []
+    for v in s["variants"]:
+        run = s["runs"][v]
+        val = run["metrics"][(ch, "max_steady_error")]
+        if not run["stable"]:
+            bars.append((None, "unstable"))
+        elif val == 0:
+            bars.append((None, "0"))
+        elif not (math.isfinite(val) and val > 0):
+            bars.append((None, "no value"))
+        else:
+            bars.append((val, ""))
+    return bars
+
+
 def figure_table3(plt, s, styles):
     """The paper's Table 3 metric, max |e| over the steady window."""
     import numpy as np
@@ -754,11 +773,8 @@ def figure_table3(plt, s, styles):
     fig.subplots_adjust(left=0.07, right=0.98, top=0.86, bottom=0.22, wspace=0.28)
     xs = np.arange(len(variants))
     for ax, ch in zip(axes, CHANNELS):
-        vals = []
-        for v in variants:
-            run = s["runs"][v]
-            val = run["metrics"][(ch, "max_steady_error")]
-            vals.append(val if run["stable"] and math.isfinite(val) and val > 0 else None)
+        bars = table3_bars(s, ch)
+        vals = [b[0] for b in bars]
         good = [x for x in vals if x is not None]
         if good:
             lo = 10 ** math.floor(math.log10(min(good)) - 0.3)
@@ -776,8 +792,7 @@ def figure_table3(plt, s, styles):
                 ax.text(xs[k], vals[k] * 1.15, bar_value_text(vals[k]), ha="center",
                         va="bottom", fontsize=7, rotation=90)
             else:
-                run = s["runs"][v]
-                why = "unstable" if not run["stable"] else "no value"
+                why = bars[k][1]
                 ax.plot([xs[k]], [lo * 1.6], marker="x", color="red", markersize=12,
                         markeredgewidth=2.5)
                 ax.text(xs[k], lo * 2.6, why, ha="center", va="bottom", color="red",
@@ -788,7 +803,8 @@ def figure_table3(plt, s, styles):
         ax.set_ylabel(f"max $|e_{{{CH_LABEL[ch]}}}|$ [{POS_UNIT[ch]}]")
         ax.grid(True, axis="y", which="both", alpha=0.3)
         ax.set_axisbelow(True)
-    fig.text(0.5, 0.02, "hatched: noise-reducing (N) variants; red x: unstable run, no value",
+    fig.text(0.5, 0.02, "hatched: noise-reducing (N) variants; red x: no bar (an unstable run, or a value "
+             "a log axis cannot show)",
              ha="center", fontsize=9)
     return fig
 
