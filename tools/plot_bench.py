@@ -391,6 +391,17 @@ def shade_steady(ax, s, t_end):
     return None
 
 
+def log_axis(ax, which):
+    """A log scale with minor ticks at 2 and 5 only: enough to read values
+    between decades, and a quarter of matplotlib's default minor ticks,
+    which dominate the drawing time."""
+    from matplotlib.ticker import LogLocator, NullFormatter
+    (ax.set_xscale if which == "x" else ax.set_yscale)("log")
+    axis = ax.xaxis if which == "x" else ax.yaxis
+    axis.set_minor_locator(LogLocator(base=10, subs=(2.0, 5.0)))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def time_axis(ax, t_hi):
     # A run that failed at its first sample has t_hi = 0: keep a real span.
     ax.set_xlim(0, t_hi if t_hi > 0 else 1.0)
@@ -617,7 +628,7 @@ def channel_columns_figure(plt, s, styles, title, value_of, ylabel_of, steady_lo
         if any_steady:
             az.set_xlim(t0, t_end)
             if steady_log:
-                az.set_yscale("log")
+                log_axis(az, "y")
                 # Floor a decade below the smallest variant's peak: the dips at
                 # zero crossings would otherwise stretch the axis by decades.
                 if math.isfinite(floor):
@@ -781,7 +792,7 @@ def figure_table3(plt, s, styles):
             hi = 10 ** math.ceil(math.log10(max(good)) + 0.4)
         else:
             lo, hi = 1e-6, 1.0
-        ax.set_yscale("log")
+        log_axis(ax, "y")
         ax.set_ylim(lo, hi)
         for k, v in enumerate(variants):
             st = styles.line(v)
@@ -850,8 +861,8 @@ def figure_sweep(plt, sweep, styles):
             if ch == "x":
                 handles.append(h)
                 labels.append(v)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        log_axis(ax, "x")
+        log_axis(ax, "y")
         if good:
             ax.set_ylim(bottom=lo)
         plain_log_ticks(ax, [r["omega0"] for r in rows])
@@ -898,8 +909,8 @@ def figure_discretization(plt, disc, styles):
                 if bad:
                     ax.plot(bad, [lo * 1.5] * len(bad), marker="x", linestyle="none",
                             color=styles.color[v], markersize=9, markeredgewidth=2)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        log_axis(ax, "x")
+        log_axis(ax, "y")
         if good:
             ax.set_ylim(bottom=lo)
         plain_log_ticks(ax, [r["Ts"] for r in rows])
