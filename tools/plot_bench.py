@@ -337,6 +337,18 @@ def minmax_downsample(t, v, buckets=MAX_BUCKETS):
     return t[idx], v[idx]
 
 
+def path_points(east, north, n_max=3000):
+    """Every k-th point of a path, and its end: the pose is the plant's own,
+    smooth at the controller rate, so striding loses nothing visible (a
+    min/max per slice would join unrelated points)."""
+    import numpy as np
+    n = len(east)
+    if n <= n_max:
+        return east, north
+    idx = np.unique(np.append(np.arange(0, n, -(-n // n_max)), n - 1))
+    return east[idx], north[idx]
+
+
 def bucket_max(t, v, buckets):
     """Upper envelope of |v|: the max of |v| in each of `buckets` slices,
     placed at the slice's centre time."""
@@ -377,11 +389,17 @@ def new_figure(plt, w, h, title):
 
 def bottom_legend(fig, handles, labels, ncol=None):
     if ncol is None:
-        # One row when the labels fit the width (about 11 characters per inch
-        # at 9 pt, handle included), else as few rows as balance them.
-        capacity = 11 * fig.get_figwidth()
-        rows = max(1, math.ceil(sum(len(x) + 6 for x in labels) / capacity))
-        ncol = math.ceil(len(labels) / rows)
+        # As many columns as fit the width. matplotlib fills the columns one
+        # after the other and sizes each to its longest label: about 12
+        # characters per inch at 9 pt, plus 6 for the handle and the gap.
+        capacity = 12 * fig.get_figwidth()
+        n = len(labels)
+        for ncol in range(n, 0, -1):
+            rows = math.ceil(n / ncol)
+            width = sum(max(len(x) for x in labels[c * rows:(c + 1) * rows]) + 6
+                        for c in range(math.ceil(n / rows)))
+            if width <= capacity:
+                break
     fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=9, frameon=False)
 
 
@@ -476,17 +494,17 @@ def figure_xy(plt, s, styles):
     # Size the axes to the path's aspect (north up), within readable bounds.
     ax_h = 6.0
     ax_w = min(max(ax_h * (e_hi - e_lo) / (n_hi - n_lo), 4.5), 11.0)
-    fig_w, fig_h = ax_w + 1.6, ax_h + 2.1
+    fig_w, fig_h = ax_w + 1.6, ax_h + 1.7
     fig = new_figure(plt, max(fig_w, 7.0), fig_h, f'XY trajectory, scenario "{s["name"]}"')
     fig_w = max(fig_w, 7.0)
-    ax = fig.add_axes([1.1 / fig_w, 1.2 / fig_h, ax_w / fig_w, ax_h / fig_h])
+    ax = fig.add_axes([1.1 / fig_w, 0.7 / fig_h, ax_w / fig_w, ax_h / fig_h])
     handles, labels = [], []
-    (h,) = ax.plot(first["yd"], first["xd"], **REFERENCE_STYLE, zorder=4)
+    (h,) = ax.plot(*path_points(first["yd"], first["xd"]), **REFERENCE_STYLE, zorder=4)
     handles.append(h)
     labels.append("reference")
     for v, run in s["runs"].items():
         log, st = run["log"], styles.line(v)
-        (h,) = ax.plot(log["y"], log["x"], **st)
+        (h,) = ax.plot(*path_points(log["y"], log["x"]), **st)
         ax.plot([log["y"][0]], [log["x"][0]], marker="o", color=st["color"], markersize=4)
         if not run["stable"]:
             mark_failure(ax, log["y"], log["x"], st)
@@ -499,7 +517,9 @@ def figure_xy(plt, s, styles):
     ax.set_ylabel("x (north) [m]")
     ax.grid(True, alpha=0.3)
     ax.set_title("o: start, x: unstable run stops", fontsize=9)
-    bottom_legend(fig, handles, labels)
+    # Inside the axes: the equal scale leaves room beside a path, and a
+    # narrow figure has no width for a legend row.
+    ax.legend(handles, labels, loc="best", fontsize=8, framealpha=0.9)
     return fig
 
 
