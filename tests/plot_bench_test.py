@@ -291,6 +291,11 @@ class PlotBenchTest(unittest.TestCase):
         self.assertEqual(sorted(os.listdir(os.path.join(d, "figures"))),
                          sorted(f"{fig}_paper.png" for fig in FIGURES))
         self.assertEqual([n for n in os.listdir(d) if n.startswith(".")], [])
+        # Made through a private temporary, the directory still gets the
+        # permissions of any directory the user creates.
+        umask = os.umask(0)
+        os.umask(umask)
+        self.assertEqual(os.stat(os.path.join(d, "figures")).st_mode & 0o777, 0o777 & ~umask)
 
     def malformed(self, name, edit):
         d = os.path.join(self.root, name)

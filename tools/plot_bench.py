@@ -425,6 +425,12 @@ def time_axis(ax, t_hi):
     ax.set_xlim(0, t_hi if t_hi > 0 else 1.0)
 
 
+def longest_log(runs):
+    """The log that runs longest: the reference (and, within an observer
+    pair, the true f) is drawn from it, since an unstable run stops early."""
+    return max((r["log"] for r in runs), key=lambda log: len(log["t"]))
+
+
 def t_end_of(s):
     return max(float(r["log"]["t"][-1]) for r in s["runs"].values())
 
@@ -482,7 +488,7 @@ def start_window(s):
 def figure_xy(plt, s, styles):
     """Paper Fig. 3: north x up, east y to the right, equal scale."""
     import numpy as np
-    first = next(iter(s["runs"].values()))["log"]
+    first = longest_log(s["runs"].values())
     # Extent of the reference and the stable runs: a diverged run is clipped.
     runs = [r["log"] for r in s["runs"].values() if r["stable"]] or [first]
     east = np.concatenate([first["yd"]] + [r["y"] for r in runs])
@@ -532,7 +538,7 @@ def figure_positions(plt, s, styles):
     handles, labels = [], []
     for ax, ch in zip(axes, CHANNELS):
         shade = shade_steady(ax, s, t_end)
-        first = next(iter(s["runs"].values()))["log"]
+        first = longest_log(s["runs"].values())
         lim = run_limits(s, lambda r: r["log"][ch])
         for v, run in s["runs"].items():
             log, st = run["log"], styles.line(v)
@@ -735,7 +741,7 @@ def figure_estimates(plt, s, styles):
             ax = axes[i, j]
             if not all_failed:
                 shade_steady(ax, s, t_end)
-            ref_log = runs[0]["log"]
+            ref_log = longest_log(runs)
             (h,) = ax.plot(*minmax_downsample(ref_log["t"], ref_log[F_COL[ch]]),
                            **TRUE_F_STYLE)
             handles["f"], labels["f"] = h, "true f"
@@ -1036,6 +1042,10 @@ def main(argv):
     final = os.path.join(d, "figures")
     try:
         tmp = tempfile.mkdtemp(prefix=".figures.", dir=d)
+        # mkdtemp makes it private (0700); the figures directory is not.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)
     except OSError as e:
         print(f"{PROG}: error: {d}: cannot create the figures directory: {e}", file=sys.stderr)
         return 1
