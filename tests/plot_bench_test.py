@@ -236,7 +236,7 @@ class PlotBenchTest(unittest.TestCase):
         cls.root = tempfile.mkdtemp(prefix="plot_bench_test_")
         cls.good = os.path.join(cls.root, "good")
         make_fixture(cls.good, SMALL)
-        cls.good_run = cls.run_script(cls.good)
+        cls.good_run = cls.run_script(cls.good, "--jobs", "2")
 
     @classmethod
     def tearDownClass(cls):
@@ -283,7 +283,7 @@ class PlotBenchTest(unittest.TestCase):
         os.makedirs(os.path.join(d, "figures"))
         stale = os.path.join(d, "figures", "stale.png")
         open(stale, "w").close()
-        r = self.run_script(d, "--quiet", "--jobs", "1")
+        r = self.run_script(d, "--quiet")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(r.stdout, "")
         # Without the study tables, only the per-scenario figures; the old

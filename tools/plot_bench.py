@@ -1018,8 +1018,11 @@ def main(argv):
     parser.add_argument("dir", metavar="DIR", help="the bench output directory")
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="do not list the written figures on stdout")
-    parser.add_argument("-j", "--jobs", type=int, default=min(2, os.cpu_count() or 1),
-                        metavar="N", help="draw with N processes (default: 2, or 1 on one core)")
+    # One process by default: each forked worker repeats matplotlib's font and
+    # mathtext caches (about 20 % more CPU), which only pays on idle cores.
+    parser.add_argument("-j", "--jobs", type=int, default=1, metavar="N",
+                        help="draw with N processes (default 1; more pays only on "
+                             "idle cores)")
     args = parser.parse_args(argv)
     if args.jobs < 1:
         parser.error("--jobs must be >= 1")
