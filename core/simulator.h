@@ -46,8 +46,17 @@ struct StepSample {
   Eigen::Vector3d p_hat = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_hat = Eigen::Vector3d::Zero();
   Eigen::Vector3d f_hat = Eigen::Vector3d::Zero();  // earth-frame channel units
-  // τ_w(t_k, x_k): computed only for sinks that declare kWantsDisturbance.
+  // τ_w(t_k, x_k): computed only for sinks that declare kWantsDisturbance
+  // (or kWantsTrueDisturbance).
   Eigen::Vector3d tau_w = Eigen::Vector3d::Zero();
+  // The true total disturbance of each channel, f = η̈ − b0 U (SPEC §5:
+  // ÿ_i = f_i + b0 U_i), what f̂ estimates, in its earth-frame channel units
+  // [m/s², m/s², rad/s²]: η̈ from the plant's own derivatives at (t_k, x_k)
+  // under τ_k + τ_w(t_k, x_k) (the right limit at t_k: τ_k is held from t_k
+  // on), U the applied virtual input U_applied (zero in open loop).
+  // Computed only for sinks that declare kWantsTrueDisturbance, so that the
+  // plain step pays nothing for it.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
 };
 
 enum class RunFailure { kNone, kNonFinite, kErrorBound, kVelocityBound };
@@ -62,6 +71,8 @@ struct RunStatus {
 
 template <typename Sink>
 concept WantsDisturbance = requires { requires Sink::kWantsDisturbance; };
+template <typename Sink>
+concept WantsTrueDisturbance = requires { requires Sink::kWantsTrueDisturbance; };
 
 class Simulator {
  public:
@@ -164,6 +175,15 @@ class Simulator {
     return disturbance_.Evaluate(t, x[2], x.tail<3>());
   }
 
+  // f = η̈ − b0 U_applied (StepSample::f) at state x under the total force
+  // τ + τ_w.
+  Eigen::Vector3d TrueDisturbance(const State6& x, const Eigen::Vector3d& tau_total_b,
+                                  const Eigen::Vector3d& u_applied, double b0) const {
+    const Eigen::Vector3d nu = x.tail<3>();
+    return EarthAcceleration<double>(s_.plant, std::cos(x[2]), std::sin(x[2]), nu, tau_total_b) -
+           b0 * u_applied;
+  }
+
  private:
   template <int N, typename Sink>
   RunStatus RunAdrc(Sink& sink) const;
@@ -258,7 +278,11 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
                                    : mapper.Map(u, smp.y[2]);
     smp.tau_b = in.tau_b;
     smp.u_applied = in.u_applied;
-    if constexpr (WantsDisturbance<std::remove_cvref_t<Sink>>) smp.tau_w = Disturbance(t, smp.x);
+    using SinkType = std::remove_cvref_t<Sink>;
+    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
+      smp.tau_w = Disturbance(t, smp.x);
+    if constexpr (WantsTrueDisturbance<SinkType>)
+      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, smp.u_applied, o.b0);
     sink(std::as_const(smp));
     ++status.samples;
     if (const RunFailure f = Check(smp); f != RunFailure::kNone) {
@@ -300,7 +324,11 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
       for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
     smp.ref = reference.Evaluate(t);
     smp.tau_b = input.Evaluate(t);
-    if constexpr (WantsDisturbance<std::remove_cvref_t<Sink>>) smp.tau_w = Disturbance(t, smp.x);
+    using SinkType = std::remove_cvref_t<Sink>;
+    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
+      smp.tau_w = Disturbance(t, smp.x);
+    if constexpr (WantsTrueDisturbance<SinkType>)
+      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, Eigen::Vector3d::Zero(), 1.0);
     sink(std::as_const(smp));
     ++status.samples;
     // Open loop has no tracking task: only finiteness and velocity count.

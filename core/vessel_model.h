@@ -105,6 +105,20 @@ Vec6<T> VesselDerivative(const HullParamsT<T>& p, const Vec6<T>& x,
   return VesselDerivative(p, T(cos(x[2])), T(sin(x[2])), nu_b, tau_b);
 }
 
+// Earth-frame acceleration η̈ = J(ψ) ν̇ + J̇(ψ) ν, with ν̇ from eq. (9) and
+// J̇ = r ∂J/∂ψ (eq. (5) differentiated): what the ADRC channels ÿ_i = f_i +
+// b0 U_i see (SPEC §5). `tau_b` is the sum of control and environmental forces.
+template <typename T>
+Vec3<T> EarthAcceleration(const HullParamsT<T>& p, const T& cos_psi, const T& sin_psi,
+                          const Vec3<T>& nu_b, const Vec3<T>& tau_b) {
+  const Vec3<T> nu_dot = BodyAcceleration(p, nu_b, tau_b);
+  Vec3<T> eta_dd = RotateBodyToEarth(cos_psi, sin_psi, nu_dot);
+  const T& r = nu_b[2];
+  eta_dd[0] += r * (-sin_psi * nu_b[0] - cos_psi * nu_b[1]);
+  eta_dd[1] += r * (cos_psi * nu_b[0] - sin_psi * nu_b[1]);
+  return eta_dd;
+}
+
 // ½ νᵀ M ν; conserved when D = 0 and τ = 0 because νᵀ C(ν) ν = 0.
 template <typename T>
 T KineticEnergy(const HullParamsT<T>& p, const Vec3<T>& nu_b) {
