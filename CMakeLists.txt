@@ -35,6 +35,10 @@ include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(optimizers)
+# Always: it holds the observer-bench engine (usvtune_bench) that io and
+# `usvtune bench` use; the Google Benchmark programs in it follow
+# USVTUNE_BUILD_BENCHMARKS.
+add_subdirectory(benchmarks)
 if(USVTUNE_BUILD_APPS)
   add_subdirectory(apps)
 endif()
@@ -42,10 +46,6 @@ if(USVTUNE_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(USVTUNE_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED CONFIG)
-  add_subdirectory(benchmarks)
 endif()
 
 include(CMakePackageConfigHelpers)

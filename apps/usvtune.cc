@@ -5,6 +5,7 @@
 #include <iostream>
 #include <vector>
 
+#include "apps/bench_command.h"
 #include "apps/exit_codes.h"
 #include "apps/simulate_command.h"
 #include "apps/subcommand.h"
@@ -29,7 +30,8 @@ int main(int argc, char** argv) {
 
   // Later subcommands (tune, identify, bench) register here.
   std::vector<Subcommand> commands = {AddSimulateCommand(app),
-                                      AddTuneCommand(app)};
+                                      AddTuneCommand(app),
+                                      AddBenchCommand(app)};
 
   try {
     app.parse(argc, argv);

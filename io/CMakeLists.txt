@@ -3,6 +3,8 @@
 include(GNUInstallDirs)
 add_library(usvtune_io
   atomic_file.cc
+  bench_config_reader.cc
+  bench_report_writer.cc
   closest_match.cc
   config_overrides.cc
   config_reader.cc
@@ -11,7 +13,8 @@ add_library(usvtune_io
   json_reader.cc
   run_log_writer.cc
   summary_writer.cc
-  tune_config_reader.cc)
+  tune_config_reader.cc
+  tuned_gains_reader.cc)
 add_library(usvtune::io ALIAS usvtune_io)
 target_include_directories(usvtune_io PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
@@ -19,6 +22,8 @@ target_include_directories(usvtune_io PUBLIC
 target_link_libraries(usvtune_io PUBLIC usvtune::core nlohmann_json::nlohmann_json)
 # tune_config_reader fills the optimizers' option structs.
 target_link_libraries(usvtune_io PUBLIC usvtune::optimizers)
+# bench_config_reader fills the bench engine's run list.
+target_link_libraries(usvtune_io PUBLIC usvtune_bench)
 target_compile_features(usvtune_io PUBLIC cxx_std_20)
 usvtune_warnings(usvtune_io)
 install(TARGETS usvtune_io EXPORT usvtuneTargets)

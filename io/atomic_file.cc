@@ -16,7 +16,8 @@ std::string Errno() { return std::strerror(errno); }
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+AtomicFile::AtomicFile(std::string path, Durability durability)
+    : path_(std::move(path)), durability_(durability) {
   namespace fs = std::filesystem;
   const fs::path target(path_);
   if (target.filename().empty()) throw OutputError(path_ + ": not a file name");
@@ -65,7 +66,8 @@ void AtomicFile::Commit() {
   }
   // Sync the content before the rename, so a crash cannot leave the new
   // name pointing at an empty file.
-  if (const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+  if (const int fd = durability_ == Durability::kSync ? ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC) : -1;
+      fd >= 0) {
     ::fsync(fd);
     ::close(fd);
   }

@@ -20,7 +20,14 @@ class AtomicFile {
  public:
   // Creates the temporary next to `path`; throws OutputError when the
   // directory is missing or not writable.
-  explicit AtomicFile(std::string path);
+  // kSync (the default) fsyncs the content before the rename, so that a
+  // crash cannot leave the name on an empty file. kNoSync keeps the
+  // all-or-nothing rename but leaves the flush to the kernel: for bulk
+  // outputs (the bench's per-run logs, ~170 MB) whose syncing would take
+  // longer than computing them.
+  enum class Durability { kSync, kNoSync };
+
+  explicit AtomicFile(std::string path, Durability durability = Durability::kSync);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -37,6 +44,7 @@ class AtomicFile {
   std::string path_, temp_;
   std::ofstream out_;
   bool committed_ = false;
+  Durability durability_;
 };
 
 // Convenience: the whole content at once.

@@ -1,0 +1,223 @@
+// `usvtune bench` through the real binary: the output directory of
+// docs/cli_reference.md, its numbers against `usvtune simulate` on the same
+// settings, tuned gains, thread-count independence, the plotting-unavailable
+// path, and config errors that exit 2 writing nothing. Every run is short
+// (T = 4 s), so the whole file takes about a second.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/csv_table.h"
+#include "tests/cli_test_util.h"
+
+namespace usvtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::Slurp;
+using Result = testing::CliResult;
+
+const std::string kConfigs = std::string(USVTUNE_SOURCE_DIR) + "/configs";
+
+// The paper scenario, shortened: T = 4 s, steady window from 2 s, started
+// on the reference so that every variant stays stable.
+const char* kScenario = R"({
+  "vessel": {"preset": "paper", "plant_scale": 1.2},
+  "disturbance": [
+    {"type": "sinusoid", "amplitude": [3, 3, 1], "omega": 1, "phase": [0, -1.0471975511965976, 0]},
+    {"type": "bias", "value": [0, 0, 3]}
+  ],
+  "reference": {"type": "paper"},
+  "controller": {"type": "adrc", "observer": "HESO", "omega0": 10, "omegac": 2, "omegad": 1},
+  "sim": {"T": 4, "Ts": 0.01, "steady_start": 2,
+          "initial_state": [0, 10, 0.09999833334166665, 0.5, 0, 0]}
+})";
+
+// Two variants on two scenarios, one of them noisy.
+std::string SmallBench() {
+  return std::string(R"({"base": "scenario.json", "variants": ["LESO", "HESO"],
+    "scenarios": [{"name": "calm"},
+                  {"name": "noisy", "config": {"noise": {"std": [0.01, 0.01, 0.001], "seed": 3}}}]})");
+}
+
+// results.csv as (scenario, variant, channel, metric) → value text.
+std::map<std::string, std::string> ReadResults(const fs::path& file) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(Slurp(file));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "scenario,variant,channel,metric,value");
+  while (std::getline(in, line)) {
+    const std::size_t last = line.rfind(',');
+    out[line.substr(0, last)] = line.substr(last + 1);
+  }
+  return out;
+}
+
+class CliBench : public testing::CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    WriteWork("scenario.json", kScenario);
+    WriteWork("bench.json", SmallBench());
+  }
+};
+
+TEST_F(CliBench, WritesTheDirectoryAndAgreesWithSimulate) {
+  const Result r = RunLine("bench --config bench.json --out out --no-plots --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+  for (const char* f : {"report.md", "results.csv", "bench.json", "logs/calm/LESO.csv",
+                        "logs/calm/HESO.csv", "logs/noisy/LESO.csv", "logs/noisy/HESO.csv"})
+    EXPECT_TRUE(fs::is_regular_file(Work("out") / f)) << f;
+  EXPECT_FALSE(fs::exists(Work("out") / "figures"));  // --no-plots
+
+  const std::map<std::string, std::string> results = ReadResults(Work("out/results.csv"));
+  // 2 scenarios × 2 variants × 3 channels × (8 metrics + stable).
+  EXPECT_EQ(results.size(), 2u * 2u * 3u * 9u);
+
+  for (const std::string variant : {"LESO", "HESO"}) {
+    SCOPED_TRACE(variant);
+    const Result s = RunLine("simulate --config scenario.json --set controller.observer=" +
+                             variant + " --out sim.csv --summary sim.json --quiet");
+    ASSERT_EQ(s.status, 0) << s.err;
+    const json summary = json::parse(Slurp(Work("sim.json")));
+    for (const char* ch : {"x", "y", "psi"}) {
+      const std::string key = "calm," + variant + "," + ch + ",";
+      EXPECT_EQ(results.at(key + "stable"), "1");
+      // 17 significant digits on both sides: the same double.
+      for (const char* m : {"max_steady_error", "rms_error", "iae", "effort"})
+        EXPECT_EQ(std::stod(results.at(key + m)), summary["channels"][ch][m].get<double>())
+            << ch << " " << m;
+      EXPECT_EQ(results.at(key + "noise_gain"), "nan");  // no noise
+      EXPECT_EQ(results.at("noisy," + variant + "," + ch + ",stable"), "1");
+      EXPECT_NE(results.at("noisy," + variant + "," + ch + ",noise_gain"), "nan");
+    }
+    // The log: the simulate columns, to the character, then f_x, f_y, f_n.
+    std::istringstream bench_log(Slurp(Work("out/logs/calm/" + variant + ".csv")));
+    std::istringstream sim_log(Slurp(Work("sim.csv")));
+    std::string a, b;
+    std::getline(bench_log, a);
+    std::getline(sim_log, b);
+    EXPECT_EQ(a, b + ",f_x,f_y,f_n");
+    long rows = 0;
+    while (std::getline(sim_log, b)) {
+      ASSERT_TRUE(std::getline(bench_log, a));
+      ASSERT_EQ(a.substr(0, b.size() + 1), b + ",") << "row " << rows;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 401);
+    EXPECT_FALSE(std::getline(bench_log, a));
+  }
+
+  const json manifest = json::parse(Slurp(Work("out/bench.json")));
+  ASSERT_EQ(manifest["scenarios"].size(), 2u);
+  EXPECT_EQ(manifest["scenarios"][0]["name"], "calm");
+  EXPECT_EQ(manifest["scenarios"][0]["variants"], json({"LESO", "HESO"}));
+  EXPECT_EQ(manifest["scenarios"][0]["steady_start"], 2.0);
+  EXPECT_EQ(manifest["scenarios"][0]["Ts"], 0.01);
+  EXPECT_EQ(manifest["scenarios"][1]["noise_std"], json({0.01, 0.01, 0.001}));
+  EXPECT_EQ(manifest["scenarios"][0]["observer_form"], "current");
+
+  const std::string report = Slurp(Work("out/report.md"));
+  EXPECT_NE(report.find("## Scenario `calm`"), std::string::npos);
+  EXPECT_NE(report.find("| ADRC1 (LESO) |"), std::string::npos);
+  EXPECT_NE(report.find("| ADRC3 (HESO) |"), std::string::npos);
+}
+
+TEST_F(CliBench, ResultsDoNotDependOnTheThreadCount) {
+  ASSERT_EQ(RunLine("bench --config bench.json --out one --no-plots --quiet --threads 1").status, 0);
+  ASSERT_EQ(RunLine("bench --config bench.json --out three --no-plots --quiet --threads 3").status,
+            0);
+  EXPECT_EQ(Slurp(Work("one/results.csv")), Slurp(Work("three/results.csv")));
+  EXPECT_EQ(Slurp(Work("one/logs/noisy/HESO.csv")), Slurp(Work("three/logs/noisy/HESO.csv")));
+}
+
+TEST_F(CliBench, TunedGainsReplaceTheSharedOnes) {
+  WriteWork("tuned.json", R"({"variants": [
+    {"observer": "LESO", "gains": {"omega0": [20, 20, 20], "omegac": [1.5, 1.5, 1.5]}},
+    {"observer": "HESO", "gains": {"omega0": [15, 15, 15], "omegac": [2.5, 2.5, 2.5],
+                                   "omegad": [1.1, 1.1, 1.1]}}]})");
+  ASSERT_EQ(RunLine("bench --config bench.json --gains tuned.json --out out --no-plots --quiet")
+                .status,
+            0);
+  const std::map<std::string, std::string> results = ReadResults(Work("out/results.csv"));
+  const Result s = RunLine(
+      "simulate --config scenario.json --set controller.observer=HESO --set controller.omega0=15 "
+      "--set controller.omegac=2.5 --set controller.omegad=1.1 --summary sim.json --quiet");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const json summary = json::parse(Slurp(Work("sim.json")));
+  for (const char* ch : {"x", "y", "psi"})
+    EXPECT_EQ(std::stod(results.at(std::string("calm,HESO,") + ch + ",rms_error")),
+              summary["channels"][ch]["rms_error"].get<double>());
+  EXPECT_NE(Slurp(Work("out/report.md")).find("tuned, from `tuned.json`"), std::string::npos);
+}
+
+TEST_F(CliBench, MissingPlotScriptIsReportedOnceAndEverythingElseWritten) {
+  ::setenv("USVTUNE_PLOT_SCRIPT", (dir_ / "no_such_plot_bench.py").c_str(), 1);
+  const Result r = RunLine("bench --config bench.json --out out --quiet");
+  ::unsetenv("USVTUNE_PLOT_SCRIPT");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("plotting unavailable"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const char* f : {"report.md", "results.csv", "bench.json", "logs/calm/HESO.csv"})
+    EXPECT_TRUE(fs::is_regular_file(Work("out") / f)) << f;
+}
+
+// Each bad input: exit 2, a message naming the file and what is wrong, and
+// no output directory.
+struct BadCase {
+  std::string name, bench, flags, expected;
+};
+
+TEST_F(CliBench, ConfigErrorsExit2AndWriteNothing) {
+  const std::vector<BadCase> cases = {
+      {"unknown scenario key", R"({"base": "scenario.json", "scenarios": [{"nmae": "calm"}]})", "",
+       "bad.json: unknown key \"nmae\" in scenarios[0]; did you mean \"name\"?"},
+      {"unknown variant", R"({"base": "scenario.json", "variants": ["LESSO"],
+                              "scenarios": [{"name": "calm"}]})",
+       "", "bad.json: variants[0]: \"LESSO\" is not one of"},
+      {"unknown key inside a scenario config",
+       R"({"base": "scenario.json", "scenarios": [{"name": "calm", "config": {"controler": {}}}]})",
+       "", "bad.json: scenario \"calm\", variant \"LESO\": unknown key \"controler\" at top level; did you mean \"controller\"?"},
+      {"bad value inside a scenario",
+       R"({"base": "scenario.json", "scenarios": [{"name": "calm", "set": ["controller.omega0=-3"]}]})",
+       "", "controller.omega0: -3 must be > 0"},
+      {"unknown study scenario",
+       R"({"base": "scenario.json", "scenarios": [{"name": "calm"}],
+           "studies": {"omega0_sweep": {"scenario": "clam", "omega0": [5]}}})",
+       "", "studies.omega0_sweep.scenario: \"clam\" is not one of the scenarios (calm); did you mean \"calm\"?"},
+      {"comma in a label",
+       R"({"base": "scenario.json", "scenarios": [{"name": "calm"}],
+           "variants": [{"name": "HESO[1,2]", "controller": {"observer": "HESO", "omegad": [1, 2]}}]})",
+       "", "variants[0].name: \"HESO[1,2]\" must not contain commas"},
+      {"missing gains file", SmallBench(), "--gains missing.json",
+       "missing.json: no such gains file"},
+      {"gains file without the variant", SmallBench(), "--gains tuned.json",
+       "tuned.json: no tuned gains for HESO"},
+  };
+  WriteWork("tuned.json", R"({"variants": [
+    {"observer": "LESO", "gains": {"omega0": [20, 20, 20], "omegac": [1.5, 1.5, 1.5]}}]})");
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    WriteWork("bad.json", c.bench);
+    const Result r = RunLine("bench --config bad.json --out out --no-plots " + c.flags);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err << "\nexpected: " << c.expected;
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(Work("out")));
+  }
+}
+
+}  // namespace
+}  // namespace usvtune
