@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
@@ -175,8 +176,11 @@ int RunBench(const BenchFlags& flags) {
     return kExitFailure;
   }
   if (!flags.quiet) {
-    std::cout << "config: " << flags.config << " (" << c.runs.size() << " runs, main matrix "
-              << timing.matrix_s << " s, total " << timing.total_s << " s)\n"
+    char times[96];
+    std::snprintf(times, sizeof(times), "main matrix %.2f s, total %.2f s", timing.matrix_s,
+                  timing.total_s);
+    std::cout << "config: " << flags.config << " (" << c.runs.size() << " runs, " << times
+              << ")\n"
               << FormatBenchSummary(c, results) << "wrote " << (dir / "report.md").string()
               << ", results.csv, bench.json, logs/\n";
   }

@@ -1,0 +1,156 @@
+// The bench config reader (io/bench_config_reader.h): how scenarios,
+// variants, tuned gains and the studies become runs, and the shipped
+// configs/bench_paper.json. Nothing is simulated here.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "io/bench_config_reader.h"
+#include "io/json_path.h"
+#include "io/tuned_gains_reader.h"
+
+namespace usvtune {
+namespace {
+
+const std::string kBase = R"({"vessel": {"preset": "paper", "plant_scale": 1.2},
+  "reference": {"type": "paper"},
+  "controller": {"type": "adrc", "observer": "HESO", "omega0": 10, "omegac": 2, "omegad": 1},
+  "sim": {"T": 2, "Ts": 0.01}})";
+
+BenchConfig Load(const std::string& rest, const TunedGains* tuned = nullptr) {
+  return LoadBenchConfigText("{\"base\": " + kBase + ", " + rest + "}", "b.json", ".", {}, tuned);
+}
+
+TEST(BenchConfigReader, ScenariosTimesVariantsInOrder) {
+  const BenchConfig c = Load(R"("variants": ["GESO", "LESO"],
+    "scenarios": [{"name": "a"}, {"name": "b", "config": {"sim": {"Ts": 0.005}},
+                                  "set": ["controller.omegac=3"], "variants": ["NHESO"]}])");
+  ASSERT_EQ(c.runs.size(), 3u);
+  ASSERT_EQ(c.scenarios.size(), 2u);
+  EXPECT_EQ(c.scenarios[0].variants, (std::vector<std::string>{"GESO", "LESO"}));
+  EXPECT_EQ(c.scenarios[1].first_run, 2u);
+  EXPECT_EQ(c.runs[0].config.controller.adrc.observer, ObserverKind::kGeso);
+  EXPECT_EQ(c.runs[1].config.controller.adrc.observer, ObserverKind::kLeso);
+  const BenchRun& b = c.runs[2];
+  EXPECT_EQ(b.scenario, "b");
+  EXPECT_EQ(b.config.controller.adrc.observer, ObserverKind::kNheso);
+  EXPECT_EQ(b.config.sim.Ts, 0.005);                    // merged over the base
+  EXPECT_EQ(b.config.sim.T, 2.0);                       // kept from the base
+  EXPECT_EQ(b.config.controller.adrc.omegac[1], 3.0);  // set
+  EXPECT_EQ(b.steady_start, 1.0);                       // T / 2
+  EXPECT_TRUE(b.log);
+}
+
+TEST(BenchConfigReader, DefaultVariantsAreTheSixInTableOrder) {
+  const BenchConfig c = Load(R"("scenarios": [{"name": "a"}])");
+  EXPECT_EQ(c.scenarios[0].variants,
+            (std::vector<std::string>{"LESO", "GESO", "HESO", "NLESO", "NGESO", "NHESO"}));
+}
+
+TEST(BenchConfigReader, CustomVariantMergesItsController) {
+  const BenchConfig c = Load(R"("variants": [{"name": "HESO[1+2]",
+      "controller": {"observer": "HESO", "omegad": [1, 2], "omega0": 15}}],
+    "scenarios": [{"name": "a"}])");
+  const AdrcOptions& a = c.runs[0].config.controller.adrc;
+  EXPECT_EQ(c.runs[0].variant, "HESO[1+2]");
+  EXPECT_EQ(a.omegad[2], (std::vector<double>{1.0, 2.0}));
+  EXPECT_EQ(a.omega0[0], 15.0);
+  EXPECT_EQ(a.omegac[0], 2.0);
+}
+
+TEST(BenchConfigReader, TunedGainsReplaceTheSharedOnesButNotAVariantsOwn) {
+  const TunedGains tuned = ReadTunedGainsText(R"({"variants": [
+      {"observer": "HESO", "gains": {"omega0": [30, 31, 32], "omegac": [1, 1, 1],
+                                     "omegad": [0.5, 0.5, 0.5]}}]})",
+                                              "t.json");
+  const BenchConfig c = Load(R"("variants": ["HESO", {"name": "H2",
+      "controller": {"observer": "HESO", "omegad": [1, 2]}}], "scenarios": [{"name": "a"}])",
+                             &tuned);
+  EXPECT_EQ(c.gains, "t.json");
+  const AdrcOptions& h = c.runs[0].config.controller.adrc;
+  EXPECT_EQ(h.omega0, (std::array<double, 3>{30, 31, 32}));
+  EXPECT_EQ(h.omegad[0], (std::vector<double>{0.5}));
+  const AdrcOptions& h2 = c.runs[1].config.controller.adrc;
+  EXPECT_EQ(h2.omega0[2], 32.0);                            // tuned
+  EXPECT_EQ(h2.omegad[0], (std::vector<double>{1.0, 2.0}));  // its own
+  EXPECT_THROW(Load(R"("variants": ["LESO"], "scenarios": [{"name": "a"}])", &tuned), ConfigError);
+}
+
+TEST(BenchConfigReader, StudiesBecomeRunsAfterTheMainMatrix) {
+  const BenchConfig c = Load(R"("variants": ["LESO", "HESO"], "scenarios": [{"name": "a"}],
+    "studies": {
+      "harmonic": {"scenarios": ["a"], "variants": [
+          {"name": "H2", "controller": {"observer": "HESO", "omegad": [1, 2]}}, "HESO"]},
+      "omega0_sweep": {"scenario": "a", "omega0": [5, 20]},
+      "discretization": {"scenario": "a", "Ts": [0.001, 0.05], "forms": ["predictive"],
+                         "variants": ["GESO"]}})");
+  // Main: LESO, HESO and the harmonic study's H2 (HESO is there already).
+  EXPECT_EQ(c.scenarios[0].variants, (std::vector<std::string>{"LESO", "HESO", "H2"}));
+  EXPECT_EQ(c.harmonic_variants, (std::vector<std::string>{"H2", "HESO"}));
+  ASSERT_EQ(c.omega0_sweep.size(), 4u);
+  ASSERT_EQ(c.discretization.size(), 2u);
+  ASSERT_EQ(c.runs.size(), 3u + 4u + 2u);
+  for (const Omega0SweepPoint& p : c.omega0_sweep) {
+    EXPECT_GE(p.run, 3u);
+    EXPECT_FALSE(c.runs[p.run].log);
+    EXPECT_EQ(c.runs[p.run].config.controller.adrc.omega0[1], p.omega0);
+    EXPECT_EQ(c.runs[p.run].variant, p.variant);
+  }
+  EXPECT_EQ(c.omega0_sweep[1].variant, "LESO");
+  EXPECT_EQ(c.omega0_sweep[1].omega0, 20.0);
+  const BenchRun& d = c.runs[c.discretization[1].run];
+  EXPECT_EQ(d.config.sim.Ts, 0.05);
+  EXPECT_EQ(d.config.controller.adrc.form, ObserverForm::kPredictive);
+  EXPECT_EQ(d.config.controller.adrc.observer, ObserverKind::kGeso);
+}
+
+TEST(BenchConfigReader, ErrorsNameTheFileAndThePlace) {
+  const auto message = [](const std::string& rest) {
+    try {
+      Load(rest);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"("scenarios": [{"name": "a"}, {"name": "a"}])"),
+            "b.json: scenarios[1].name: \"a\" is used twice");
+  EXPECT_EQ(message(R"("scenarios": [])"), "b.json: scenarios: needs at least one scenario");
+  EXPECT_EQ(message(R"("scenarios": [{"name": "a"}], "studys": {})"),
+            "b.json: unknown key \"studys\" at top level; did you mean \"studies\"?");
+  EXPECT_EQ(message(R"("scenarios": [{"name": "a"}],
+                       "studies": {"discretization": {"scenario": "a", "Ts": [0.03]}})"),
+            "b.json: scenario \"a\", variant \"LESO\" (discretization at current, Ts = 0.03): "
+            "sim.T: 2 must be a whole number of periods sim.Ts = 0.03");
+}
+
+TEST(BenchConfigReader, ShippedBenchPaperConfig) {
+  const BenchConfig c =
+      LoadBenchConfigFile(std::string(USVTUNE_SOURCE_DIR) + "/configs/bench_paper.json");
+  std::vector<std::string> names;
+  for (const BenchScenarioInfo& s : c.scenarios) names.push_back(s.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"paper", "paper_noise", "waves", "wind_waves",
+                                             "saturated"}));
+  for (const BenchScenarioInfo& s : c.scenarios) {
+    SCOPED_TRACE(s.name);
+    const BenchRun& r = c.runs[s.first_run];
+    EXPECT_GE(s.variants.size(), 6u);
+    EXPECT_EQ(r.config.sim.T, 100.0);
+    EXPECT_EQ(s.steady_start, 50.0);
+  }
+  EXPECT_EQ(c.runs[c.scenarios[1].first_run].config.noise.std, Eigen::Vector3d(0.01, 0.01, 0.001));
+  EXPECT_TRUE(c.runs[c.scenarios[4].first_run].config.controller.adrc.tau_max.has_value());
+  EXPECT_EQ(c.harmonic_scenarios, (std::vector<std::string>{"paper", "waves"}));
+  EXPECT_FALSE(c.omega0_sweep.empty());
+  std::vector<double> ts;
+  for (const DiscretizationPoint& p : c.discretization)
+    if (std::find(ts.begin(), ts.end(), p.Ts) == ts.end()) ts.push_back(p.Ts);
+  for (double want : {0.001, 0.01, 0.05})
+    EXPECT_NE(std::find(ts.begin(), ts.end(), want), ts.end()) << want;
+}
+
+}  // namespace
+}  // namespace usvtune
