@@ -32,7 +32,7 @@ namespace usvtune {
 
 struct BenchRun {
   std::string scenario;       // scenario name
-  std::string variant;        // variant label: LESO … NHESO or e.g. "HESO[1,2]"
+  std::string variant;        // label: LESO … NHESO or e.g. "HESO[1+2]" (no commas)
   Scenario config;            // everything the run needs
   double steady_start = 0.0;  // start of the steady window [s]
   bool log = false;           // hand the samples to the log callback

@@ -6,7 +6,7 @@
 //     "base": "paper.json" | { a scenario config },   relative to this file
 //     "gains": "shared",                               the scenarios' own gains
 //                                                      (or `--gains tuned.json`)
-//     "variants": ["LESO", …, {"name": "HESO[1,2]",
+//     "variants": ["LESO", …, {"name": "HESO[1+2]",
 //                              "controller": {"observer": "HESO", "omegad": [1, 2]}}],
 //     "threads": n,                                    0: all cores
 //     "scenarios": [{"name": "paper", "config": {…}, "set": ["path=value", …],
