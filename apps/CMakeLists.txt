@@ -3,7 +3,8 @@ include(GNUInstallDirs)
 add_executable(usvtune
   usvtune.cc
   simulate_command.cc
-  tune_command.cc)
+  tune_command.cc
+  identify_command.cc)
 target_link_libraries(usvtune PRIVATE usvtune::io CLI11::CLI11)
 target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
 usvtune_warnings(usvtune)

@@ -61,7 +61,7 @@ Subcommand AddSimulateCommand(CLI::App& parent) {
   cmd->add_option("-o,--out", flags->out,
                   "Write the run log CSV here: one row per controller period, columns "
                   "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,"
-                  "fhat_x,fhat_y,fhat_n")
+                  "fhat_x,fhat_y,fhat_n,x_meas,y_meas,psi_meas")
       ->type_name("FILE");
   cmd->add_option("-s,--summary", flags->summary,
                   "Write the run summary JSON here: per-channel rms_error, max_steady_error, "

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/exit_codes.h"
+#include "apps/identify_command.h"
 #include "apps/simulate_command.h"
 #include "apps/subcommand.h"
 #include "apps/tune_command.h"
@@ -29,7 +30,8 @@ int main(int argc, char** argv) {
 
   // Later subcommands (tune, identify, bench) register here.
   std::vector<Subcommand> commands = {AddSimulateCommand(app),
-                                      AddTuneCommand(app)};
+                                      AddTuneCommand(app),
+                                      AddIdentifyCommand(app)};
 
   try {
     app.parse(argc, argv);

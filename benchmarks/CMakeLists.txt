@@ -10,3 +10,5 @@ endfunction()
 
 usvtune_benchmark(step_benchmark)
 usvtune_benchmark(tune_benchmark)
+usvtune_benchmark(identify_benchmark)
+target_link_libraries(identify_benchmark PRIVATE usvtune::identification)

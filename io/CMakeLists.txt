@@ -6,6 +6,9 @@ add_library(usvtune_io
   closest_match.cc
   config_overrides.cc
   config_reader.cc
+  hull_file.cc
+  ident_config_reader.cc
+  identification_log_reader.cc
   csv_table.cc
   json_path.cc
   json_reader.cc
@@ -23,3 +26,5 @@ target_compile_features(usvtune_io PUBLIC cxx_std_20)
 usvtune_warnings(usvtune_io)
 install(TARGETS usvtune_io EXPORT usvtuneTargets)
 install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/io FILES_MATCHING PATTERN "*.h")
+# The identification log, ident.json and hull.json readers and writer.
+target_link_libraries(usvtune_io PUBLIC usvtune::identification)

@@ -41,7 +41,8 @@ bool Contains(Keys keys, std::string_view key) {
 // lets it through so that a tune config also simulates as is.
 constexpr std::array<std::string_view, 7> kTopKeys = {"vessel",     "disturbance", "noise", "reference",
                                                       "controller", "sim",         "tune"};
-constexpr std::array<std::string_view, 3> kVesselKeys = {"preset", "params", "plant_scale"};
+constexpr std::array<std::string_view, 4> kVesselKeys = {"preset", "params", "plant_scale",
+                                                         "params_file"};
 constexpr std::array<std::string_view, 2> kPresets = {"paper", "cybership2"};
 
 constexpr std::array<std::string_view, 5> kDisturbanceTypes = {"bias", "sinusoid", "polynomial",
@@ -126,6 +127,30 @@ class ConfigReader {
     r_.CheckKeys(node, kVesselKeys);
     const int preset = r_.Choice(r_.Child(node, "preset"), kPresets, 0);
     HullParams nominal = *HullPreset(kPresets[preset]);
+
+    // A hull.json from `usvtune identify`: its "params" replace the preset's
+    // coefficients, and explicit `params` keys override them in turn.
+    const JsonNode params_file = r_.Child(node, "params_file");
+    if (params_file.present()) {
+      const fs::path given(r_.String(params_file, ""));
+      if (given.empty()) r_.Fail(params_file.path, "empty path");
+      const fs::path file =
+          fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+      try {
+        const json hull = ParseJsonStrict(ReadConfigFileText(file.string()), file.string());
+        const JsonReader h(file.string());
+        const JsonNode root = h.Root(hull);
+        h.ExpectObject(root, "an object (a hull.json written by usvtune identify)");
+        h.Require(root, "params");
+        const JsonNode hp = h.Child(root, "params");
+        h.ExpectObject(hp, "an object of hull coefficients (m11, …, Nrr)");
+        h.CheckKeys(hp, HullParams::kNames);
+        for (int i = 0; i < HullParams::kSize; ++i)
+          nominal[i] = h.Number(h.Child(hp, HullParams::kNames[i]), nominal[i], Bound::kPositive);
+      } catch (const ConfigError& e) {
+        r_.Fail(params_file.path, e.what());
+      }
+    }
 
     const JsonNode params = r_.Child(node, "params");
     r_.ExpectObject(params, "an object of hull coefficients (m11, …, Nrr)");

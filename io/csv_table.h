@@ -36,6 +36,8 @@ class CsvTable {
   const std::string& source() const { return source_; }
   const std::vector<std::string>& header() const { return header_; }
   std::size_t rows() const { return rows_.size(); }
+  // The 1-based source line of the header.
+  int header_line() const { return header_line_; }
   // The 1-based source line of data row `row` (for messages about values).
   int line(std::size_t row) const { return rows_[row].line; }
 

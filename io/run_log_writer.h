@@ -2,10 +2,13 @@
 // at t_k holds η(t_k), ν(t_k), the reference at t_k, τ_k, τ_w(t_k) and the
 // estimates ẑ_k"), with the columns
 //
-//   t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n
+//   t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n,
+//   x_meas,y_meas,psi_meas
 //
 // η earth frame [m, m, rad], ν body frame [m/s, m/s, rad/s], τ and τ_w body
 // frame [N, N, N m], f̂ earth-frame channel units [m/s², m/s², rad/s²].
+// The last three are the measured pose y_k = η(t_k) + N_k (SPEC §3), what a
+// sensor would have logged: an identification experiment reads them.
 // Numbers are printed with 17 significant digits, so they read back to the
 // same double.
 #pragma once
@@ -19,10 +22,11 @@
 
 namespace usvtune {
 
-inline constexpr int kRunLogColumns = 19;
+inline constexpr int kRunLogColumns = 22;
 inline constexpr std::array<std::string_view, kRunLogColumns> kRunLogHeader = {
     "t",     "x",     "y",     "psi",    "u",      "v",      "r",      "xd",     "yd",    "psid",
-    "tau_x", "tau_y", "tau_n", "tauw_x", "tauw_y", "tauw_n", "fhat_x", "fhat_y", "fhat_n"};
+    "tau_x", "tau_y", "tau_n", "tauw_x", "tauw_y", "tauw_n", "fhat_x", "fhat_y", "fhat_n",
+    "x_meas", "y_meas", "psi_meas"};
 
 using RunLogRow = std::array<double, kRunLogColumns>;
 

@@ -18,3 +18,18 @@ target_compile_features(usvtune_optimizers PUBLIC cxx_std_20)
 usvtune_warnings(usvtune_optimizers)
 install(TARGETS usvtune_optimizers EXPORT usvtuneTargets)
 install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/optimizers FILES_MATCHING PATTERN "*.h")
+
+# Hull identification (SPEC §9): multiple-shooting output error in Ceres,
+# on the same templated vessel model the simulator integrates.
+add_library(usvtune_identification
+  equation_error.cc
+  hull_identifier.cc
+  savitzky_golay.cc)
+add_library(usvtune::identification ALIAS usvtune_identification)
+target_include_directories(usvtune_identification PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>)
+target_link_libraries(usvtune_identification PUBLIC usvtune::core Ceres::ceres)
+target_compile_features(usvtune_identification PUBLIC cxx_std_20)
+usvtune_warnings(usvtune_identification)
+install(TARGETS usvtune_identification EXPORT usvtuneTargets)

@@ -24,7 +24,8 @@ using nlohmann::json;
 
 const std::string kPaperJson = std::string(USVTUNE_SOURCE_DIR) + "/configs/paper.json";
 constexpr const char* kHeader =
-    "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n";
+    "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n,"
+    "x_meas,y_meas,psi_meas";
 
 // Arguments are split on spaces (CliTest::RunLine): the source path must
 // not contain one.

@@ -1,0 +1,157 @@
+#include "apps/identify_command.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "apps/exit_codes.h"
+#include "io/atomic_file.h"
+#include "io/hull_file.h"
+#include "io/ident_config_reader.h"
+#include "io/identification_log_reader.h"
+#include "io/json_path.h"
+#include "optimizers/hull_identifier.h"
+
+namespace usvtune::cli {
+namespace {
+
+std::string Num(double x, const char* fmt = "%.6g") {
+  if (!std::isfinite(x)) return "-";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
+}
+
+std::string Pad(const std::string& s, std::size_t w) {
+  return s.size() >= w ? s + " " : s + std::string(w - s.size(), ' ');
+}
+
+std::string Table(const HullIdentificationResult& r, const std::vector<IdentificationLog>& logs) {
+  std::ostringstream o;
+  long samples = 0;
+  for (const IdentificationLog& l : logs) samples += static_cast<long>(l.size());
+  o << "identify: " << logs.size() << (logs.size() == 1 ? " log, " : " logs, ") << samples
+    << " samples (" << r.samples_estimation << " estimation, " << r.samples_validation
+    << " validation), " << r.summary.segments << " segments\n\n";
+  o << Pad("parameter", 11) << Pad("estimate", 13) << Pad("std", 12) << Pad("95% interval", 27)
+    << "flag\n";
+  for (int i = 0; i < HullParams::kSize; ++i) {
+    o << Pad(std::string(HullParams::kNames[i]), 11) << Pad(Num(r.theta[i]), 13)
+      << Pad(Num(r.std_dev[i], "%.3g"), 12)
+      << Pad("[" + Num(r.lower95[i]) + ", " + Num(r.upper95[i]) + "]", 27) << r.flag[i] << "\n";
+  }
+  if (r.has_bias) {
+    const char* dof[3] = {"bias_x", "bias_y", "bias_n"};
+    for (int i = 0; i < 3; ++i)
+      o << Pad(dof[i], 11) << Pad(Num(r.bias[i]), 13) << Pad(Num(r.bias_std[i], "%.3g"), 12)
+        << Pad("[" + Num(r.bias[i] - 1.959963984540054 * r.bias_std[i]) + ", " +
+                   Num(r.bias[i] + 1.959963984540054 * r.bias_std[i]) + "]",
+               27)
+        << "\n";
+  }
+  o << "\n" << Pad("channel", 11) << Pad("noise std", 14) << Pad("NRMSE est", 12) << "NRMSE val\n";
+  for (int c = 0; c < kIdentChannels; ++c) {
+    if (!r.used[c]) continue;
+    o << Pad(std::string(kIdentChannelNames[c]), 11)
+      << Pad(Num(r.noise_std[c], "%.3g") + (r.noise_estimated[c] ? " (est)" : ""), 14)
+      << Pad(Num(r.nrmse_estimation[c], "%.3g"), 12) << Num(r.nrmse_validation[c], "%.3g")
+      << "\n";
+  }
+  o << "\nceres: " << r.summary.BriefReport() << "\n";
+  if (!r.warnings.empty()) {
+    o << "warnings:\n";
+    for (const std::string& w : r.warnings) o << "  - " << w << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+Subcommand AddIdentifyCommand(CLI::App& parent) {
+  auto flags = std::make_shared<IdentifyFlags>();
+  CLI::App* cmd = parent.add_subcommand(
+      "identify",
+      "Identify the hull parameters m11 … Nrr (SPEC §9) from logged data: multiple-shooting "
+      "output error in Ceres, std, 95% intervals and correlations, hold-out validation.");
+  cmd->add_option("-l,--log", flags->logs,
+                  "Log CSV with t,tau_x,tau_y,tau_n and x,y,psi and/or u,v,r (a `simulate --out` "
+                  "log works); repeatable: several logs are fitted jointly with one θ")
+      ->required()
+      ->type_name("FILE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("-c,--config", flags->config,
+                  "Identification config JSON (docs/config_reference.md, \"identify config\"); "
+                  "default: every key at its default")
+      ->type_name("FILE");
+  cmd->add_option("--set", flags->sets,
+                  "Override one ident config value (PATH=VALUE, as for simulate); repeatable")
+      ->type_name("PATH=VALUE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("-o,--out", flags->out,
+                  "Write hull.json here: θ, std, 95% intervals, correlations, NRMSE, the Ceres "
+                  "run, warnings; usable as vessel.params_file")
+      ->type_name("FILE");
+  cmd->add_flag("-q,--quiet", flags->quiet, "Do not print the table on stdout");
+  cmd->footer(
+      "A bad config or log exits with status 2 and writes nothing; hull.json is written "
+      "atomically.");
+  return {cmd, [flags] { return RunIdentify(*flags); }};
+}
+
+int RunIdentify(const IdentifyFlags& flags) {
+  const char* kPrefix = "usvtune identify: error: ";
+  std::optional<IdentConfig> config;
+  std::vector<IdentificationLog> logs;
+  try {
+    config = LoadIdentConfigFile(flags.config, flags.sets);
+    for (const std::string& path : flags.logs) logs.push_back(ReadIdentificationLog(path, config->log));
+  } catch (const ConfigError& e) {
+    std::cerr << kPrefix << e.what() << "\n";
+    return kExitUsage;
+  } catch (const CsvError& e) {
+    std::cerr << kPrefix << e.what() << "\n";
+    return kExitUsage;
+  }
+  std::optional<AtomicFile> out;
+  try {
+    if (!flags.out.empty()) out.emplace(flags.out);
+  } catch (const OutputError& e) {
+    std::cerr << kPrefix << e.what() << "\n";
+    return kExitFailure;
+  }
+  // Ceres reports through glog: a rank-deficient covariance or a rejected
+  // trial step would print a warning to stderr. Our own warnings say it.
+  FLAGS_minloglevel = google::GLOG_ERROR;
+  HullIdentificationResult result;
+  try {
+    result = IdentifyHull(logs, config->identifier);
+  } catch (const std::invalid_argument& e) {
+    // What the readers cannot see: no channel to fit left, and the like.
+    std::cerr << kPrefix << e.what() << "\n";
+    return kExitUsage;
+  }
+  try {
+    if (out) {
+      out->stream() << HullResultJson(result, flags.logs, config->resolved).dump(2) << "\n";
+      out->Commit();
+    }
+  } catch (const OutputError& e) {
+    std::cerr << kPrefix << e.what() << "\n";
+    return kExitFailure;
+  }
+  if (!flags.quiet) {
+    std::cout << Table(result, logs);
+    if (out) std::cout << "wrote " << flags.out << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace usvtune::cli

@@ -1,0 +1,110 @@
+// Hull identification speed (SPEC §9, optimizers/hull_identifier.h): the
+// issue's case, 12,000 noisy samples (120 s at 100 Hz, all six channels,
+// the issue's noise, σ estimated: two fits) — target under 2 s — and the
+// growth with the log length (20, 60, 120, 600 s). Plus the larger version
+// of the interval-calibration test: the 95 % coverage over many seeded
+// draws. Logs are made before timing starts.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "optimizers/hull_identifier.h"
+#include "tests/identification_log_maker.h"
+
+namespace usvtune {
+namespace {
+
+using testing::ExperimentSpec;
+
+const IdentificationLog& NoisyLog(double T, double Ts) {
+  static std::map<std::pair<double, double>, IdentificationLog> cache;
+  auto it = cache.find({T, Ts});
+  if (it == cache.end()) {
+    ExperimentSpec spec;
+    spec.T = T;
+    spec.Ts = Ts;
+    spec.noise = testing::IssueNoise();
+    spec.noise_seed = 42;
+    it = cache.emplace(std::make_pair(T, Ts), testing::MakeExperimentLog(spec)).first;
+  }
+  return it->second;
+}
+
+void Report(benchmark::State& state, const HullIdentificationResult& r, std::size_t samples) {
+  const HullParams truth = Cybership2Hull();
+  double worst = 0.0;
+  for (int i = 0; i < HullParams::kSize; ++i)
+    worst = std::max(worst, std::abs(r.theta[i] / truth[i] - 1.0));
+  state.counters["samples"] = double(samples);
+  state.counters["iterations"] = r.summary.iterations;
+  state.counters["fits"] = r.summary.fits;
+  state.counters["segments"] = r.summary.segments;
+  state.counters["solver_s"] = r.summary.solver_time_s;
+  state.counters["max_rel_err"] = worst;
+}
+
+// Args: log length [s]; 100 Hz.
+void BM_IdentifyNoisy100Hz(benchmark::State& state) {
+  const IdentificationLog& log = NoisyLog(double(state.range(0)), 0.01);
+  HullIdentifierOptions o;
+  o.threads = 2;
+  HullIdentificationResult r;
+  for (auto _ : state) {
+    r = IdentifyHull({log}, o);
+    benchmark::DoNotOptimize(r.theta.m11);
+  }
+  Report(state, r, log.size());
+}
+BENCHMARK(BM_IdentifyNoisy100Hz)
+    ->Arg(20)->Arg(60)->Arg(120)->Arg(600)
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+
+// Same, one thread: what the second core buys.
+void BM_IdentifyNoisy100HzOneThread(benchmark::State& state) {
+  const IdentificationLog& log = NoisyLog(double(state.range(0)), 0.01);
+  HullIdentifierOptions o;
+  o.threads = 1;
+  HullIdentificationResult r;
+  for (auto _ : state) {
+    r = IdentifyHull({log}, o);
+    benchmark::DoNotOptimize(r.theta.m11);
+  }
+  Report(state, r, log.size());
+}
+BENCHMARK(BM_IdentifyNoisy100HzOneThread)->Arg(120)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Interval calibration at scale: 100 seeded draws of a 60 s, 10 Hz log.
+void BM_IntervalCoverage(benchmark::State& state) {
+  const HullParams truth = Cybership2Hull();
+  const int draws = static_cast<int>(state.range(0));
+  int inside = 0, total = 0, per_param[HullParams::kSize] = {};
+  for (auto _ : state) {
+    inside = total = 0;
+    for (int& p : per_param) p = 0;
+    for (int d = 0; d < draws; ++d) {
+      ExperimentSpec spec;
+      spec.noise = testing::IssueNoise();
+      spec.noise_seed = 1000 + d;
+      const HullIdentificationResult r =
+          IdentifyHull({testing::MakeExperimentLog(spec)}, HullIdentifierOptions{});
+      for (int i = 0; i < HullParams::kSize; ++i, ++total) {
+        const bool in = r.lower95[i] <= truth[i] && truth[i] <= r.upper95[i];
+        inside += in;
+        per_param[i] += in;
+      }
+    }
+  }
+  state.counters["coverage"] = double(inside) / total;
+  for (int i = 0; i < HullParams::kSize; ++i)
+    state.counters[std::string("cov_") + std::string(HullParams::kNames[i])] =
+        double(per_param[i]) / draws;
+}
+BENCHMARK(BM_IntervalCoverage)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+}  // namespace usvtune
+
+BENCHMARK_MAIN();

@@ -1,0 +1,106 @@
+// Hull identification (SPEC §9): θ = [m11, m22, m33, Xu, Yv, Nr, Xuu, Yvv,
+// Nrr] (and optionally a constant force bias b per DOF) from one or more
+// logs of (t, τ, some of x, y, ψ, u, v, r), by output error with multiple
+// shooting in Ceres:
+//
+//   1. equation-error least squares on smoothed derivatives (equation_error.h)
+//      gives the start;
+//   2. each log's estimation part (all but the last `holdout_fraction`) is cut
+//      into segments of `segment_length_s`; each segment's initial [η; ν] is
+//      a free parameter (components nothing observes are held);
+//   3. Ceres minimizes Σ ((x̂ − z)/σ)² + continuity terms with σ_cont =
+//      `continuity_std_ratio` σ (shooting_residual.h), θ in log scale;
+//   4. a channel whose noise std is not given gets σ̂ from the residuals of a
+//      first fit (degrees of freedom counted), and the problem is refitted;
+//   5. ceres::Covariance of log θ at the optimum (σ̂ in the weights, so no
+//      guessed scale enters) gives std, 95 % intervals and correlations;
+//   6. simulated-versus-logged NRMSE per channel on the estimation and the
+//      hold-out parts.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/vessel_model.h"
+#include "optimizers/equation_error.h"
+#include "optimizers/identification_data.h"
+#include "optimizers/shooting_residual.h"
+
+namespace usvtune {
+
+struct HullIdentifierOptions {
+  double segment_length_s = 5.0;   // multiple-shooting segment [s]
+  double holdout_fraction = 0.2;   // last part of each log kept for validation, [0, 0.9]
+  int substeps = 1;                // RK4 steps per sample interval
+  // A value holds that parameter fixed; θ index order of HullParams::kNames.
+  std::array<std::optional<double>, HullParams::kSize> fixed;
+  // A value replaces the equation-error start for that parameter.
+  std::array<std::optional<double>, HullParams::kSize> initial;
+  bool estimate_bias = false;  // a constant force bias per DOF [N, N, N m]
+  // Channels to fit ([x, y, ψ, u, v, r]); a channel must also be in the log.
+  std::array<bool, kIdentChannels> use{true, true, true, true, true, true};
+  // Given noise std per channel [m, m, rad, m/s, m/s, rad/s]; the others
+  // are estimated from the residuals of a first fit.
+  std::array<std::optional<double>, kIdentChannels> noise_std;
+  double continuity_std_ratio = 0.1;  // σ_cont / σ (SPEC §9 default: a tenth)
+  IdentLoss loss = IdentLoss::kNone;
+  double loss_scale = 3.0;  // δ of the robust loss [σ]
+  int max_iterations = 100;  // per fit
+  int threads = 2;
+  double function_tolerance = 1e-10, parameter_tolerance = 1e-10, gradient_tolerance = 1e-12;
+  SmoothingOptions smoothing;
+  double warn_relative_std = 0.5;   // warn above this std/θ
+  double warn_correlation = 0.95;   // warn above this |correlation|
+
+  bool IsValid(std::string* error) const;
+  // The fewest samples a log needs at sampling period Ts: one whole segment
+  // in the estimation part, plus the hold-out.
+  std::size_t MinimumSamples(double Ts) const;
+};
+
+struct HullIdentificationSummary {
+  enum class Status { kConverged, kNoConvergence, kFailure };
+  Status status = Status::kFailure;
+  std::string termination;  // Ceres' termination type of the final fit
+  std::string message;      // Ceres' message
+  int iterations = 0;       // over all fits
+  int fits = 0;             // 1, or 2 with noise std re-estimation
+  double time_s = 0.0;      // wall time of the whole identification
+  double solver_time_s = 0.0;
+  double initial_cost = 0.0, final_cost = 0.0;  // of the final fit (½ Σ r²)
+  int segments = 0;
+  long residuals = 0, parameters = 0;
+  bool covariance_ok = false;
+  std::string BriefReport() const;
+};
+
+struct HullIdentificationResult {
+  HullParams theta;    // estimate
+  HullParams initial;  // equation-error start (after `initial` overrides)
+  std::array<bool, HullParams::kSize> fixed{};
+  std::array<double, HullParams::kSize> std_dev{};     // NaN when the covariance failed
+  std::array<double, HullParams::kSize> lower95{}, upper95{};
+  std::array<std::string, HullParams::kSize> flag;     // "", "fixed", "poorly excited", "correlated"
+  Eigen::Matrix<double, 9, 9> correlation = Eigen::Matrix<double, 9, 9>::Identity();
+  bool has_bias = false;
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero(), bias_std = Eigen::Vector3d::Zero();
+  std::array<bool, kIdentChannels> used{};               // channels fitted
+  std::array<double, kIdentChannels> noise_std{};        // σ used in the final weights
+  std::array<bool, kIdentChannels> noise_estimated{};
+  // RMSE / std of the logged channel, pooled over logs; NaN when unused
+  // or (validation) without hold-out.
+  std::array<double, kIdentChannels> nrmse_estimation{}, nrmse_validation{};
+  long samples_estimation = 0, samples_validation = 0;
+  std::vector<std::string> warnings;
+  HullIdentificationSummary summary;
+};
+
+// Throws std::invalid_argument for invalid options or logs (sizes,
+// ordering, no usable channel, too few samples).
+HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs,
+                                      const HullIdentifierOptions& options);
+
+}  // namespace usvtune

@@ -1,0 +1,130 @@
+// The identification log reader (io/identification_log_reader.h): which
+// channels a log gives, column mapping, ψ unwrapping, and each bad-input
+// class of the issue failing with the file, the line and the column.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "io/identification_log_reader.h"
+
+namespace usvtune {
+namespace {
+
+// Rows t = 0, 0.1, …; `cell(k, col)` gives the text of each cell.
+template <typename Cell>
+std::string Csv(const std::string& header, int rows, Cell cell) {
+  std::string s = header + "\n";
+  int cols = 1;
+  for (char ch : header) cols += ch == ',';
+  for (int k = 0; k < rows; ++k) {
+    for (int c = 0; c < cols; ++c) s += (c ? "," : "") + cell(k, c);
+    s += "\n";
+  }
+  return s;
+}
+
+std::string Regular(int k, int c) {
+  return c == 0 ? std::to_string(0.1 * k) : std::to_string(0.01 * (k + c));
+}
+
+// The message of the CsvError `text` raises.
+std::string ErrorOf(const std::string& text, const LogReadOptions& o = {}) {
+  try {
+    ParseIdentificationLog(text, "log.csv", o);
+  } catch (const CsvError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+bool Has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+TEST(IdentificationLogReader, SimulateHeaderGivesAllSixChannelsAndIgnoresTheRest) {
+  const std::string header =
+      "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n,"
+      "x_meas,y_meas,psi_meas";
+  const IdentificationLog log = ParseIdentificationLog(Csv(header, 5, Regular), "sim.csv", {});
+  EXPECT_EQ(log.size(), 5u);
+  for (bool m : log.measured) EXPECT_TRUE(m);
+  EXPECT_DOUBLE_EQ(log.z[2][3], std::stod(Regular(2, 4)));       // u is column 5
+  EXPECT_DOUBLE_EQ(log.tau_b[3][1], std::stod(Regular(3, 11)));  // tau_y is column 12
+}
+
+TEST(IdentificationLogReader, MappedColumnsAndPartialChannels) {
+  LogReadOptions o;
+  o.columns[0] = "x_meas";
+  o.required[0] = true;
+  const IdentificationLog log =
+      ParseIdentificationLog(Csv("t,x_meas,y,psi,tau_x,tau_y,tau_n,r", 4, Regular), "m.csv", o);
+  EXPECT_TRUE(log.has_positions());
+  EXPECT_FALSE(log.measured[3] || log.measured[4]);
+  EXPECT_TRUE(log.measured[5]);
+  EXPECT_DOUBLE_EQ(log.z[1][0], std::stod(Regular(1, 1)));
+  // A column the config names must exist.
+  const std::string e = ErrorOf(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 4, Regular), o);
+  EXPECT_TRUE(Has(e, "log.csv:1: missing column \"x_meas\"")) << e;
+}
+
+TEST(IdentificationLogReader, HeadingIsUnwrapped) {
+  // ψ logged wrapped into (−π, π]: a turn through π reads back continuous.
+  const auto cell = [](int k, int c) {
+    if (c == 0) return std::to_string(0.1 * k);
+    if (c == 3) return std::to_string(std::remainder(3.0 + 0.1 * k, 2 * std::numbers::pi));
+    return std::string("0");
+  };
+  const IdentificationLog log =
+      ParseIdentificationLog(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 5, cell), "w.csv", {});
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(log.z[k][2], 3.0 + 0.1 * k, 1e-5) << k;
+}
+
+TEST(IdentificationLogReader, MissingColumnNamesTheColumnAndTheHeaderLine) {
+  const std::string e = ErrorOf(Csv("t,x,y,psi,tau_x,tau_n", 4, Regular));
+  EXPECT_TRUE(Has(e, "log.csv:1: missing column \"tau_y\"")) << e;
+  const std::string g = ErrorOf(Csv("t,x,psi,u,v,tau_x,tau_y,tau_n", 4, Regular));
+  EXPECT_TRUE(Has(g, "log.csv:1:") && Has(g, "\"y\"") && Has(g, "\"r\"")) << g;
+}
+
+TEST(IdentificationLogReader, BadCellsNameLineAndColumn) {
+  for (const std::string bad : {"abc", "nan", "inf", "-Inf", ""}) {
+    const auto cell = [&](int k, int c) { return k == 2 && c == 2 ? bad : Regular(k, c); };
+    const std::string e = ErrorOf(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 5, cell));
+    // Header on line 1, row k on line k + 2.
+    EXPECT_TRUE(Has(e, "log.csv:4: column 3 \"y\"")) << bad << ": " << e;
+  }
+}
+
+TEST(IdentificationLogReader, TimeNotStrictlyIncreasing) {
+  const auto cell = [](int k, int c) {
+    return c == 0 ? std::to_string(0.1 * (k == 3 ? 2 : k)) : std::string("0");
+  };
+  const std::string e = ErrorOf(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 6, cell));
+  EXPECT_TRUE(Has(e, "log.csv:5: column 1 \"t\"") && Has(e, "strictly increasing")) << e;
+}
+
+TEST(IdentificationLogReader, IrregularSamplingBeyondTheTolerance) {
+  // A dropped sample: t jumps from 0.4 to 0.6.
+  const auto cell = [](int k, int c) {
+    return c == 0 ? std::to_string(0.1 * (k < 5 ? k : k + 1)) : std::string("0");
+  };
+  const std::string e = ErrorOf(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 10, cell));
+  EXPECT_TRUE(Has(e, "log.csv:7: column 1 \"t\"") && Has(e, "irregular sampling")) << e;
+  // Jitter within the tolerance passes.
+  LogReadOptions loose;
+  loose.sampling_tolerance = 1.5;
+  EXPECT_EQ(ErrorOf(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 10, cell), loose), "(no error)");
+}
+
+TEST(IdentificationLogReader, TooFewSamplesForTheSegment) {
+  LogReadOptions o;
+  o.minimum_samples = [](double Ts) { return static_cast<std::size_t>(std::lround(5.0 / Ts)) + 1; };
+  o.needs = "one 5 s segment";
+  const std::string e = ErrorOf(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 20, Regular), o);
+  EXPECT_TRUE(Has(e, "log.csv:21: column 1 \"t\"") && Has(e, "at least 51")) << e;
+}
+
+}  // namespace
+}  // namespace usvtune

@@ -1,0 +1,265 @@
+// Hull identification (SPEC §9, optimizers/hull_identifier.h) on seeded logs
+// made by the core simulator's open-loop mode (tests/identification_log_maker.h):
+// exact recovery from noise-free data, accuracy and interval coverage with
+// the issue's noise, calibration over seeded draws, the segment Jacobian
+// against central differences, fixed parameters, and the joint fit of two
+// logs that each excite only some DOFs.
+#include <gtest/gtest.h>
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <vector>
+
+#include "optimizers/hull_identifier.h"
+#include "optimizers/shooting_residual.h"
+#include "tests/identification_log_maker.h"
+#include "tests/test_util.h"
+
+namespace usvtune {
+namespace {
+
+using testing::ExperimentSpec;
+using testing::IssueNoise;
+using testing::MakeExperimentLog;
+using testing::RelNear;
+
+constexpr int P = HullParams::kSize;
+
+double RelError(const HullParams& a, const HullParams& b, int i) {
+  return std::abs(a[i] / b[i] - 1.0);
+}
+
+TEST(HullIdentification, NoiseFreeLogRecoversEveryParameterWithinHalfAPercent) {
+  // The identifier integrates the simulator's model with the simulator's
+  // RK4 step, so without noise the only residual is rounding: θ comes back
+  // essentially exactly, far inside the issue's 0.5 %.
+  const HullParams truth = Cybership2Hull();
+  const IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  const HullIdentificationResult r = IdentifyHull({log}, HullIdentifierOptions{});
+  EXPECT_EQ(r.summary.status, HullIdentificationSummary::Status::kConverged)
+      << r.summary.BriefReport();
+  for (int i = 0; i < P; ++i)
+    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+  // Simulated versus logged: the free runs reproduce the log to rounding.
+  for (int c = 0; c < kIdentChannels; ++c) {
+    EXPECT_LT(r.nrmse_estimation[c], 1e-6) << kIdentChannelNames[c];
+    EXPECT_LT(r.nrmse_validation[c], 1e-6) << kIdentChannelNames[c];
+  }
+}
+
+TEST(HullIdentification, NoisyLogMassesAndLinearDampingWithinFivePercent) {
+  // The issue's noise on all six channels, 120 s at 10 Hz; σ is estimated.
+  const HullParams truth = Cybership2Hull();
+  ExperimentSpec spec;
+  spec.T = 120.0;
+  spec.noise = IssueNoise();
+  spec.noise_seed = 11;
+  const IdentificationLog log = MakeExperimentLog(spec);
+  const HullIdentificationResult r = IdentifyHull({log}, HullIdentifierOptions{});
+  ASSERT_TRUE(r.summary.covariance_ok) << r.summary.BriefReport();
+  for (int i = 0; i < 6; ++i)
+    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.05)) << HullParams::kNames[i];
+  for (int i = 6; i < P; ++i) {
+    EXPECT_LE(r.lower95[i], truth[i]) << HullParams::kNames[i];
+    EXPECT_GE(r.upper95[i], truth[i]) << HullParams::kNames[i];
+  }
+  // The residual-based noise std: with ~1000 samples per channel its own
+  // relative std is about 1/√(2·1000) ≈ 2 %; 10 % leaves room for the fit.
+  const std::array<double, kIdentChannels> sigma = IssueNoise();
+  for (int c = 0; c < kIdentChannels; ++c) {
+    EXPECT_TRUE(r.noise_estimated[c]);
+    EXPECT_TRUE(RelNear(r.noise_std[c], sigma[c], 0.10)) << kIdentChannelNames[c];
+  }
+  // The hold-out is predicted by a free run: its error must stay a small
+  // fraction of the signal.
+  for (int c = 0; c < kIdentChannels; ++c) EXPECT_LT(r.nrmse_validation[c], 0.2);
+}
+
+TEST(HullIdentification, NinetyFivePercentIntervalsAreCalibrated) {
+  // 12 seeded noise draws on a short log: a calibrated 95 % interval holds
+  // the truth in 95 % of the 108 (parameter, draw) pairs; a count of 80 %
+  // or fewer would be 5 binomial standard deviations below that. The
+  // larger version is benchmarks/identify_benchmark.cc.
+  const HullParams truth = Cybership2Hull();
+  int inside = 0, total = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    ExperimentSpec spec;
+    spec.T = 40.0;
+    spec.noise = IssueNoise();
+    spec.noise_seed = 100 + seed;
+    const HullIdentificationResult r =
+        IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
+    ASSERT_TRUE(r.summary.covariance_ok) << "seed " << seed;
+    for (int i = 0; i < P; ++i, ++total)
+      inside += r.lower95[i] <= truth[i] && truth[i] <= r.upper95[i];
+  }
+  RecordProperty("coverage", testing::Sci(double(inside) / total));
+  EXPECT_GE(inside, 0.8 * total) << inside << " of " << total << " intervals hold the truth";
+}
+
+TEST(HullIdentification, SegmentJacobianMatchesCentralDifferences) {
+  ExperimentSpec spec;
+  spec.noise = IssueNoise();
+  const IdentificationLog log = MakeExperimentLog(spec);
+  ShootingWeights w;
+  const std::array<double, kIdentChannels> sigma = IssueNoise();
+  for (int c = 0; c < kIdentChannels; ++c) {
+    w.inv_sigma[c] = 1.0 / sigma[c];
+    w.inv_continuity[c] = 10.0 / sigma[c];
+  }
+  ShootingSegment seg;
+  seg.log = &log;
+  seg.i0 = 100;
+  seg.i1 = 150;
+  seg.has_next = true;
+  seg.used = {true, true, true, true, true, true};
+  seg.weights = &w;
+  using F = ShootingResidual<true, true>;
+  const int nr = seg.num_residuals();
+  ceres::AutoDiffCostFunction<F, ceres::DYNAMIC, 9, 3, 6, 6> cost(new F(seg), nr);
+
+  // A point away from the truth, so that no derivative vanishes by symmetry.
+  std::array<double, 9> th;
+  for (int i = 0; i < P; ++i) th[i] = std::log(1.1 * Cybership2Hull()[i]);
+  std::array<double, 3> b = {0.1, -0.05, 0.02};
+  std::array<double, 6> s0, s1;
+  for (int i = 0; i < 6; ++i) {
+    s0[i] = log.z[seg.i0][i] + 0.01;
+    s1[i] = log.z[seg.i1][i] - 0.01;
+  }
+  std::array<double*, 4> blocks = {th.data(), b.data(), s0.data(), s1.data()};
+  const std::array<int, 4> sizes = {9, 3, 6, 6};
+  std::vector<double> res(nr);
+  std::array<std::vector<double>, 4> jac;
+  std::array<double*, 4> jp;
+  for (int k = 0; k < 4; ++k) {
+    jac[k].resize(nr * sizes[k]);
+    jp[k] = jac[k].data();
+  }
+  ASSERT_TRUE(cost.Evaluate(blocks.data(), res.data(), jp.data()));
+  std::vector<double> rp(nr), rm(nr);
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < sizes[k]; ++j) {
+      double& x = blocks[k][j];
+      const double x0 = x, h = 1e-6 * std::max(1.0, std::abs(x0));
+      x = x0 + h;
+      ASSERT_TRUE(cost.Evaluate(blocks.data(), rp.data(), nullptr));
+      x = x0 - h;
+      ASSERT_TRUE(cost.Evaluate(blocks.data(), rm.data(), nullptr));
+      x = x0;
+      // Central difference: truncation O(h² f''') and rounding O(ε |r| / h),
+      // both below 1e-6 of the column's largest entry here.
+      double scale = 0.0;
+      for (int i = 0; i < nr; ++i) scale = std::max(scale, std::abs(jac[k][i * sizes[k] + j]));
+      for (int i = 0; i < nr; ++i) {
+        const double fd = (rp[i] - rm[i]) / (2 * h);
+        ASSERT_TRUE(RelNear(jac[k][i * sizes[k] + j], fd, 1e-6, std::max(scale, 1e-3)))
+            << "block " << k << " parameter " << j << " residual " << i;
+      }
+    }
+}
+
+TEST(HullIdentification, FixedParameterStaysFixed) {
+  // m33 held at a wrong value and Nr at its true one: both come back
+  // exactly as given, with zero std, while the others are still fitted.
+  const HullParams truth = Cybership2Hull();
+  const IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  HullIdentifierOptions o;
+  o.fixed[2] = 3.0;
+  o.fixed[5] = truth.Nr;
+  const HullIdentificationResult r = IdentifyHull({log}, o);
+  EXPECT_EQ(r.theta[2], 3.0);
+  EXPECT_EQ(r.theta[5], truth.Nr);
+  EXPECT_TRUE(r.fixed[2] && r.fixed[5]);
+  EXPECT_EQ(r.std_dev[2], 0.0);
+  EXPECT_EQ(r.flag[2], "fixed");
+  // The others moved from their start (they were fitted, to compensate).
+  int moved = 0;
+  for (int i = 0; i < P; ++i) moved += !r.fixed[i] && r.theta[i] != r.initial[i];
+  EXPECT_EQ(moved, P - 2);
+  // With the fixed values right, everything else is exact again.
+  o.fixed[2] = truth.m33;
+  const HullIdentificationResult ok = IdentifyHull({log}, o);
+  for (int i = 0; i < P; ++i) EXPECT_TRUE(RelNear(ok.theta[i], truth[i], 0.005));
+}
+
+TEST(HullIdentification, JointFitOfTwoPartialLogsBeatsEitherAlone) {
+  // Log A drives surge only (v = r = 0: sway and yaw parameters unseen);
+  // log B drives sway and yaw only (u = 0: m11, Xu, Xuu unseen in X, and
+  // m11 u r, (m22 − m11) u v vanish). Together they see everything.
+  const HullParams truth = Cybership2Hull();
+  ExperimentSpec a;
+  a.offset = {0.5, 0.0, 0.0};
+  a.amplitude = {1.0, 0.0, 0.0};
+  a.noise = IssueNoise();
+  a.noise_seed = 5;
+  ExperimentSpec b = a;
+  b.offset = {0.0, 0.0, 0.0};
+  b.amplitude = {0.0, 2.0, 0.5};
+  b.noise_seed = 6;
+  b.excitation_seed = 2;
+  const IdentificationLog la = MakeExperimentLog(a, "surge.csv");
+  const IdentificationLog lb = MakeExperimentLog(b, "sway_yaw.csv");
+  const auto error = [&](const HullIdentificationResult& r) {
+    double e = 0.0;
+    for (int i = 0; i < P; ++i) e += RelError(r.theta, truth, i);
+    return e;
+  };
+  const HullIdentifierOptions o;
+  const double ea = error(IdentifyHull({la}, o)), eb = error(IdentifyHull({lb}, o));
+  const HullIdentificationResult joint = IdentifyHull({la, lb}, o);
+  const double ej = error(joint);
+  RecordProperty("error_a", testing::Sci(ea));
+  RecordProperty("error_b", testing::Sci(eb));
+  RecordProperty("error_joint", testing::Sci(ej));
+  EXPECT_LT(ej, ea);
+  EXPECT_LT(ej, eb);
+  // And the joint fit is good in absolute terms: every parameter within 10 %.
+  for (int i = 0; i < P; ++i)
+    EXPECT_TRUE(RelNear(joint.theta[i], truth[i], 0.10)) << HullParams::kNames[i];
+}
+
+TEST(HullIdentification, PositionsOnlyLogIdentifiesTheHull) {
+  // Only the measured pose, as a real experiment often has: the velocities
+  // are free initial states and the kinematics carry them to x, y, ψ.
+  const HullParams truth = Cybership2Hull();
+  ExperimentSpec spec;
+  spec.measured = {true, true, true, false, false, false};
+  const HullIdentificationResult r = IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
+  for (int i = 0; i < P; ++i) EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+  EXPECT_TRUE(std::isnan(r.nrmse_validation[3]));  // u is not fitted
+}
+
+TEST(HullIdentification, ConstantForceBiasIsIdentified) {
+  // A log whose recorded τ misses a constant force (a current, a trim):
+  // with `estimate_bias` the bias comes back and θ stays right.
+  const HullParams truth = Cybership2Hull();
+  IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  const Eigen::Vector3d bias(0.2, -0.3, 0.05);
+  for (Eigen::Vector3d& tau : log.tau_b) tau -= bias;
+  HullIdentifierOptions o;
+  o.estimate_bias = true;
+  const HullIdentificationResult r = IdentifyHull({log}, o);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(RelNear(r.bias[i], bias[i], 1e-3)) << i;
+  for (int i = 0; i < P; ++i) EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+}
+
+TEST(HullIdentification, InvalidInputsThrowNamingTheProblem) {
+  IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  HullIdentifierOptions o;
+  o.segment_length_s = 100.0;  // 60 s log: not one segment in 80 % of it
+  try {
+    IdentifyHull({log}, o);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("too few"), std::string::npos) << e.what();
+  }
+  o = HullIdentifierOptions{};
+  o.holdout_fraction = 0.95;
+  EXPECT_THROW(IdentifyHull({log}, o), std::invalid_argument);
+  EXPECT_THROW(IdentifyHull({}, HullIdentifierOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace usvtune
