@@ -36,8 +36,13 @@ const IdentificationLog& NoisyLog(double T, double Ts) {
 void Report(benchmark::State& state, const HullIdentificationResult& r, std::size_t samples) {
   const HullParams truth = Cybership2Hull();
   double worst = 0.0;
+  int arg = 0;
   for (int i = 0; i < HullParams::kSize; ++i)
-    worst = std::max(worst, std::abs(r.theta[i] / truth[i] - 1.0));
+    if (std::abs(r.theta[i] / truth[i] - 1.0) > worst) {
+      worst = std::abs(r.theta[i] / truth[i] - 1.0);
+      arg = i;
+    }
+  state.SetLabel("worst: " + std::string(HullParams::kNames[arg]));
   state.counters["samples"] = double(samples);
   state.counters["iterations"] = r.summary.iterations;
   state.counters["fits"] = r.summary.fits;
@@ -54,7 +59,8 @@ void BM_IdentifyNoisy100Hz(benchmark::State& state) {
   HullIdentificationResult r;
   for (auto _ : state) {
     r = IdentifyHull({log}, o);
-    benchmark::DoNotOptimize(r.theta.m11);
+    double sink = r.summary.final_cost;
+    benchmark::DoNotOptimize(sink);
   }
   Report(state, r, log.size());
 }
@@ -70,7 +76,8 @@ void BM_IdentifyNoisy100HzOneThread(benchmark::State& state) {
   HullIdentificationResult r;
   for (auto _ : state) {
     r = IdentifyHull({log}, o);
-    benchmark::DoNotOptimize(r.theta.m11);
+    double sink = r.summary.final_cost;
+    benchmark::DoNotOptimize(sink);
   }
   Report(state, r, log.size());
 }
