@@ -163,9 +163,11 @@ class ShootingProblem {
   }
   Eigen::Vector3d bias_vector() const { return Eigen::Vector3d(bias_[0], bias_[1], bias_[2]); }
 
-  // Σ e² and counts per channel of the unweighted measurement residuals.
+  // Σ e² and counts per channel of the unweighted measurement residuals;
+  // with `abs`, also every |e| (for a median).
   void ResidualSums(std::array<double, kIdentChannels>* ss,
-                    std::array<double, kIdentChannels>* count) const {
+                    std::array<double, kIdentChannels>* count,
+                    std::array<std::vector<double>, kIdentChannels>* abs = nullptr) const {
     ss->fill(0.0);
     count->fill(0.0);
     const HullParams p = theta();
@@ -182,6 +184,7 @@ class ShootingProblem {
             const double e = x[k][c] - log.z[s.first + k][c];
             (*ss)[c] += e * e;
             (*count)[c] += 1;
+            if (abs) (*abs)[c].push_back(std::abs(e));
           }
     }
   }
@@ -406,13 +409,25 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   }
   const auto reestimate = [&] {
     std::array<double, kIdentChannels> ss, cnt;
-    sp.ResidualSums(&ss, &cnt);
-    // Unbiased for the whole problem: Σ e² / (n_c (1 − p / N)).
+    std::array<std::vector<double>, kIdentChannels> abs;
+    const bool robust = o.loss != IdentLoss::kNone;
+    sp.ResidualSums(&ss, &cnt, robust ? &abs : nullptr);
+    // Unbiased for the whole problem: Σ e² / (n_c (1 − p / N)). With a
+    // robust loss the scale must be robust too, or the outliers it is meant
+    // to discount would inflate σ̂ and hide themselves: 1.4826 · median |e|
+    // (the normal-consistent MAD), with the same degrees-of-freedom factor.
     const double dof = std::max(0.1, 1.0 - double(sp.free_parameters()) / double(measurements));
     for (int c = 0; c < kIdentChannels; ++c)
       if (res.noise_estimated[c] && cnt[c] > 0) {
-        const double floor = 1e-12 * std::max(1.0, std::sqrt(sigma[c] * sigma[c]));
-        sigma[c] = std::max(std::sqrt(ss[c] / (cnt[c] * dof)), floor);
+        const double floor = 1e-12 * std::max(1.0, sigma[c]);
+        double var = ss[c] / cnt[c];
+        if (robust) {
+          std::vector<double>& a = abs[c];
+          std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+          const double mad = 1.482602218505602 * a[a.size() / 2];
+          var = mad * mad;
+        }
+        sigma[c] = std::max(std::sqrt(var / dof), floor);
       }
     sp.SetNoiseStd(sigma, used_any);
   };

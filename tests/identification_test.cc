@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/random.h"
 #include "optimizers/hull_identifier.h"
 #include "optimizers/shooting_residual.h"
 #include "tests/identification_log_maker.h"
@@ -243,6 +244,39 @@ TEST(HullIdentification, ConstantForceBiasIsIdentified) {
   const HullIdentificationResult r = IdentifyHull({log}, o);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(RelNear(r.bias[i], bias[i], 1e-3)) << i;
   for (int i = 0; i < P; ++i) EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+}
+
+TEST(HullIdentification, RobustLossResistsOutliers) {
+  // A pose-only fit where 2 % of the x and y samples are 50 σ outliers (a
+  // GNSS glitch). The plain least squares is pulled by them; the Huber loss
+  // (δ = 3 σ̂, σ̂ from the median absolute residual) much less.
+  const HullParams truth = Cybership2Hull();
+  ExperimentSpec spec;
+  spec.T = 120.0;
+  spec.noise = IssueNoise();
+  spec.noise_seed = 21;
+  IdentificationLog log = MakeExperimentLog(spec);
+  Rng rng(77);
+  for (Vec6d& z : log.z)
+    if (rng.Uniform() < 0.02) {
+      z[0] += (rng.Uniform() < 0.5 ? -50 : 50) * spec.noise[0];
+      z[1] += (rng.Uniform() < 0.5 ? -50 : 50) * spec.noise[1];
+    }
+  const auto error = [&](const HullIdentificationResult& r) {
+    double e = 0.0;
+    for (int i = 0; i < P; ++i) e += RelError(r.theta, truth, i);
+    return e;
+  };
+  HullIdentifierOptions o;
+  o.use = {true, true, true, false, false, false};
+  const double plain = error(IdentifyHull({log}, o));
+  o.loss = IdentLoss::kHuber;
+  const HullIdentificationResult robust = IdentifyHull({log}, o);
+  RecordProperty("error_plain", testing::Sci(plain));
+  RecordProperty("error_huber", testing::Sci(error(robust)));
+  EXPECT_LT(error(robust), plain);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_TRUE(RelNear(robust.theta[i], truth[i], 0.05)) << HullParams::kNames[i];
 }
 
 TEST(HullIdentification, InvalidInputsThrowNamingTheProblem) {

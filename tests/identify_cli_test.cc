@@ -100,6 +100,20 @@ TEST_F(CliIdentify, ShippedExperimentEndToEnd) {
   }
 }
 
+TEST_F(CliIdentify, BadParamsFileIsAConfigError) {
+  WriteWork("use.json", R"({"vessel": {"params_file": "missing.json"}, "sim": {"T": 1}})");
+  Result r = RunLine("simulate --config use.json --summary s.json --quiet");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("vessel.params_file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  WriteWork("hull.json", R"({"params": {"m11": -1}})");
+  WriteWork("use.json", R"({"vessel": {"params_file": "hull.json"}, "sim": {"T": 1}})");
+  r = RunLine("simulate --config use.json --summary s.json --quiet");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("params.m11: -1 must be > 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Work("s.json")));
+}
+
 TEST_F(CliIdentify, TwoLogsAreFittedJointly) {
   MakeLog("a.csv");
   const Result b = RunLine("simulate --config " + kConfigs +
