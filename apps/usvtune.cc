@@ -7,6 +7,7 @@
 
 #include "apps/bench_command.h"
 #include "apps/exit_codes.h"
+#include "apps/identify_command.h"
 #include "apps/simulate_command.h"
 #include "apps/subcommand.h"
 #include "apps/tune_command.h"
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   // Later subcommands (tune, identify, bench) register here.
   std::vector<Subcommand> commands = {AddSimulateCommand(app),
                                       AddTuneCommand(app),
+                                      AddIdentifyCommand(app),
                                       AddBenchCommand(app)};
 
   try {
