@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/random.h"
@@ -219,6 +220,40 @@ TEST(HullIdentification, JointFitOfTwoPartialLogsBeatsEitherAlone) {
   // And the joint fit is good in absolute terms: every parameter within 10 %.
   for (int i = 0; i < P; ++i)
     EXPECT_TRUE(RelNear(joint.theta[i], truth[i], 0.10)) << HullParams::kNames[i];
+}
+
+TEST(HullIdentification, PoorlyExcitedParametersAreFlagged) {
+  // Surge barely driven (RMS 0.1 N, no offset: |u| ≲ 0.1 m/s), so Xuu |u| u
+  // is a few hundredths of a newton against the issue's noise. Measured
+  // relative stds at this seed: Xuu 0.15, Xu 0.046, Yv 0.052, every other
+  // coefficient below 0.01. With the threshold at 0.1 the warning must
+  // flag Xuu and only Xuu: it discriminates, it does not fire on all.
+  ExperimentSpec spec;
+  spec.offset = {0.0, 0.0, 0.0};
+  spec.amplitude = {0.1, 2.0, 0.5};
+  spec.noise = IssueNoise();
+  spec.noise_seed = 21;
+  HullIdentifierOptions o;
+  o.warn_relative_std = 0.1;
+  const HullIdentificationResult r = IdentifyHull({MakeExperimentLog(spec)}, o);
+  const int xuu = 6;
+  ASSERT_EQ(std::string(HullParams::kNames[xuu]), "Xuu");
+  for (int i = 0; i < P; ++i)
+    EXPECT_EQ(r.flag[i] == "poorly excited", i == xuu)
+        << HullParams::kNames[i] << ": relative std " << r.std_dev[i] / r.theta[i];
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned |= w.rfind("Xuu: relative std", 0) == 0;
+  EXPECT_TRUE(warned);
+
+  // Surge at 0.03 N: the Jacobian is numerically rank-deficient. No
+  // interval is invented: every std is NaN, and a warning says why.
+  spec.amplitude = {0.03, 2.0, 0.5};
+  const HullIdentificationResult weak = IdentifyHull({MakeExperimentLog(spec)}, o);
+  for (int i = 0; i < P; ++i) EXPECT_TRUE(std::isnan(weak.std_dev[i])) << HullParams::kNames[i];
+  bool rank = false;
+  for (const std::string& w : weak.warnings)
+    rank |= w.find("rank-deficient") != std::string::npos;
+  EXPECT_TRUE(rank);
 }
 
 TEST(HullIdentification, PositionsOnlyLogIdentifiesTheHull) {
