@@ -19,7 +19,10 @@ std::string Csv(const std::string& header, int rows, Cell cell) {
   int cols = 1;
   for (char ch : header) cols += ch == ',';
   for (int k = 0; k < rows; ++k) {
-    for (int c = 0; c < cols; ++c) s += (c ? "," : "") + cell(k, c);
+    for (int c = 0; c < cols; ++c) {
+      if (c) s += ',';
+      s += cell(k, c);
+    }
     s += "\n";
   }
   return s;
