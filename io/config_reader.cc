@@ -136,10 +136,7 @@ class ConfigReader {
     // coefficients, and explicit `params` keys override them in turn.
     const JsonNode params_file = r_.Child(node, "params_file");
     if (params_file.present()) {
-      const fs::path given(r_.String(params_file, ""));
-      if (given.empty()) r_.Fail(params_file.path, "empty path");
-      const fs::path file =
-          fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+      const fs::path file = FilePath(params_file);
       try {
         const json hull = ParseJsonStrict(ReadConfigFileText(file.string()), file.string());
         const JsonReader h(file.string());
@@ -301,10 +298,7 @@ class ConfigReader {
     if (o.type == ReferenceOptions::Type::kTable) {
       const JsonNode file_node = r_.Child(node, "file");
       if (!file_node.present()) r_.Fail(file_node.path, "a csv reference needs a \"file\"");
-      const fs::path given(r_.String(file_node, ""));
-      if (given.empty()) r_.Fail(file_node.path, "empty path");
-      const fs::path file =
-          fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+      const fs::path file = FilePath(file_node);
       o.table = ReadReferenceTable(file_node.path, file.string());
       out["file"] = file.string();
       return;
@@ -487,10 +481,7 @@ class ConfigReader {
                                      "and \"excitation\"; ") +
                              (csv.present() ? "both are given" : "neither is given"));
     if (csv.present()) {
-      const fs::path given(r_.String(csv, ""));
-      if (given.empty()) r_.Fail(csv.path, "empty path");
-      const fs::path file =
-          fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+      const fs::path file = FilePath(csv);
       o.schedule = ReadSchedule(csv.path, file.string());
       out["input_csv"] = file.string();
       return;
@@ -565,6 +556,14 @@ class ConfigReader {
                             {"velocity_bound", s.velocity_bound},
                             {"initial_state", ToJson(s.initial_state)},
                             {"steady_start", out_.steady_start}};
+  }
+
+  // A file named in the config: relative paths are relative to the config
+  // file's directory, so a config and its data move together.
+  fs::path FilePath(const JsonNode& node) const {
+    const fs::path given(r_.String(node, ""));
+    if (given.empty()) r_.Fail(node.path, "empty path");
+    return fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
   }
 
   JsonReader r_;
