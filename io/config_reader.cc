@@ -89,6 +89,16 @@ constexpr std::array<std::string_view, 2> kExcitationTypes = {"multisine", "chir
 constexpr std::array<std::string_view, 7> kSimKeys = {
     "T", "Ts", "substeps", "error_bound", "velocity_bound", "initial_state", "steady_start"};
 
+// `t`, the table's "t" column, must increase strictly: the time base of
+// both the open-loop input_csv and the csv reference.
+void CheckStrictlyIncreasing(const CsvTable& table, const std::vector<double>& t) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] > t[i - 1]))
+      throw CsvError(table.source() + ":" + std::to_string(table.line(i)) + ": t = " +
+                     JsonReader::ShowNumber(t[i]) + " is not greater than the previous t = " +
+                     JsonReader::ShowNumber(t[i - 1]) + " (t must be strictly increasing)");
+}
+
 // A key that belongs to another variant of the same object (another
 // disturbance type, reference type or controller type) deserves a better
 // message than "unknown key".
@@ -331,11 +341,7 @@ class ConfigReader {
       if (t.size() < 4)
         throw CsvError(file + ": " + std::to_string(t.size()) +
                        " data rows; a csv reference needs at least 4 (a cubic spline)");
-      for (std::size_t i = 1; i < t.size(); ++i)
-        if (!(t[i] > t[i - 1]))
-          throw CsvError(file + ":" + std::to_string(table.line(i)) + ": t = " +
-                         JsonReader::ShowNumber(t[i]) + " is not greater than the previous t = " +
-                         JsonReader::ShowNumber(t[i - 1]) + " (t must be strictly increasing)");
+      CheckStrictlyIncreasing(table, t);
       std::vector<Eigen::Vector3d> r(t.size());
       double turns = 0.0;
       for (std::size_t i = 0; i < t.size(); ++i) {
@@ -519,11 +525,7 @@ class ConfigReader {
       const std::vector<double> x = table.Numeric("tau_x"), y = table.Numeric("tau_y"),
                                 n = table.Numeric("tau_n");
       if (s.t.empty()) throw CsvError(file + ": no data rows after the header");
-      for (std::size_t i = 1; i < s.t.size(); ++i)
-        if (!(s.t[i] > s.t[i - 1]))
-          throw CsvError(file + ":" + std::to_string(table.line(i)) + ": t = " +
-                         JsonReader::ShowNumber(s.t[i]) + " is not greater than the previous t = " +
-                         JsonReader::ShowNumber(s.t[i - 1]) + " (t must be strictly increasing)");
+      CheckStrictlyIncreasing(table, s.t);
       s.tau_b.reserve(s.t.size());
       for (std::size_t i = 0; i < s.t.size(); ++i) s.tau_b.emplace_back(x[i], y[i], n[i]);
       return s;
