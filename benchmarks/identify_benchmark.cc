@@ -51,11 +51,11 @@ void Report(benchmark::State& state, const HullIdentificationResult& r, std::siz
   state.counters["max_rel_err"] = worst;
 }
 
-// Args: log length [s]; 100 Hz.
-void BM_IdentifyNoisy100Hz(benchmark::State& state) {
+// Arg: log length [s]; 100 Hz; `threads` Ceres threads.
+void IdentifyNoisy100Hz(benchmark::State& state, int threads) {
   const IdentificationLog& log = NoisyLog(double(state.range(0)), 0.01);
   HullIdentifierOptions o;
-  o.threads = 2;
+  o.threads = threads;
   HullIdentificationResult r;
   for (auto _ : state) {
     r = IdentifyHull({log}, o);
@@ -64,23 +64,14 @@ void BM_IdentifyNoisy100Hz(benchmark::State& state) {
   }
   Report(state, r, log.size());
 }
+
+void BM_IdentifyNoisy100Hz(benchmark::State& state) { IdentifyNoisy100Hz(state, 2); }
 BENCHMARK(BM_IdentifyNoisy100Hz)
     ->Arg(20)->Arg(60)->Arg(120)->Arg(600)
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 // Same, one thread: what the second core buys.
-void BM_IdentifyNoisy100HzOneThread(benchmark::State& state) {
-  const IdentificationLog& log = NoisyLog(double(state.range(0)), 0.01);
-  HullIdentifierOptions o;
-  o.threads = 1;
-  HullIdentificationResult r;
-  for (auto _ : state) {
-    r = IdentifyHull({log}, o);
-    double sink = r.summary.final_cost;
-    benchmark::DoNotOptimize(sink);
-  }
-  Report(state, r, log.size());
-}
+void BM_IdentifyNoisy100HzOneThread(benchmark::State& state) { IdentifyNoisy100Hz(state, 1); }
 BENCHMARK(BM_IdentifyNoisy100HzOneThread)->Arg(120)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Interval calibration at scale: 100 seeded draws of a 60 s, 10 Hz log.
