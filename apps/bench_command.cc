@@ -1,12 +1,12 @@
 #include "apps/bench_command.h"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fcntl.h>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -146,8 +146,8 @@ int RunBench(const BenchFlags& flags) {
   BenchOptions options;
   options.threads = flags.threads >= 0 ? flags.threads : c.threads;
   BenchTiming timing;
-  timing.threads = options.threads > 0 ? options.threads
-                                       : static_cast<int>(std::thread::hardware_concurrency());
+  timing.threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   const BenchScenarioInfo& last = c.scenarios.back();
   const std::size_t main_runs = last.first_run + last.variants.size();
   const std::span<const BenchRun> runs(c.runs);
@@ -179,8 +179,7 @@ int RunBench(const BenchFlags& flags) {
     char times[96];
     std::snprintf(times, sizeof(times), "main matrix %.2f s, total %.2f s", timing.matrix_s,
                   timing.total_s);
-    std::cout << "config: " << flags.config << " (" << c.runs.size() << " runs, " << times
-              << ")\n"
+    std::cout << "config: " << flags.config << " (" << c.runs.size() << " runs, " << times << ")\n"
               << FormatBenchSummary(c, results) << "wrote " << (dir / "report.md").string()
               << ", results.csv, bench.json, logs/\n";
   }

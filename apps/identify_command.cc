@@ -60,8 +60,7 @@ std::string Table(const HullIdentificationResult& r, const std::vector<Identific
     if (!r.used[c]) continue;
     o << Pad(std::string(kIdentChannelNames[c]), 11)
       << Pad(Num(r.noise_std[c], "%.3g") + (r.noise_estimated[c] ? " (est)" : ""), 14)
-      << Pad(Num(r.nrmse_estimation[c], "%.3g"), 12) << Num(r.nrmse_validation[c], "%.3g")
-      << "\n";
+      << Pad(Num(r.nrmse_estimation[c], "%.3g"), 12) << Num(r.nrmse_validation[c], "%.3g") << "\n";
   }
   o << "\nceres: " << r.summary.BriefReport() << "\n";
   if (!r.warnings.empty()) {
@@ -112,7 +111,8 @@ int RunIdentify(const IdentifyFlags& flags) {
   std::vector<IdentificationLog> logs;
   try {
     config = LoadIdentConfigFile(flags.config, flags.sets);
-    for (const std::string& path : flags.logs) logs.push_back(ReadIdentificationLog(path, config->log));
+    for (const std::string& path : flags.logs)
+      logs.push_back(ReadIdentificationLog(path, config->log));
   } catch (const ConfigError& e) {
     std::cerr << kPrefix << e.what() << "\n";
     return kExitUsage;

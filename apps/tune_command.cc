@@ -123,7 +123,9 @@ std::vector<Scenario> WithGains(const TuneConfig& config, const GainSpace& space
   return out;
 }
 
-ordered_json Triple(const std::array<double, 3>& a) { return ordered_json::array({a[0], a[1], a[2]}); }
+ordered_json Triple(const std::array<double, 3>& a) {
+  return ordered_json::array({a[0], a[1], a[2]});
+}
 
 ordered_json BreakdownJson(const CostBreakdown& b) {
   ordered_json j = {{"status", CostStatusName(b.status)},
@@ -143,29 +145,30 @@ ordered_json VariantJson(const VariantResult& r, const TuneConfig& config) {
   if (r.has_omegad) gains["omegad"] = Triple(r.gains.omegad);
   ordered_json scen = ordered_json::array();
   for (std::size_t i = 0; i < r.cost.scenarios.size(); ++i)
-    scen.push_back({{"name", config.scenario_names[i]},
-                    {"breakdown", BreakdownJson(r.cost.scenarios[i])}});
+    scen.push_back(
+        {{"name", config.scenario_names[i]}, {"breakdown", BreakdownJson(r.cost.scenarios[i])}});
   // The simulate summary's per-channel metrics, at the tuned gains.
   LoadedConfig first = config.scenarios.front();
   GainSpace(r.variant, config.gains).Apply(r.gains, &first.scenario);
   const ordered_json summary = SummaryToJson(r.metrics, first);
-  return {{"observer", ObserverName(r.variant)},
-          {"gains", gains},
-          {"cost", r.cost.value},
-          {"default_cost", r.default_cost},
-          {"stable", r.cost.all_stable()},
-          {"breakdown", r.cost.scenarios.size() == 1 ? BreakdownJson(r.cost.scenarios[0])
-                                                     : ordered_json(scen)},
-          {"channels", summary["channels"]},
-          {"evaluations", r.summary.evaluations},
-          {"global_evaluations", r.summary.global_evaluations},
-          {"local_evaluations", r.summary.local_evaluations},
-          {"wall_time_s", r.summary.wall_time_s},
-          {"algorithms",
-           {{"global", config.tuner.global_algorithm}, {"local", config.tuner.local_algorithm}}},
-          {"seed", config.tuner.seed},
-          {"nlopt_result", {{"global", r.summary.global_result}, {"local", r.summary.local_result}}},
-          {"status", TuneStatusName(r.summary.status)}};
+  return {
+      {"observer", ObserverName(r.variant)},
+      {"gains", gains},
+      {"cost", r.cost.value},
+      {"default_cost", r.default_cost},
+      {"stable", r.cost.all_stable()},
+      {"breakdown",
+       r.cost.scenarios.size() == 1 ? BreakdownJson(r.cost.scenarios[0]) : ordered_json(scen)},
+      {"channels", summary["channels"]},
+      {"evaluations", r.summary.evaluations},
+      {"global_evaluations", r.summary.global_evaluations},
+      {"local_evaluations", r.summary.local_evaluations},
+      {"wall_time_s", r.summary.wall_time_s},
+      {"algorithms",
+       {{"global", config.tuner.global_algorithm}, {"local", config.tuner.local_algorithm}}},
+      {"seed", config.tuner.seed},
+      {"nlopt_result", {{"global", r.summary.global_result}, {"local", r.summary.local_result}}},
+      {"status", TuneStatusName(r.summary.status)}};
 }
 
 // The base config with the best variant's gains: `usvtune simulate` runs it.
@@ -195,14 +198,12 @@ std::string Table(const std::vector<VariantResult>& results) {
   out << line;
   for (const VariantResult& r : results) {
     const auto& ch = r.metrics.channel;
-    std::snprintf(line, sizeof(line),
-                  "%-7s %-20s %-20s %-14s %12.6g %12.6g %9.3g %9.3g %9.3g %6ld %s\n",
-                  ObserverName(r.variant), GainText(r.gains.omega0).c_str(),
-                  GainText(r.gains.omegac).c_str(),
-                  r.has_omegad ? GainText(r.gains.omegad).c_str() : "-", r.cost.value,
-                  r.default_cost, ch[0].max_steady_error, ch[1].max_steady_error,
-                  ch[2].max_steady_error, r.summary.evaluations,
-                  r.cost.all_stable() ? TuneStatusName(r.summary.status) : "UNSTABLE");
+    std::snprintf(
+        line, sizeof(line), "%-7s %-20s %-20s %-14s %12.6g %12.6g %9.3g %9.3g %9.3g %6ld %s\n",
+        ObserverName(r.variant), GainText(r.gains.omega0).c_str(), GainText(r.gains.omegac).c_str(),
+        r.has_omegad ? GainText(r.gains.omegad).c_str() : "-", r.cost.value, r.default_cost,
+        ch[0].max_steady_error, ch[1].max_steady_error, ch[2].max_steady_error,
+        r.summary.evaluations, r.cost.all_stable() ? TuneStatusName(r.summary.status) : "UNSTABLE");
     out << line;
   }
   return out.str();

@@ -30,10 +30,8 @@ int main(int argc, char** argv) {
       "2 usage or config error.");
 
   // Later subcommands (tune, identify, bench) register here.
-  std::vector<Subcommand> commands = {AddSimulateCommand(app),
-                                      AddTuneCommand(app),
-                                      AddIdentifyCommand(app),
-                                      AddBenchCommand(app)};
+  std::vector<Subcommand> commands = {AddSimulateCommand(app), AddTuneCommand(app),
+                                      AddIdentifyCommand(app), AddBenchCommand(app)};
 
   try {
     app.parse(argc, argv);

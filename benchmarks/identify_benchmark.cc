@@ -67,8 +67,13 @@ void IdentifyNoisy100Hz(benchmark::State& state, int threads) {
 
 void BM_IdentifyNoisy100Hz(benchmark::State& state) { IdentifyNoisy100Hz(state, 2); }
 BENCHMARK(BM_IdentifyNoisy100Hz)
-    ->Arg(20)->Arg(60)->Arg(120)->Arg(600)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+    ->Arg(20)
+    ->Arg(60)
+    ->Arg(120)
+    ->Arg(600)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // Same, one thread: what the second core buys.
 void BM_IdentifyNoisy100HzOneThread(benchmark::State& state) { IdentifyNoisy100Hz(state, 1); }

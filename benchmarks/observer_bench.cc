@@ -78,8 +78,8 @@ std::vector<BenchResult> RunObserverBench(std::span<const BenchRun> runs,
                                           const BenchOptions& options,
                                           const BenchLogCallback& on_log) {
   std::vector<BenchResult> results(runs.size());
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, std::max<int>(1, static_cast<int>(runs.size())));
 
   std::atomic<std::size_t> next{0};

@@ -61,13 +61,17 @@ struct BenchResult {
 // The metric names in the order of ChannelBenchMetrics, as results.csv
 // writes them, and the field each names.
 inline constexpr std::array<const char*, 8> kBenchMetricNames = {
-    "max_steady_error", "rms_error", "iae",      "fhat_error_rms",
+    "max_steady_error", "rms_error", "iae",        "fhat_error_rms",
     "effort",           "rate_rms",  "noise_gain", "peak_tau_1s"};
 inline constexpr std::array<double ChannelBenchMetrics::*, 8> kBenchMetricFields = {
-    &ChannelBenchMetrics::max_steady_error, &ChannelBenchMetrics::rms_error,
-    &ChannelBenchMetrics::iae,              &ChannelBenchMetrics::fhat_error_rms,
-    &ChannelBenchMetrics::effort,           &ChannelBenchMetrics::rate_rms,
-    &ChannelBenchMetrics::noise_gain,       &ChannelBenchMetrics::peak_tau_1s};
+    &ChannelBenchMetrics::max_steady_error,
+    &ChannelBenchMetrics::rms_error,
+    &ChannelBenchMetrics::iae,
+    &ChannelBenchMetrics::fhat_error_rms,
+    &ChannelBenchMetrics::effort,
+    &ChannelBenchMetrics::rate_rms,
+    &ChannelBenchMetrics::noise_gain,
+    &ChannelBenchMetrics::peak_tau_1s};
 
 // Called from a worker thread with the index of the run and all its
 // samples (StepSample::tau_w and ::f filled in) when BenchRun::log is set.

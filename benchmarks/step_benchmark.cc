@@ -33,7 +33,8 @@ void BM_Steps(benchmark::State& state, ObserverKind kind) {
     if (!st.stable) state.SkipWithError("run went unstable");
     steps += st.samples;
   }
-  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK_CAPTURE(BM_Steps, LESO, ObserverKind::kLeso);
 BENCHMARK_CAPTURE(BM_Steps, GESO, ObserverKind::kGeso);

@@ -33,12 +33,18 @@ void BM_CostPaper(benchmark::State& state, ObserverKind kind) {
     if (!b.simulated || b.status != CostStatus::kStable) state.SkipWithError(b.message.c_str());
   }
   benchmark::DoNotOptimize(sum);
-  state.counters["evals/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                 benchmark::Counter::kIsRate);
+  state.counters["evals/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK_CAPTURE(BM_CostPaper, LESO, ObserverKind::kLeso)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_CostPaper, HESO, ObserverKind::kHeso)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_CostPaper, NHESO, ObserverKind::kNheso)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_CostPaper, LESO, ObserverKind::kLeso)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_CostPaper, HESO, ObserverKind::kHeso)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_CostPaper, NHESO, ObserverKind::kNheso)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 std::vector<Scenario> RobustSet() {
   const double scale[9] = {1.0, 0.8, 0.9, 1.1, 1.2, 1.3, 1.2, 1.0, 1.3};
@@ -73,8 +79,8 @@ void BM_RobustCost(benchmark::State& state) {
   for (auto _ : state) sum += EvaluateRobustCost(set, c, r).value;
   benchmark::DoNotOptimize(sum);
   // One robust evaluation = 9 scenario runs of 5,000 steps.
-  state.counters["evals/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                 benchmark::Counter::kIsRate);
+  state.counters["evals/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["scenario_runs/s"] = benchmark::Counter(
       static_cast<double>(state.iterations() * set.size()), benchmark::Counter::kIsRate);
 }

@@ -72,8 +72,7 @@ void CubicSpline3::Evaluate(double t, Eigen::Vector3d* y, Eigen::Vector3d* dy,
   const Eigen::Vector3d& M1 = m_[i + 1];
   *y = (M0 * (A * A * A) + M1 * (B * B * B)) / (6.0 * h) + (y_[i] / h - M0 * (h / 6.0)) * A +
        (y_[i + 1] / h - M1 * (h / 6.0)) * B;
-  *dy = (M1 * (B * B) - M0 * (A * A)) / (2.0 * h) + (y_[i + 1] - y_[i]) / h -
-        (M1 - M0) * (h / 6.0);
+  *dy = (M1 * (B * B) - M0 * (A * A)) / (2.0 * h) + (y_[i + 1] - y_[i]) / h - (M1 - M0) * (h / 6.0);
   *ddy = (M0 * A + M1 * B) / h;
 }
 

@@ -34,8 +34,8 @@ struct PolynomialDisturbance {
   Eigen::Vector3d d2 = Eigen::Vector3d::Zero();
 };
 
-using DisturbanceTerm = std::variant<BiasDisturbance, SinusoidDisturbance,
-                                     PolynomialDisturbance, WindOptions, WaveOptions>;
+using DisturbanceTerm = std::variant<BiasDisturbance, SinusoidDisturbance, PolynomialDisturbance,
+                                     WindOptions, WaveOptions>;
 
 class DisturbanceSum {
  public:

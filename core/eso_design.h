@@ -45,8 +45,7 @@ struct ObserverSpec {
 };
 
 inline bool IsIntegralVariant(ObserverKind k) {
-  return k == ObserverKind::kNleso || k == ObserverKind::kNgeso ||
-         k == ObserverKind::kNheso;
+  return k == ObserverKind::kNleso || k == ObserverKind::kNgeso || k == ObserverKind::kNheso;
 }
 inline bool IsHarmonicVariant(ObserverKind k) {
   return k == ObserverKind::kHeso || k == ObserverKind::kNheso;

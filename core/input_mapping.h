@@ -22,8 +22,8 @@ struct MappedInput {
 
 class InputMapper {
  public:
-  InputMapper(InputMapping mapping, const Eigen::Vector3d& nominal_mass,
-              bool saturate, const Eigen::Vector3d& tau_max)
+  InputMapper(InputMapping mapping, const Eigen::Vector3d& nominal_mass, bool saturate,
+              const Eigen::Vector3d& tau_max)
       : mapping_(mapping), mass_(nominal_mass), saturate_(saturate), tau_max_(tau_max) {}
 
   MappedInput Map(const Eigen::Vector3d& u, double psi_meas) const {
@@ -34,8 +34,8 @@ class InputMapper {
   MappedInput Map(const Eigen::Vector3d& u, double c, double s) const {
     MappedInput out;
     if (mapping_ == InputMapping::kRotated) {
-      out.tau_b = mass_.cwiseProduct(
-          Eigen::Vector3d(c * u[0] + s * u[1], -s * u[0] + c * u[1], u[2]));
+      out.tau_b =
+          mass_.cwiseProduct(Eigen::Vector3d(c * u[0] + s * u[1], -s * u[0] + c * u[1], u[2]));
     } else {
       out.tau_b = mass_.cwiseProduct(u);
     }

@@ -10,11 +10,14 @@ namespace usvtune {
 
 bool ExcitationOptions::IsValid(std::string* error) const {
   std::ostringstream msg;
-  if (!(omega_min > 0.0)) msg << "omega_min: " << omega_min << " must be > 0";
+  if (!(omega_min > 0.0))
+    msg << "omega_min: " << omega_min << " must be > 0";
   else if (!(omega_max > omega_min))
     msg << "omega_max: " << omega_max << " must be > omega_min (" << omega_min << ")";
-  else if (components < 1) msg << "components: " << components << " must be >= 1";
-  else if ((amplitude.array() < 0.0).any()) msg << "amplitude: must be >= 0";
+  else if (components < 1)
+    msg << "components: " << components << " must be >= 1";
+  else if ((amplitude.array() < 0.0).any())
+    msg << "amplitude: must be >= 0";
   if (msg.str().empty()) return true;
   if (error) *error = msg.str();
   return false;

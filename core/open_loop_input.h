@@ -15,10 +15,10 @@ struct ExcitationOptions {
   Type type = Type::kMultisine;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();     // mean force [N, N, N m]
   Eigen::Vector3d amplitude = Eigen::Vector3d::Ones();  // multisine: RMS; chirp: peak
-  double omega_min = 0.05;  // lowest frequency [rad/s]
-  double omega_max = 2.0;   // highest frequency [rad/s]
-  int components = 12;      // multisine: sinusoids per DOF
-  std::uint64_t seed = 1;   // random phases
+  double omega_min = 0.05;                              // lowest frequency [rad/s]
+  double omega_max = 2.0;                               // highest frequency [rad/s]
+  int components = 12;                                  // multisine: sinusoids per DOF
+  std::uint64_t seed = 1;                               // random phases
   bool IsValid(std::string* error) const;
 };
 

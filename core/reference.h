@@ -23,8 +23,8 @@ struct ReferenceOptions {
   // the path and is continuous (never wrapped).
   // line: from (x0, y0) along `psi0` at `speed`, heading psi0.
   double x0 = 0.0, y0 = 0.0, psi0 = 0.0;  // [m, m, rad]
-  double radius = 10.0;                  // [m]
-  double speed = 0.5;                    // [m/s]
+  double radius = 10.0;                   // [m]
+  double speed = 0.5;                     // [m/s]
   bool clockwise = false;
   // table: r(t) through the tabulated (t, x_d, y_d, ψ_d); shared, since
   // every copy of a scenario (the tuner makes one per evaluation) reads the

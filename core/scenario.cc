@@ -40,11 +40,13 @@ bool SimOptions::IsValid(std::string* error) const {
   if (!(T > 0.0) || !std::isfinite(T)) return Fail(error, "sim.T: " + Str(T) + " must be > 0");
   const double k = T / Ts;
   if (std::abs(k - std::round(k)) > 1e-9 * k)
-    return Fail(error, "sim.T: " + Str(T) + " must be a whole number of periods sim.Ts = " + Str(Ts));
+    return Fail(error,
+                "sim.T: " + Str(T) + " must be a whole number of periods sim.Ts = " + Str(Ts));
   if (substeps < 1) return Fail(error, "sim.substeps: " + Str(substeps) + " must be >= 1");
   for (int i = 0; i < 3; ++i)
     if (!(error_bound[i] > 0.0))
-      return Fail(error, "sim.error_bound[" + Str(i) + "]: " + Str(error_bound[i]) + " must be > 0");
+      return Fail(error,
+                  "sim.error_bound[" + Str(i) + "]: " + Str(error_bound[i]) + " must be > 0");
   if (!(velocity_bound > 0.0))
     return Fail(error, "sim.velocity_bound: " + Str(velocity_bound) + " must be > 0");
   if (!initial_state.allFinite()) return Fail(error, "sim.initial_state: must be finite");
@@ -63,9 +65,11 @@ ObserverSpec AdrcOptions::ChannelSpec(int channel) const {
 bool AdrcOptions::IsValid(std::string* error) const {
   for (int i = 0; i < 3; ++i) {
     if (!(omega0[i] > 0.0) || !std::isfinite(omega0[i]))
-      return Fail(error, std::string("controller.omega0 (") + kChannel[i] + "): " + Str(omega0[i]) + " must be > 0");
+      return Fail(error, std::string("controller.omega0 (") + kChannel[i] + "): " + Str(omega0[i]) +
+                             " must be > 0");
     if (!(omegac[i] > 0.0) || !std::isfinite(omegac[i]))
-      return Fail(error, std::string("controller.omegac (") + kChannel[i] + "): " + Str(omegac[i]) + " must be > 0");
+      return Fail(error, std::string("controller.omegac (") + kChannel[i] + "): " + Str(omegac[i]) +
+                             " must be > 0");
     std::string why;
     if (!ChannelSpec(i).IsValid(&why))
       return Fail(error, std::string("controller (") + kChannel[i] + "): " + why);
@@ -77,16 +81,19 @@ bool AdrcOptions::IsValid(std::string* error) const {
   if (tau_max)
     for (int i = 0; i < 3; ++i)
       if (!((*tau_max)[i] > 0.0))
-        return Fail(error, std::string("controller.tau_max (") + kChannel[i] + "): " + Str((*tau_max)[i]) + " must be > 0");
+        return Fail(error, std::string("controller.tau_max (") + kChannel[i] +
+                               "): " + Str((*tau_max)[i]) + " must be > 0");
   return true;
 }
 
 bool Scenario::IsValid(std::string* error) const {
   for (int i = 0; i < HullParams::kSize; ++i) {
     if (!(nominal[i] > 0.0) || !std::isfinite(nominal[i]))
-      return Fail(error, "vessel.params." + std::string(HullParams::kNames[i]) + ": " + Str(nominal[i]) + " must be > 0");
+      return Fail(error, "vessel.params." + std::string(HullParams::kNames[i]) + ": " +
+                             Str(nominal[i]) + " must be > 0");
     if (!(plant[i] > 0.0) || !std::isfinite(plant[i]))
-      return Fail(error, "vessel.plant_scale." + std::string(HullParams::kNames[i]) + ": plant value " + Str(plant[i]) + " must be > 0");
+      return Fail(error, "vessel.plant_scale." + std::string(HullParams::kNames[i]) +
+                             ": plant value " + Str(plant[i]) + " must be > 0");
   }
   if (!sim.IsValid(error)) return false;
   if ((noise.std.array() < 0.0).any()) return Fail(error, "noise.std: must be >= 0");
@@ -94,8 +101,9 @@ bool Scenario::IsValid(std::string* error) const {
     if (!reference.table) return Fail(error, "reference.file: no table loaded");
     // Extrapolating a spline past its data is a guess, not a reference.
     if (reference.table->t_front() > 0.0 || reference.table->t_back() < sim.T)
-      return Fail(error, "reference.file: the table covers t in [" + Str(reference.table->t_front()) +
-                             ", " + Str(reference.table->t_back()) + "] s; the run needs [0, " +
+      return Fail(error, "reference.file: the table covers t in [" +
+                             Str(reference.table->t_front()) + ", " +
+                             Str(reference.table->t_back()) + "] s; the run needs [0, " +
                              Str(sim.T) + "] (sim.T)");
   }
   for (std::size_t i = 0; i < disturbances.size(); ++i) {
@@ -104,10 +112,13 @@ bool Scenario::IsValid(std::string* error) const {
       if (!(w->tp_s > 0.0)) return Fail(error, at + ".tp: " + Str(w->tp_s) + " must be > 0");
       if (!(w->hs_m >= 0.0)) return Fail(error, at + ".hs: " + Str(w->hs_m) + " must be >= 0");
       if (!(w->gamma >= 1.0)) return Fail(error, at + ".gamma: " + Str(w->gamma) + " must be >= 1");
-      if (w->components < 1) return Fail(error, at + ".components: " + Str(w->components) + " must be >= 1");
+      if (w->components < 1)
+        return Fail(error, at + ".components: " + Str(w->components) + " must be >= 1");
     } else if (const auto* d = std::get_if<WindOptions>(&disturbances[i])) {
-      if (!(d->speed_m_s >= 0.0)) return Fail(error, at + ".speed: " + Str(d->speed_m_s) + " must be >= 0");
-      if (!(d->rho_air > 0.0 && d->length_m > 0.0 && d->frontal_area_m2 > 0.0 && d->lateral_area_m2 > 0.0))
+      if (!(d->speed_m_s >= 0.0))
+        return Fail(error, at + ".speed: " + Str(d->speed_m_s) + " must be >= 0");
+      if (!(d->rho_air > 0.0 && d->length_m > 0.0 && d->frontal_area_m2 > 0.0 &&
+            d->lateral_area_m2 > 0.0))
         return Fail(error, at + ": rho, length and the areas must be > 0");
     }
   }
@@ -118,7 +129,8 @@ bool Scenario::IsValid(std::string* error) const {
       return Fail(error, "controller.input_csv: needs as many forces as times, and at least one");
     for (std::size_t i = 1; i < sch->t.size(); ++i)
       if (!(sch->t[i] > sch->t[i - 1]))
-        return Fail(error, "controller.input_csv: t must increase strictly (row " + Str(i + 1) + ")");
+        return Fail(error,
+                    "controller.input_csv: t must increase strictly (row " + Str(i + 1) + ")");
   } else {
     std::string why;
     if (!controller.open_loop.excitation.IsValid(&why))

@@ -21,13 +21,13 @@
 namespace usvtune {
 
 struct SimOptions {
-  double T = 100.0;   // horizon [s]; a whole number of periods Ts
-  double Ts = 0.01;   // controller period [s]
-  int substeps = 1;   // RK4 plant steps per period
+  double T = 100.0;  // horizon [s]; a whole number of periods Ts
+  double Ts = 0.01;  // controller period [s]
+  int substeps = 1;  // RK4 plant steps per period
   // Stability bounds (SPEC §7): a run stops at the first sample whose
   // tracking error or body velocity leaves them, or turns non-finite.
   Eigen::Vector3d error_bound{20.0, 20.0, std::numbers::pi};  // [m, m, rad]
-  double velocity_bound = 100.0;                               // |u|,|v|,|r| limit
+  double velocity_bound = 100.0;                              // |u|,|v|,|r| limit
   Eigen::Matrix<double, 6, 1> initial_state = Eigen::Matrix<double, 6, 1>::Zero();  // [η; ν]
 
   // Number of periods K = T / Ts; rows are logged at k = 0 … K.

@@ -4,10 +4,14 @@ namespace usvtune {
 
 const char* RunFailureName(RunFailure f) {
   switch (f) {
-    case RunFailure::kNone: return "none";
-    case RunFailure::kNonFinite: return "non-finite state";
-    case RunFailure::kErrorBound: return "tracking error bound exceeded";
-    case RunFailure::kVelocityBound: return "velocity bound exceeded";
+    case RunFailure::kNone:
+      return "none";
+    case RunFailure::kNonFinite:
+      return "non-finite state";
+    case RunFailure::kErrorBound:
+      return "tracking error bound exceeded";
+    case RunFailure::kVelocityBound:
+      return "velocity bound exceeded";
   }
   return "?";
 }

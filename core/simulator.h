@@ -70,9 +70,13 @@ struct RunStatus {
 };
 
 template <typename Sink>
-concept WantsDisturbance = requires { requires Sink::kWantsDisturbance; };
+concept WantsDisturbance = requires {
+  requires Sink::kWantsDisturbance;
+};
 template <typename Sink>
-concept WantsTrueDisturbance = requires { requires Sink::kWantsTrueDisturbance; };
+concept WantsTrueDisturbance = requires {
+  requires Sink::kWantsTrueDisturbance;
+};
 
 class Simulator {
  public:
@@ -138,8 +142,8 @@ class Simulator {
         RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
         const int stage = kStageOfCall[call++ & 3];
         const Eigen::Vector3d nu = xs.tail<3>();
-        const Eigen::Vector3d tw = disturbance_.Evaluate(
-            ts, cs, sn, nu, phased && stage >= 0 ? &phasors : nullptr, stage);
+        const Eigen::Vector3d tw =
+            disturbance_.Evaluate(ts, cs, sn, nu, phased && stage >= 0 ? &phasors : nullptr, stage);
         return VesselDerivative<double>(p, cs, sn, nu, tau_b + tw);
       };
       out = Rk4Step(f, t0, out, h);
@@ -152,8 +156,7 @@ class Simulator {
   }
 
   // cos and sin of ψ = ψ0 + δ from those of ψ0.
-  static void RotateHeading(double c0, double s0, double delta, double psi, double* c,
-                            double* s) {
+  static void RotateHeading(double c0, double s0, double delta, double psi, double* c, double* s) {
     if (delta == 0.0) {
       *c = c0;
       *s = s0;
@@ -224,7 +227,8 @@ RunStatus Simulator::Run(Sink&& sink) const {
     RunStatus status;
     ((n_ == Ns + 3 ? (status = RunAdrc<Ns + 3>(sink), true) : false) || ...);
     return status;
-  }(std::make_integer_sequence<int, kMaxObserverStates - 2>{});
+  }
+  (std::make_integer_sequence<int, kMaxObserverStates - 2>{});
 }
 
 template <int N, typename Sink>
@@ -274,8 +278,8 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     }
     // Noise-free, ψ_meas is ψ, whose sin/cos the plant step carried over.
     const bool carried = trig.valid_for(t, smp.y[2]);
-    const MappedInput in = carried ? mapper.Map(u, trig.cos_psi, trig.sin_psi)
-                                   : mapper.Map(u, smp.y[2]);
+    const MappedInput in =
+        carried ? mapper.Map(u, trig.cos_psi, trig.sin_psi) : mapper.Map(u, smp.y[2]);
     smp.tau_b = in.tau_b;
     smp.u_applied = in.u_applied;
     using SinkType = std::remove_cvref_t<Sink>;
@@ -307,8 +311,8 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
   const long K = s_.sim.steps();
   const Reference reference(s_.reference);
   const OpenLoopOptions& ol = s_.controller.open_loop;
-  OpenLoopInput input = ol.schedule ? OpenLoopInput(*ol.schedule)
-                                    : OpenLoopInput(ol.excitation, s_.sim.T);
+  OpenLoopInput input =
+      ol.schedule ? OpenLoopInput(*ol.schedule) : OpenLoopInput(ol.excitation, s_.sim.T);
   const bool noisy = s_.noise.enabled();
   Rng rng(s_.noise.seed);
   StepSample smp;
@@ -336,7 +340,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
         (smp.x.tail<3>().array().abs() > s_.sim.velocity_bound).any()) {
       status.stable = false;
       status.failure = smp.x.allFinite() && smp.tau_b.allFinite() ? RunFailure::kVelocityBound
-                                                                 : RunFailure::kNonFinite;
+                                                                  : RunFailure::kNonFinite;
       status.t_fail = t;
       return status;
     }

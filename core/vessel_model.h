@@ -34,8 +34,8 @@ struct HullParamsT {
   T Xuu, Yvv, Nrr;  // quadratic damping [kg/m], [kg/m], [kg m²]
 
   static constexpr int kSize = 9;
-  static constexpr std::array<std::string_view, kSize> kNames = {
-      "m11", "m22", "m33", "Xu", "Yv", "Nr", "Xuu", "Yvv", "Nrr"};
+  static constexpr std::array<std::string_view, kSize> kNames = {"m11", "m22", "m33", "Xu", "Yv",
+                                                                 "Nr",  "Xuu", "Yvv", "Nrr"};
 
   // Access by θ index, in kNames order.
   T& operator[](int i) { return (&m11)[i]; }
@@ -80,8 +80,7 @@ Vec3<T> CoriolisPlusDamping(const HullParamsT<T>& p, const Vec3<T>& nu_b) {
 // Body-frame acceleration ν̇ = M⁻¹ (τ − C(ν)ν − D(ν)ν), eq. (9); `tau_b`
 // is the sum of control and environmental forces.
 template <typename T>
-Vec3<T> BodyAcceleration(const HullParamsT<T>& p, const Vec3<T>& nu_b,
-                         const Vec3<T>& tau_b) {
+Vec3<T> BodyAcceleration(const HullParamsT<T>& p, const Vec3<T>& nu_b, const Vec3<T>& tau_b) {
   const Vec3<T> rhs = tau_b - CoriolisPlusDamping(p, nu_b);
   return Vec3<T>(rhs[0] / p.m11, rhs[1] / p.m22, rhs[2] / p.m33);
 }
@@ -97,8 +96,7 @@ Vec6<T> VesselDerivative(const HullParamsT<T>& p, const T& cos_psi, const T& sin
   return dx;
 }
 template <typename T>
-Vec6<T> VesselDerivative(const HullParamsT<T>& p, const Vec6<T>& x,
-                         const Vec3<T>& tau_b) {
+Vec6<T> VesselDerivative(const HullParamsT<T>& p, const Vec6<T>& x, const Vec3<T>& tau_b) {
   using std::cos;
   using std::sin;
   const Vec3<T> nu_b = x.template tail<3>();
@@ -122,8 +120,8 @@ Vec3<T> EarthAcceleration(const HullParamsT<T>& p, const T& cos_psi, const T& si
 // ½ νᵀ M ν; conserved when D = 0 and τ = 0 because νᵀ C(ν) ν = 0.
 template <typename T>
 T KineticEnergy(const HullParamsT<T>& p, const Vec3<T>& nu_b) {
-  return T(0.5) * (p.m11 * nu_b[0] * nu_b[0] + p.m22 * nu_b[1] * nu_b[1] +
-                   p.m33 * nu_b[2] * nu_b[2]);
+  return T(0.5) *
+         (p.m11 * nu_b[0] * nu_b[0] + p.m22 * nu_b[1] * nu_b[1] + p.m33 * nu_b[2] * nu_b[2]);
 }
 
 }  // namespace usvtune

@@ -25,8 +25,8 @@ WaveTrain::WaveTrain(const WaveOptions& options) : options_(options) {
   const double lo = 0.2 * omega_p, hi = 10.0 * omega_p;
   const int n = 20000;
   const double h = (hi - lo) / n;
-  double m0 = 0.5 * (JonswapShape(lo, omega_p, options.gamma) +
-                     JonswapShape(hi, omega_p, options.gamma));
+  double m0 =
+      0.5 * (JonswapShape(lo, omega_p, options.gamma) + JonswapShape(hi, omega_p, options.gamma));
   for (int i = 1; i < n; ++i) m0 += JonswapShape(lo + i * h, omega_p, options.gamma);
   m0 *= h;
   alpha_ = (options.hs_m / 4.0) * (options.hs_m / 4.0) / m0;

@@ -13,12 +13,12 @@
 namespace usvtune {
 
 struct WaveOptions {
-  double hs_m = 0.05;           // significant wave height H_s [m]
-  double tp_s = 1.5;            // peak period T_p [s]
-  double gamma = 3.3;           // JONSWAP peak enhancement γ [-]
-  double direction_rad = 0.0;   // β_wave, earth-frame direction of travel
+  double hs_m = 0.05;                        // significant wave height H_s [m]
+  double tp_s = 1.5;                         // peak period T_p [s]
+  double gamma = 3.3;                        // JONSWAP peak enhancement γ [-]
+  double direction_rad = 0.0;                // β_wave, earth-frame direction of travel
   Eigen::Vector3d gain{240.0, 240.0, 24.0};  // K = [K_x, K_y, K_n] [N/m, N/m, N]
-  int components = 50;          // N sinusoids, one per equal bin of [0.5, 3] ω_p
+  int components = 50;                       // N sinusoids, one per equal bin of [0.5, 3] ω_p
   std::uint64_t seed = 1;
 };
 

@@ -11,13 +11,13 @@
 namespace usvtune {
 
 struct WindOptions {
-  double speed_m_s = 0.0;        // V_w, wind speed [m/s]
-  double direction_rad = 0.0;    // β_w, earth-frame direction the wind blows towards
-  double rho_air = 1.226;        // ρ_a [kg/m³]
+  double speed_m_s = 0.0;               // V_w, wind speed [m/s]
+  double direction_rad = 0.0;           // β_w, earth-frame direction the wind blows towards
+  double rho_air = 1.226;               // ρ_a [kg/m³]
   double cx = 0.5, cy = 0.7, cn = 0.1;  // force coefficients [-]
-  double length_m = 1.255;       // L, length overall [m]
-  double frontal_area_m2 = 0.03; // A_F [m²]
-  double lateral_area_m2 = 0.1;  // A_L [m²]
+  double length_m = 1.255;              // L, length overall [m]
+  double frontal_area_m2 = 0.03;        // A_F [m²]
+  double lateral_area_m2 = 0.1;         // A_L [m²]
 };
 
 // Body-frame wind force for heading ψ (given as cos ψ, sin ψ) and body

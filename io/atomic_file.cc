@@ -66,7 +66,8 @@ void AtomicFile::Commit() {
   }
   // Sync the content before the rename, so a crash cannot leave the new
   // name pointing at an empty file.
-  if (const int fd = durability_ == Durability::kSync ? ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC) : -1;
+  if (const int fd =
+          durability_ == Durability::kSync ? ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC) : -1;
       fd >= 0) {
     ::fsync(fd);
     ::close(fd);

@@ -17,8 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 6> kTopKeys = {"base",      "gains",    "variants",
-                                                      "threads",   "scenarios", "studies"};
+constexpr std::array<std::string_view, 6> kTopKeys = {"base",    "gains",     "variants",
+                                                      "threads", "scenarios", "studies"};
 constexpr std::array<std::string_view, 4> kScenarioKeys = {"name", "config", "set", "variants"};
 constexpr std::array<std::string_view, 2> kVariantKeys = {"name", "controller"};
 constexpr std::array<std::string_view, 3> kStudyKeys = {"omega0_sweep", "discretization",
@@ -86,7 +86,8 @@ class BenchReader {
       def.name = r_.String(r_.Child(s, "name"), "");
       CheckLabel(r_.Child(s, "name"), def.name);
       for (const ScenarioDef& other : scenarios)
-        if (other.name == def.name) r_.Fail(s.path.Key("name"), Quoted(def.name) + " is used twice");
+        if (other.name == def.name)
+          r_.Fail(s.path.Key("name"), Quoted(def.name) + " is used twice");
       def.document = base;
       const JsonNode config = r_.Child(s, "config");
       r_.ExpectObject(config, "an object merged over the base config");
@@ -152,7 +153,8 @@ class BenchReader {
         r_.Fail(node.path, e.what());
       }
       json doc = ParseJsonStrict(text, file.string());
-      if (!doc.is_object()) throw ConfigError(file.string() + ": must be a JSON object (a scenario config)");
+      if (!doc.is_object())
+        throw ConfigError(file.string() + ": must be a JSON object (a scenario config)");
       return doc;
     }
     if (!node.value->is_object())
@@ -166,7 +168,8 @@ class BenchReader {
     if (name.empty()) r_.Fail(node.path, "must not be empty");
     for (char c : name)
       if (c == ',' || c == '/' || c == '\\' || c == '"' || c == '\n' || c == '\r')
-        r_.Fail(node.path, Quoted(name) + " must not contain commas, slashes, quotes or line breaks");
+        r_.Fail(node.path,
+                Quoted(name) + " must not contain commas, slashes, quotes or line breaks");
     if (name == "." || name == "..") r_.Fail(node.path, Quoted(name) + " is not a valid name");
   }
 
@@ -200,12 +203,12 @@ class BenchReader {
         def.observer = static_cast<ObserverKind>(r_.Choice(r_.Child(c, "observer"), kObservers, 0));
         def.controller = *c.value;
       } else {
-        r_.Fail(v.path, JsonReader::Show(*v.value) +
-                            " must be an observer name (" + JoinNames(kObservers) +
-                            ") or a {\"name\", \"controller\"} object");
+        r_.Fail(v.path, JsonReader::Show(*v.value) + " must be an observer name (" +
+                            JoinNames(kObservers) + ") or a {\"name\", \"controller\"} object");
       }
       for (const VariantDef& other : out)
-        if (other.name == def.name) r_.Fail(v.path, "variant " + Quoted(def.name) + " is listed twice");
+        if (other.name == def.name)
+          r_.Fail(v.path, "variant " + Quoted(def.name) + " is listed twice");
       out.push_back(std::move(def));
     }
     return out;
@@ -260,9 +263,8 @@ class BenchReader {
       for (double w : omega0) {
         const std::string what = "omega0_sweep at omega0 = " + JsonReader::ShowNumber(w);
         out->omega0_sweep.push_back({v.name, w, out->runs.size()});
-        out->runs.push_back(MakeRun(s, v, [w](json& ctl, json&) {
-          ctl["omega0"] = w;
-        }, what));
+        out->runs.push_back(MakeRun(
+            s, v, [w](json& ctl, json&) { ctl["omega0"] = w; }, what));
       }
   }
 
@@ -283,8 +285,8 @@ class BenchReader {
       if (f.value->empty()) r_.Fail(f.path, "needs at least one form");
       forms.clear();
       for (std::size_t i = 0; i < f.value->size(); ++i)
-        forms.push_back(static_cast<ObserverForm>(
-            r_.Choice({&(*f.value)[i], f.path.Index(i)}, kForms, 0)));
+        forms.push_back(
+            static_cast<ObserverForm>(r_.Choice({&(*f.value)[i], f.path.Index(i)}, kForms, 0)));
     }
     out->discretization_scenario = s.name;
     for (ObserverForm form : forms)
@@ -294,10 +296,13 @@ class BenchReader {
           const std::string what =
               "discretization at " + form_name + ", Ts = " + JsonReader::ShowNumber(ts);
           out->discretization.push_back({form, ts, v.name, out->runs.size()});
-          out->runs.push_back(MakeRun(s, v, [=](json& ctl, json& sim) {
-            ctl["observer_form"] = form_name;
-            sim["Ts"] = ts;
-          }, what));
+          out->runs.push_back(MakeRun(
+              s, v,
+              [=](json& ctl, json& sim) {
+                ctl["observer_form"] = form_name;
+                sim["Ts"] = ts;
+              },
+              what));
         }
   }
 
@@ -344,7 +349,8 @@ class BenchReader {
     }
     const LoadedConfig cfg = ReadConfig(doc, label, base_dir_);
     if (cfg.scenario.controller.type != ControllerOptions::Type::kAdrc)
-      throw ConfigError(label + ": controller.type: the bench compares observers; it needs \"adrc\"");
+      throw ConfigError(label +
+                        ": controller.type: the bench compares observers; it needs \"adrc\"");
     BenchRun run;
     run.scenario = s.name;
     run.variant = v.name;

@@ -92,7 +92,8 @@ std::span<const std::string_view> DefaultBenchVariants();
 // Reads `path`, applies `--set` assignments to the bench document and builds
 // every run; nothing is simulated. `tuned` (optional) replaces the shared
 // gains. Throws ConfigError.
-BenchConfig LoadBenchConfigFile(const std::string& path, std::span<const std::string> overrides = {},
+BenchConfig LoadBenchConfigFile(const std::string& path,
+                                std::span<const std::string> overrides = {},
                                 const TunedGains* tuned = nullptr);
 BenchConfig LoadBenchConfigText(std::string_view text, const std::string& source,
                                 const std::filesystem::path& base_dir,

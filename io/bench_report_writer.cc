@@ -184,16 +184,16 @@ nlohmann::ordered_json Manifest(const BenchConfig& c, std::span<const BenchResul
                                  {"file", "discretization.csv"}};
   }
   if (!c.harmonic_variants.empty())
-    studies["harmonic"] = {{"scenarios", c.harmonic_scenarios},
-                           {"variants", c.harmonic_variants}};
-  return {{"config", c.source},
-          {"gains", c.gains},
-          {"channels", {"x", "y", "psi"}},
-          {"metrics", kBenchMetricNames},
-          {"scenarios", scenarios},
-          {"studies", studies},
-          {"timing", {{"matrix_s", timing.matrix_s}, {"total_s", timing.total_s},
-                      {"threads", timing.threads}}}};
+    studies["harmonic"] = {{"scenarios", c.harmonic_scenarios}, {"variants", c.harmonic_variants}};
+  return {
+      {"config", c.source},
+      {"gains", c.gains},
+      {"channels", {"x", "y", "psi"}},
+      {"metrics", kBenchMetricNames},
+      {"scenarios", scenarios},
+      {"studies", studies},
+      {"timing",
+       {{"matrix_s", timing.matrix_s}, {"total_s", timing.total_s}, {"threads", timing.threads}}}};
 }
 
 }  // namespace
@@ -243,7 +243,9 @@ std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult>
                               const BenchTiming& timing) {
   std::ostringstream md;
   md << "# Observer benchmark\n\n"
-     << "Config: `" << c.source << "`; gains: " << (c.gains == "shared" ? "shared (each scenario's controller gains)" : "tuned, from `" + c.gains + "`")
+     << "Config: `" << c.source << "`; gains: "
+     << (c.gains == "shared" ? "shared (each scenario's controller gains)"
+                             : "tuned, from `" + c.gains + "`")
      << ". " << c.runs.size() << " runs on " << timing.threads << " thread"
      << (timing.threads == 1 ? "" : "s") << ": the main matrix in " << Short(timing.matrix_s)
      << " s, everything in " << Short(timing.total_s) << " s.\n\n"
@@ -283,9 +285,9 @@ std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult>
         const ChannelBenchMetrics& m = r.channel[ch];
         md << "| " << s.variants[v] << (r.status.stable ? "" : " (unstable)") << " | "
            << kChannels[ch] << " | " << Short(m.max_steady_error) << " | " << Short(m.rms_error)
-           << " | " << Short(m.iae) << " | " << Short(m.fhat_error_rms) << " | "
-           << Short(m.effort) << " | " << Short(m.rate_rms) << " | " << Short(m.noise_gain)
-           << " | " << Short(m.peak_tau_1s) << " |\n";
+           << " | " << Short(m.iae) << " | " << Short(m.fhat_error_rms) << " | " << Short(m.effort)
+           << " | " << Short(m.rate_rms) << " | " << Short(m.noise_gain) << " | "
+           << Short(m.peak_tau_1s) << " |\n";
       }
     }
     md << "\n";
@@ -351,7 +353,8 @@ std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult>
        << c.discretization_scenario << "`)\n\n"
        << "Max |e| over the steady window, e_x / e_y / e_ψ, per observer form (SPEC §6) and "
           "period Ts [s]. `discretization.csv` holds the full numbers.\n\n| variant |";
-    for (const auto& [form, ts] : cols) md << " " << kFormNames[static_cast<int>(form)] << ", Ts = " << Param(ts) << " |";
+    for (const auto& [form, ts] : cols)
+      md << " " << kFormNames[static_cast<int>(form)] << ", Ts = " << Param(ts) << " |";
     md << "\n|---|";
     for (std::size_t i = 0; i < cols.size(); ++i) md << "---|";
     md << "\n";
@@ -359,7 +362,8 @@ std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult>
       md << "| " << RowName(v) << " |";
       for (const auto& [form, ts] : cols)
         for (const DiscretizationPoint& p : c.discretization)
-          if (p.variant == v && p.form == form && p.Ts == ts) md << " " << Triple(results[p.run]) << " |";
+          if (p.variant == v && p.form == form && p.Ts == ts)
+            md << " " << Triple(results[p.run]) << " |";
       md << "\n";
     }
     md << "\n";

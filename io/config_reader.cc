@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <numbers>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -42,8 +42,8 @@ bool Contains(Keys keys, std::string_view key) {
 
 // "tune" is read by io/tune_config_reader.h (strictly); a scenario reader
 // lets it through so that a tune config also simulates as is.
-constexpr std::array<std::string_view, 7> kTopKeys = {"vessel",     "disturbance", "noise", "reference",
-                                                      "controller", "sim",         "tune"};
+constexpr std::array<std::string_view, 7> kTopKeys = {
+    "vessel", "disturbance", "noise", "reference", "controller", "sim", "tune"};
 constexpr std::array<std::string_view, 4> kVesselKeys = {"preset", "params", "plant_scale",
                                                          "params_file"};
 constexpr std::array<std::string_view, 2> kPresets = {"paper", "cybership2"};
@@ -69,8 +69,8 @@ constexpr std::array<std::string_view, 7> kCircleKeys = {"type", "radius", "spee
                                                          "y0",   "psi0",   "clockwise"};
 constexpr std::array<std::string_view, 5> kLineKeys = {"type", "x0", "y0", "psi0", "speed"};
 constexpr std::array<std::string_view, 2> kCsvRefKeys = {"type", "file"};
-const std::array<Keys, 4> kReferenceKeys = {Keys(kPaperRefKeys), Keys(kCircleKeys),
-                                            Keys(kLineKeys), Keys(kCsvRefKeys)};
+const std::array<Keys, 4> kReferenceKeys = {Keys(kPaperRefKeys), Keys(kCircleKeys), Keys(kLineKeys),
+                                            Keys(kCsvRefKeys)};
 
 constexpr std::array<std::string_view, 2> kControllerTypes = {"adrc", "open_loop"};
 constexpr std::array<std::string_view, 11> kAdrcKeys = {
@@ -94,9 +94,10 @@ constexpr std::array<std::string_view, 7> kSimKeys = {
 void CheckStrictlyIncreasing(const CsvTable& table, const std::vector<double>& t) {
   for (std::size_t i = 1; i < t.size(); ++i)
     if (!(t[i] > t[i - 1]))
-      throw CsvError(table.source() + ":" + std::to_string(table.line(i)) + ": t = " +
-                     JsonReader::ShowNumber(t[i]) + " is not greater than the previous t = " +
-                     JsonReader::ShowNumber(t[i - 1]) + " (t must be strictly increasing)");
+      throw CsvError(table.source() + ":" + std::to_string(table.line(i)) +
+                     ": t = " + JsonReader::ShowNumber(t[i]) +
+                     " is not greater than the previous t = " + JsonReader::ShowNumber(t[i - 1]) +
+                     " (t must be strictly increasing)");
 }
 
 // A key that belongs to another variant of the same object (another

@@ -36,7 +36,8 @@ ordered_json HullResultJson(const HullIdentificationResult& r, const std::vector
   ordered_json matrix = ordered_json::array();
   for (int i = 0; i < P; ++i) {
     ordered_json row = ordered_json::array();
-    for (int k = 0; k < P; ++k) row.push_back(Num(r.summary.covariance_ok ? r.correlation(i, k) : NAN));
+    for (int k = 0; k < P; ++k)
+      row.push_back(Num(r.summary.covariance_ok ? r.correlation(i, k) : NAN));
     matrix.push_back(row);
   }
   j["correlation"] = {{"names", names}, {"matrix", matrix}};
@@ -55,22 +56,22 @@ ordered_json HullResultJson(const HullIdentificationResult& r, const std::vector
   j["nrmse"] = {{"estimation", est}, {"validation", val}};
   j["samples"] = {{"estimation", r.samples_estimation}, {"validation", r.samples_validation}};
   const HullIdentificationSummary& s = r.summary;
-  j["solver"] = {{"status", s.status == HullIdentificationSummary::Status::kConverged ? "converged"
-                            : s.status == HullIdentificationSummary::Status::kNoConvergence
-                                ? "no_convergence"
-                                : "failure"},
-                 {"termination", s.termination},
-                 {"message", s.message},
-                 {"iterations", s.iterations},
-                 {"fits", s.fits},
-                 {"time_s", s.time_s},
-                 {"solver_time_s", s.solver_time_s},
-                 {"initial_cost", Num(s.initial_cost)},
-                 {"final_cost", Num(s.final_cost)},
-                 {"segments", s.segments},
-                 {"residuals", s.residuals},
-                 {"parameters", s.parameters},
-                 {"covariance", s.covariance_ok}};
+  j["solver"] = {
+      {"status", s.status == HullIdentificationSummary::Status::kConverged       ? "converged"
+                 : s.status == HullIdentificationSummary::Status::kNoConvergence ? "no_convergence"
+                                                                                 : "failure"},
+      {"termination", s.termination},
+      {"message", s.message},
+      {"iterations", s.iterations},
+      {"fits", s.fits},
+      {"time_s", s.time_s},
+      {"solver_time_s", s.solver_time_s},
+      {"initial_cost", Num(s.initial_cost)},
+      {"final_cost", Num(s.final_cost)},
+      {"segments", s.segments},
+      {"residuals", s.residuals},
+      {"parameters", s.parameters},
+      {"covariance", s.covariance_ok}};
   j["warnings"] = r.warnings;
   j["logs"] = logs;
   j["config"] = config;

@@ -13,15 +13,18 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-constexpr std::array<std::string_view, 15> kTopKeys = {
-    "segment_length", "holdout",  "substeps",  "channels",  "columns",
-    "noise_std",      "fixed",    "initial",   "bias",      "continuity_std_ratio",
-    "loss",           "solver",   "smoothing", "sampling_tolerance", "warnings"};
+constexpr std::array<std::string_view, 15> kTopKeys = {"segment_length", "holdout",
+                                                       "substeps",       "channels",
+                                                       "columns",        "noise_std",
+                                                       "fixed",          "initial",
+                                                       "bias",           "continuity_std_ratio",
+                                                       "loss",           "solver",
+                                                       "smoothing",      "sampling_tolerance",
+                                                       "warnings"};
 constexpr std::array<std::string_view, 2> kLossKeys = {"type", "scale"};
 constexpr std::array<std::string_view, 3> kLossTypes = {"none", "huber", "cauchy"};
 constexpr std::array<std::string_view, 5> kSolverKeys = {
-    "max_iterations", "threads", "function_tolerance", "parameter_tolerance",
-    "gradient_tolerance"};
+    "max_iterations", "threads", "function_tolerance", "parameter_tolerance", "gradient_tolerance"};
 constexpr std::array<std::string_view, 2> kSmoothingKeys = {"window", "order"};
 constexpr std::array<std::string_view, 2> kWarningKeys = {"relative_std", "correlation"};
 
@@ -97,8 +100,8 @@ class IdentReader {
 
     o.estimate_bias = r_.Bool(r_.Child(root, "bias"), o.estimate_bias);
     res["bias"] = o.estimate_bias;
-    o.continuity_std_ratio = r_.Number(r_.Child(root, "continuity_std_ratio"),
-                                       o.continuity_std_ratio, Bound::kPositive);
+    o.continuity_std_ratio =
+        r_.Number(r_.Child(root, "continuity_std_ratio"), o.continuity_std_ratio, Bound::kPositive);
     res["continuity_std_ratio"] = o.continuity_std_ratio;
 
     const JsonNode loss = r_.Child(root, "loss");
@@ -114,12 +117,12 @@ class IdentReader {
     o.max_iterations =
         static_cast<int>(r_.Integer(r_.Child(solver, "max_iterations"), o.max_iterations, 1));
     o.threads = static_cast<int>(r_.Integer(r_.Child(solver, "threads"), o.threads, 1));
-    o.function_tolerance = r_.Number(r_.Child(solver, "function_tolerance"),
-                                     o.function_tolerance, Bound::kPositive);
-    o.parameter_tolerance = r_.Number(r_.Child(solver, "parameter_tolerance"),
-                                      o.parameter_tolerance, Bound::kPositive);
-    o.gradient_tolerance = r_.Number(r_.Child(solver, "gradient_tolerance"),
-                                     o.gradient_tolerance, Bound::kPositive);
+    o.function_tolerance =
+        r_.Number(r_.Child(solver, "function_tolerance"), o.function_tolerance, Bound::kPositive);
+    o.parameter_tolerance =
+        r_.Number(r_.Child(solver, "parameter_tolerance"), o.parameter_tolerance, Bound::kPositive);
+    o.gradient_tolerance =
+        r_.Number(r_.Child(solver, "gradient_tolerance"), o.gradient_tolerance, Bound::kPositive);
     res["solver"] = {{"max_iterations", o.max_iterations},
                      {"threads", o.threads},
                      {"function_tolerance", o.function_tolerance},
@@ -129,7 +132,8 @@ class IdentReader {
     const JsonNode sm = r_.Child(root, "smoothing");
     r_.ExpectObject(sm);
     r_.CheckKeys(sm, kSmoothingKeys);
-    o.smoothing.window_s = r_.Number(r_.Child(sm, "window"), o.smoothing.window_s, Bound::kPositive);
+    o.smoothing.window_s =
+        r_.Number(r_.Child(sm, "window"), o.smoothing.window_s, Bound::kPositive);
     o.smoothing.order = static_cast<int>(r_.Integer(r_.Child(sm, "order"), o.smoothing.order, 2));
     res["smoothing"] = {{"window", o.smoothing.window_s}, {"order", o.smoothing.order}};
 
@@ -146,8 +150,7 @@ class IdentReader {
     o.warn_correlation = r_.Number(corr, o.warn_correlation, Bound::kPositive);
     if (o.warn_correlation > 1)
       r_.Fail(corr.path, JsonReader::ShowNumber(o.warn_correlation) + " must be <= 1");
-    res["warnings"] = {{"relative_std", o.warn_relative_std},
-                       {"correlation", o.warn_correlation}};
+    res["warnings"] = {{"relative_std", o.warn_relative_std}, {"correlation", o.warn_correlation}};
 
     std::string why;
     if (!o.IsValid(&why)) throw ConfigError(r_.source() + ": " + why);
@@ -160,8 +163,7 @@ class IdentReader {
 
  private:
   void ReadParams(const JsonNode& node,
-                  std::array<std::optional<double>, HullParams::kSize>* values,
-                  ordered_json& res) {
+                  std::array<std::optional<double>, HullParams::kSize>* values, ordered_json& res) {
     r_.ExpectObject(node, "an object of hull coefficients (m11, …, Nrr)");
     r_.CheckKeys(node, HullParams::kNames);
     res = ordered_json::object();

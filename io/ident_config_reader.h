@@ -35,7 +35,7 @@ namespace usvtune {
 
 struct IdentConfig {
   HullIdentifierOptions identifier;
-  LogReadOptions log;  // columns, required, tolerance, minimum samples
+  LogReadOptions log;               // columns, required, tolerance, minimum samples
   nlohmann::ordered_json resolved;  // every key, defaults filled in
 };
 

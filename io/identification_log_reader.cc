@@ -38,8 +38,10 @@ IdentificationLog FromTable(const CsvTable& table, const LogReadOptions& o) {
     for (int c = 0; c < kIdentChannels; ++c)
       if (!log.measured[c] && !o.columns[c].empty())
         missing += (missing.empty() ? "\"" : ", \"") + o.columns[c] + "\"";
-    header_fail("needs all three position columns (x, y, psi) or all three velocity columns "
-                "(u, v, r); missing " + (missing.empty() ? std::string("(skipped)") : missing));
+    header_fail(
+        "needs all three position columns (x, y, psi) or all three velocity columns "
+        "(u, v, r); missing " +
+        (missing.empty() ? std::string("(skipped)") : missing));
   }
   const std::size_t n = log.t.size();
   if (n < 3) header_fail(std::to_string(n) + " data rows; at least 3 are needed");

@@ -6,10 +6,10 @@
 namespace usvtune {
 
 RunLogRow ToRunLogRow(const StepSample& s) {
-  return {s.t,        s.x[0],     s.x[1],     s.x[2],     s.x[3],     s.x[4],     s.x[5],
-          s.ref.r[0], s.ref.r[1], s.ref.r[2], s.tau_b[0], s.tau_b[1], s.tau_b[2], s.tau_w[0],
-          s.tau_w[1], s.tau_w[2], s.f_hat[0], s.f_hat[1], s.f_hat[2], s.y[0],     s.y[1],
-          s.y[2]};
+  return {s.t,        s.x[0],     s.x[1],     s.x[2],     s.x[3],     s.x[4],
+          s.x[5],     s.ref.r[0], s.ref.r[1], s.ref.r[2], s.tau_b[0], s.tau_b[1],
+          s.tau_b[2], s.tau_w[0], s.tau_w[1], s.tau_w[2], s.f_hat[0], s.f_hat[1],
+          s.f_hat[2], s.y[0],     s.y[1],     s.y[2]};
 }
 
 void WriteRunLogCsv(const std::vector<RunLogRow>& rows, std::ostream& out) {

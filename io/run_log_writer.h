@@ -24,9 +24,9 @@ namespace usvtune {
 
 inline constexpr int kRunLogColumns = 22;
 inline constexpr std::array<std::string_view, kRunLogColumns> kRunLogHeader = {
-    "t",     "x",     "y",     "psi",    "u",      "v",      "r",      "xd",     "yd",    "psid",
-    "tau_x", "tau_y", "tau_n", "tauw_x", "tauw_y", "tauw_n", "fhat_x", "fhat_y", "fhat_n",
-    "x_meas", "y_meas", "psi_meas"};
+    "t",      "x",      "y",      "psi",    "u",      "v",       "r",      "xd",
+    "yd",     "psid",   "tau_x",  "tau_y",  "tau_n",  "tauw_x",  "tauw_y", "tauw_n",
+    "fhat_x", "fhat_y", "fhat_n", "x_meas", "y_meas", "psi_meas"};
 
 using RunLogRow = std::array<double, kRunLogColumns>;
 

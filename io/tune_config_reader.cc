@@ -15,9 +15,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr std::array<std::string_view, 17> kTuneKeys = {
-    "variants",  "criterion", "weights", "Q",         "R",          "penalty",
-    "min_bandwidth_ratio",    "per_channel", "bounds", "global",   "local",
-    "seed",      "max_time",  "aggregate", "cvar_alpha", "threads", "scenarios"};
+    "variants",    "criterion", "weights",  "Q",     "R",    "penalty",  "min_bandwidth_ratio",
+    "per_channel", "bounds",    "global",   "local", "seed", "max_time", "aggregate",
+    "cvar_alpha",  "threads",   "scenarios"};
 constexpr std::array<std::string_view, 3> kWeightKeys = {"error", "effort", "rate"};
 constexpr std::array<std::string_view, 3> kBoundKeys = {"omega0", "omegac", "omegad"};
 constexpr std::array<std::string_view, 3> kGlobalKeys = {"algorithm", "evaluations",
@@ -58,8 +58,8 @@ class TuneReader {
     c.Q = r_.Vector3(r_.Child(node, "Q"), c.Q, Bound::kNonNegative, true);
     c.R = r_.Vector3(r_.Child(node, "R"), c.R, Bound::kNonNegative, true);
     c.penalty = r_.Number(r_.Child(node, "penalty"), c.penalty, Bound::kPositive);
-    c.min_bandwidth_ratio = r_.Number(r_.Child(node, "min_bandwidth_ratio"),
-                                      c.min_bandwidth_ratio, Bound::kNonNegative);
+    c.min_bandwidth_ratio = r_.Number(r_.Child(node, "min_bandwidth_ratio"), c.min_bandwidth_ratio,
+                                      Bound::kNonNegative);
 
     GainSpaceOptions& g = out->gains;
     g.per_channel = r_.Bool(r_.Child(node, "per_channel"), g.per_channel);
@@ -76,8 +76,7 @@ class TuneReader {
     r_.CheckKeys(gl, kGlobalKeys);
     static const std::vector<std::string_view> global = Names(GlobalAlgorithms());
     static const std::vector<std::string_view> local = Names(LocalAlgorithms());
-    t.global_algorithm =
-        Algorithm(r_.Child(gl, "algorithm"), global, t.global_algorithm);
+    t.global_algorithm = Algorithm(r_.Child(gl, "algorithm"), global, t.global_algorithm);
     t.global_evaluations =
         static_cast<int>(r_.Integer(r_.Child(gl, "evaluations"), t.global_evaluations, 0));
     t.mlsl_local_algorithm =
@@ -155,8 +154,8 @@ class TuneReader {
 
  private:
   GainBounds ReadBounds(const JsonNode& node, GainBounds fallback) {
-    const Eigen::VectorXd v = r_.Numbers(node, Eigen::Vector2d(fallback.lo, fallback.hi), 2,
-                                         Bound::kPositive);
+    const Eigen::VectorXd v =
+        r_.Numbers(node, Eigen::Vector2d(fallback.lo, fallback.hi), 2, Bound::kPositive);
     if (!(v[0] < v[1]))
       r_.Fail(node.path, "[" + JsonReader::ShowNumber(v[0]) + ", " + JsonReader::ShowNumber(v[1]) +
                              "]: lower bound must be < upper bound");
@@ -206,7 +205,8 @@ std::vector<ObserverKind> ParseVariantList(const std::string& list) {
       }
     if (!found) {
       std::string msg = "--variants: \"" + item + "\" is not one of " + JoinNames(kObservers);
-      if (const auto best = ClosestMatch(item, kObservers)) msg += "; did you mean \"" + *best + "\"?";
+      if (const auto best = ClosestMatch(item, kObservers))
+        msg += "; did you mean \"" + *best + "\"?";
       throw ConfigError(msg);
     }
   }
@@ -241,9 +241,9 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
     json doc = document;
     for (const std::string& a : list[i].second) ApplyOverride(ParseOverride(a), &doc);
     // Named in messages by the scenario, so that a bad `set` is found.
-    LoadedConfig c = ReadConfig(doc, source + " (tune.scenarios[" + std::to_string(i) + "] \"" +
-                                         list[i].first + "\")",
-                                base_dir);
+    LoadedConfig c = ReadConfig(
+        doc, source + " (tune.scenarios[" + std::to_string(i) + "] \"" + list[i].first + "\")",
+        base_dir);
     if (c.scenario.controller.type != ControllerOptions::Type::kAdrc)
       throw ConfigError(source + ": tune.scenarios[" + std::to_string(i) +
                         "]: tuning needs an \"adrc\" controller");

@@ -44,12 +44,11 @@ struct TuneConfig {
   CostOptions cost;
   RobustCostOptions robust;
   GainSpaceOptions gains;
-  TunerOptions tuner;  // stop and progress are left for the caller
+  TunerOptions tuner;            // stop and progress are left for the caller
   nlohmann::json resolved_tune;  // the tune section, defaults filled in
 };
 
-TuneConfig LoadTuneConfigFile(const std::string& path,
-                              std::span<const std::string> overrides = {});
+TuneConfig LoadTuneConfigFile(const std::string& path, std::span<const std::string> overrides = {});
 TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
                               const std::filesystem::path& base_dir,
                               std::span<const std::string> overrides = {});

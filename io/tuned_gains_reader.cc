@@ -34,8 +34,7 @@ TunedGains ReadTunedGainsText(std::string_view text, const std::string& source) 
     r.Require(v, "gains");
     const auto kind = static_cast<ObserverKind>(r.Choice(r.Child(v, "observer"), kObservers, 0));
     if (out.by_variant.count(kind))
-      r.Fail(v.path.Key("observer"),
-             std::string("\"") + ObserverName(kind) + "\" is listed twice");
+      r.Fail(v.path.Key("observer"), std::string("\"") + ObserverName(kind) + "\" is listed twice");
     const JsonNode g = r.Child(v, "gains");
     r.ExpectObject(g);
     r.Require(g, "omega0");
@@ -56,7 +55,8 @@ TunedGains ReadTunedGainsText(std::string_view text, const std::string& source) 
 TunedGains LoadTunedGainsFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
-    throw ConfigError(path + ": no such gains file (--gains expects the file `usvtune tune --out` wrote)");
+    throw ConfigError(path +
+                      ": no such gains file (--gains expects the file `usvtune tune --out` wrote)");
   return ReadTunedGainsText(ReadConfigFileText(path), path);
 }
 

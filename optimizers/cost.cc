@@ -13,20 +13,28 @@ namespace usvtune {
 
 const char* ErrorCriterionName(ErrorCriterion c) {
   switch (c) {
-    case ErrorCriterion::kIse: return "ISE";
-    case ErrorCriterion::kIae: return "IAE";
-    case ErrorCriterion::kItae: return "ITAE";
+    case ErrorCriterion::kIse:
+      return "ISE";
+    case ErrorCriterion::kIae:
+      return "IAE";
+    case ErrorCriterion::kItae:
+      return "ITAE";
   }
   return "?";
 }
 
 const char* CostStatusName(CostStatus s) {
   switch (s) {
-    case CostStatus::kStable: return "stable";
-    case CostStatus::kUnstableRun: return "unstable_run";
-    case CostStatus::kLinearUnstable: return "linear_unstable";
-    case CostStatus::kConstraint: return "constraint";
-    case CostStatus::kInvalid: return "invalid";
+    case CostStatus::kStable:
+      return "stable";
+    case CostStatus::kUnstableRun:
+      return "unstable_run";
+    case CostStatus::kLinearUnstable:
+      return "linear_unstable";
+    case CostStatus::kConstraint:
+      return "constraint";
+    case CostStatus::kInvalid:
+      return "invalid";
   }
   return "?";
 }
@@ -41,8 +49,10 @@ bool CostOptions::IsValid(std::string* error) const {
   if (why.str().empty()) nonneg("w_rate", w_rate);
   if (why.str().empty()) nonneg("min_bandwidth_ratio", min_bandwidth_ratio);
   for (int i = 0; i < 3 && why.str().empty(); ++i) {
-    if (!(Q[i] >= 0.0)) why << "Q[" << i << "] = " << Q[i] << " must be >= 0";
-    else if (!(R[i] >= 0.0)) why << "R[" << i << "] = " << R[i] << " must be >= 0";
+    if (!(Q[i] >= 0.0))
+      why << "Q[" << i << "] = " << Q[i] << " must be >= 0";
+    else if (!(R[i] >= 0.0))
+      why << "R[" << i << "] = " << R[i] << " must be >= 0";
   }
   if (why.str().empty() && !(penalty > 0.0 && std::isfinite(penalty)))
     why << "penalty = " << penalty << " must be > 0 and finite";
@@ -111,8 +121,7 @@ CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options)
         const double need = options.min_bandwidth_ratio * o.omegac[i];
         shortfall = std::max(shortfall, (need - o.omega0[i]) / need);
       }
-      if (shortfall > 0.0)
-        return reject(CostStatus::kConstraint, shortfall, "omega0 < k * omegac");
+      if (shortfall > 0.0) return reject(CostStatus::kConstraint, shortfall, "omega0 < k * omegac");
     }
     b.spectral_radius = LinearSpectralRadius(scenario);
     if (!(b.spectral_radius < 1.0))

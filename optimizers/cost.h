@@ -40,10 +40,10 @@ struct CostOptions {
   ErrorCriterion criterion = ErrorCriterion::kIse;
   Eigen::Vector3d Q = Eigen::Vector3d::Ones();  // error weights per channel (x, y, ψ)
   Eigen::Vector3d R = Eigen::Vector3d::Ones();  // effort/rate weights per body DOF (X, Y, N)
-  double w_error = 1.0;    // w_e
-  double w_effort = 1e-3;  // w_u
-  double w_rate = 1e-5;    // w_du
-  double penalty = 1e6;    // P; must lie far above any stable run's cost
+  double w_error = 1.0;                         // w_e
+  double w_effort = 1e-3;                       // w_u
+  double w_rate = 1e-5;                         // w_du
+  double penalty = 1e6;                         // P; must lie far above any stable run's cost
   // k of the constraint ω0 ≥ k ωc on every channel; 0 turns it off.
   double min_bandwidth_ratio = 0.0;
 
@@ -51,25 +51,25 @@ struct CostOptions {
 };
 
 enum class CostStatus {
-  kStable,         // the whole horizon ran
-  kUnstableRun,    // the run failed at t_fail
-  kLinearUnstable, // rejected before simulating: ρ ≥ 1 on some channel
-  kConstraint,     // rejected: ω0 < k ωc on some channel
-  kInvalid,        // the simulator refused the scenario
+  kStable,          // the whole horizon ran
+  kUnstableRun,     // the run failed at t_fail
+  kLinearUnstable,  // rejected before simulating: ρ ≥ 1 on some channel
+  kConstraint,      // rejected: ω0 < k ωc on some channel
+  kInvalid,         // the simulator refused the scenario
 };
 const char* CostStatusName(CostStatus s);
 
 // Every term of J, for the report.
 struct CostBreakdown {
   CostStatus status = CostStatus::kStable;
-  std::string message;          // why, when not stable
-  double error = 0.0;           // E (unweighted by w_e)
-  double effort = 0.0;          // normalized effort
-  double rate = 0.0;            // normalized rate
+  std::string message;  // why, when not stable
+  double error = 0.0;   // E (unweighted by w_e)
+  double effort = 0.0;  // normalized effort
+  double rate = 0.0;    // normalized rate
   double penalty = 0.0;
-  double total = 0.0;           // J
-  double t_fail = 0.0;          // [s], kUnstableRun only
-  double spectral_radius = 0.0; // max over channels of the pre-check's ρ
+  double total = 0.0;            // J
+  double t_fail = 0.0;           // [s], kUnstableRun only
+  double spectral_radius = 0.0;  // max over channels of the pre-check's ρ
   bool simulated = false;
 };
 
@@ -85,9 +85,15 @@ class CostAccumulator {
     for (int i = 0; i < 3; ++i) {
       const double e = s.ref.r[i] - s.x[i];
       switch (criterion_) {
-        case ErrorCriterion::kIse: error_ += Q_[i] * e * e; break;
-        case ErrorCriterion::kIae: error_ += Q_[i] * std::abs(e); break;
-        case ErrorCriterion::kItae: error_ += Q_[i] * t * std::abs(e); break;
+        case ErrorCriterion::kIse:
+          error_ += Q_[i] * e * e;
+          break;
+        case ErrorCriterion::kIae:
+          error_ += Q_[i] * std::abs(e);
+          break;
+        case ErrorCriterion::kItae:
+          error_ += Q_[i] * t * std::abs(e);
+          break;
       }
       const double tau = s.tau_b[i] * inv_scale_[i];
       effort_ += R_[i] * tau * tau;

@@ -70,8 +70,7 @@ EquationErrorResult EquationErrorEstimate(
   Eigen::Vector3d tau_ss = Eigen::Vector3d::Zero();
   std::size_t count = 0;
   for (std::size_t l = 0; l < logs.size(); ++l)
-    for (std::size_t k = 0; k < end[l]; ++k, ++count)
-      tau_ss += logs[l].tau_b[k].cwiseAbs2();
+    for (std::size_t k = 0; k < end[l]; ++k, ++count) tau_ss += logs[l].tau_b[k].cwiseAbs2();
   Eigen::Vector3d w;
   for (int i = 0; i < 3; ++i) {
     const double rms = std::sqrt(tau_ss[i] / std::max<std::size_t>(count, 1));
@@ -125,8 +124,10 @@ EquationErrorResult EquationErrorEstimate(
   EquationErrorResult out;
   for (int p = 0; p < P; ++p) out.raw[p] = fixed[p] ? *fixed[p] : 0.0;
   for (std::size_t j = 0; j < free_cols.size(); ++j) {
-    if (free_cols[j] < P) out.raw[free_cols[j]] = sol[j];
-    else out.bias[free_cols[j] - P] = sol[j];
+    if (free_cols[j] < P)
+      out.raw[free_cols[j]] = sol[j];
+    else
+      out.bias[free_cols[j] - P] = sol[j];
   }
   // θ must be positive for the log parameterization. A non-positive or
   // non-finite value (an unexcited parameter, or one swamped by the

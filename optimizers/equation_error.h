@@ -26,7 +26,7 @@ struct SmoothingOptions {
   // shipped 20 Hz experiment starts in the wrong basin, from 2 s on it
   // converges to the same optimum.
   double window_s = 3.0;
-  int order = 3;          // polynomial degree
+  int order = 3;  // polynomial degree
 };
 
 // Smoothed state estimates of a log and their time derivative, per sample:
@@ -40,9 +40,9 @@ struct SmoothedLog {
 SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& options);
 
 struct EquationErrorResult {
-  HullParams theta;                               // non-positive values replaced (see .cc)
+  HullParams theta;                                // non-positive values replaced (see .cc)
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();  // only when estimated
-  std::array<double, HullParams::kSize> raw{};    // the least-squares solution itself
+  std::array<double, HullParams::kSize> raw{};     // the least-squares solution itself
 };
 
 // Least squares over the samples of `logs` in [0, end[i]) of each log.

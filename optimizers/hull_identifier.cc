@@ -60,8 +60,7 @@ void ValidateLogs(const std::vector<IdentificationLog>& logs, const HullIdentifi
         throw std::invalid_argument(name + ": t is not strictly increasing at sample " +
                                     std::to_string(k));
     if (!log.has_positions() && !log.has_velocities())
-      throw std::invalid_argument(name +
-                                  ": needs all of x, y, psi or all of u, v, r (or both)");
+      throw std::invalid_argument(name + ": needs all of x, y, psi or all of u, v, r (or both)");
     bool any = false;
     for (int c = 0; c < kIdentChannels; ++c) any |= log.measured[c] && o.use[c];
     if (!any) throw std::invalid_argument(name + ": none of the channels to fit is in the log");
@@ -229,14 +228,17 @@ class ShootingProblem {
         cost = new ceres::AutoDiffCostFunction<ShootingResidual<true, true>, ceres::DYNAMIC, P, 3,
                                                6, 6>(new ShootingResidual<true, true>(seg), nr);
       else if (bias)
-        cost = new ceres::AutoDiffCostFunction<ShootingResidual<true, false>, ceres::DYNAMIC, P,
-                                               3, 6>(new ShootingResidual<true, false>(seg), nr);
+        cost =
+            new ceres::AutoDiffCostFunction<ShootingResidual<true, false>, ceres::DYNAMIC, P, 3, 6>(
+                new ShootingResidual<true, false>(seg), nr);
       else if (s.has_next)
-        cost = new ceres::AutoDiffCostFunction<ShootingResidual<false, true>, ceres::DYNAMIC, P,
-                                               6, 6>(new ShootingResidual<false, true>(seg), nr);
+        cost =
+            new ceres::AutoDiffCostFunction<ShootingResidual<false, true>, ceres::DYNAMIC, P, 6, 6>(
+                new ShootingResidual<false, true>(seg), nr);
       else
-        cost = new ceres::AutoDiffCostFunction<ShootingResidual<false, false>, ceres::DYNAMIC, P,
-                                               6>(new ShootingResidual<false, false>(seg), nr);
+        cost =
+            new ceres::AutoDiffCostFunction<ShootingResidual<false, false>, ceres::DYNAMIC, P, 6>(
+                new ShootingResidual<false, false>(seg), nr);
       std::vector<double*> blocks = {log_theta_.data()};
       if (bias) blocks.push_back(bias_.data());
       blocks.push_back(s.state);
@@ -308,8 +310,8 @@ bool HullIdentifierOptions::IsValid(std::string* error) const {
   }
   for (int c = 0; c < kIdentChannels; ++c)
     if (noise_std[c] && !(*noise_std[c] > 0 && std::isfinite(*noise_std[c])))
-      return fail("noise_std." + std::string(kIdentChannelNames[c]) + ": " +
-                  Num(*noise_std[c]) + " must be > 0");
+      return fail("noise_std." + std::string(kIdentChannelNames[c]) + ": " + Num(*noise_std[c]) +
+                  " must be > 0");
   if (!std::any_of(use.begin(), use.end(), [](bool b) { return b; }))
     return fail("use: no channel to fit");
   if (!(continuity_std_ratio > 0))
@@ -363,7 +365,8 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
     smoothed.push_back(SmoothLog(logs[l], o.smoothing));
     ends.push_back(plans[l].est_end + 1);
   }
-  const EquationErrorResult ee = EquationErrorEstimate(logs, smoothed, ends, o.fixed, o.estimate_bias);
+  const EquationErrorResult ee =
+      EquationErrorEstimate(logs, smoothed, ends, o.fixed, o.estimate_bias);
   HullParams start = ee.theta;
   for (int i = 0; i < P; ++i) {
     if (o.initial[i]) start[i] = *o.initial[i];
@@ -475,9 +478,11 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   if (o.estimate_bias) blocks.push_back({sp.bias(), sp.bias()});
   bool any_free = false;
   for (int i = 0; i < P; ++i) any_free |= !res.fixed[i];
-  Eigen::Matrix<double, P, P, Eigen::RowMajor> C = Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
+  Eigen::Matrix<double, P, P, Eigen::RowMajor> C =
+      Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
   sum.covariance_ok = (any_free || o.estimate_bias) && cov.Compute(blocks, &sp.problem());
-  if (sum.covariance_ok) sum.covariance_ok = cov.GetCovarianceBlock(sp.log_theta(), sp.log_theta(), C.data());
+  if (sum.covariance_ok)
+    sum.covariance_ok = cov.GetCovarianceBlock(sp.log_theta(), sp.log_theta(), C.data());
   Eigen::Matrix3d Cb = Eigen::Matrix3d::Zero();
   if (sum.covariance_ok && o.estimate_bias) {
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> b;
@@ -529,8 +534,8 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
         if (std::abs(res.correlation(i, j)) > o.warn_correlation) {
           res.warnings.push_back(std::string(HullParams::kNames[i]) + " and " +
                                  std::string(HullParams::kNames[j]) + ": correlation " +
-                                 Num(res.correlation(i, j)) + " (|.| > " +
-                                 Num(o.warn_correlation) + ")");
+                                 Num(res.correlation(i, j)) + " (|.| > " + Num(o.warn_correlation) +
+                                 ")");
           for (int k : {i, j})
             if (res.flag[k].empty()) res.flag[k] = "correlated";
         }
@@ -570,17 +575,16 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
     if (plan.est_end + 1 < logs[l].size()) {
       const Vec6d xl = Eigen::Map<const Vec6d>(last.state);
       const Vec6d xe =
-          SimulateSamples(logs[l], last.first, plan.est_end, theta, res.bias, xl, o.substeps).back();
+          SimulateSamples(logs[l], last.first, plan.est_end, theta, res.bias, xl, o.substeps)
+              .back();
       const std::vector<Vec6d> val = SimulateSamples(logs[l], plan.est_end, logs[l].size() - 1,
                                                      theta, res.bias, xe, o.substeps);
       accumulate(logs[l], plan, plan.est_end, val, 1, e_val, v_val, res.samples_validation);
     }
   }
   for (int c = 0; c < kIdentChannels; ++c) {
-    res.nrmse_estimation[c] =
-        used_any[c] && v_est[c] > 0 ? std::sqrt(e_est[c] / v_est[c]) : kNaN;
-    res.nrmse_validation[c] =
-        used_any[c] && v_val[c] > 0 ? std::sqrt(e_val[c] / v_val[c]) : kNaN;
+    res.nrmse_estimation[c] = used_any[c] && v_est[c] > 0 ? std::sqrt(e_est[c] / v_est[c]) : kNaN;
+    res.nrmse_validation[c] = used_any[c] && v_val[c] > 0 ? std::sqrt(e_val[c] / v_val[c]) : kNaN;
   }
   sum.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;

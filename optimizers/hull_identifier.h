@@ -32,9 +32,9 @@
 namespace usvtune {
 
 struct HullIdentifierOptions {
-  double segment_length_s = 5.0;   // multiple-shooting segment [s]
-  double holdout_fraction = 0.2;   // last part of each log kept for validation, [0, 0.9]
-  int substeps = 1;                // RK4 steps per sample interval
+  double segment_length_s = 5.0;  // multiple-shooting segment [s]
+  double holdout_fraction = 0.2;  // last part of each log kept for validation, [0, 0.9]
+  int substeps = 1;               // RK4 steps per sample interval
   // A value holds that parameter fixed; θ index order of HullParams::kNames.
   std::array<std::optional<double>, HullParams::kSize> fixed;
   // A value replaces the equation-error start for that parameter.
@@ -47,13 +47,13 @@ struct HullIdentifierOptions {
   std::array<std::optional<double>, kIdentChannels> noise_std;
   double continuity_std_ratio = 0.1;  // σ_cont / σ (SPEC §9 default: a tenth)
   IdentLoss loss = IdentLoss::kNone;
-  double loss_scale = 3.0;  // δ of the robust loss [σ]
+  double loss_scale = 3.0;   // δ of the robust loss [σ]
   int max_iterations = 100;  // per fit
   int threads = 2;
   double function_tolerance = 1e-10, parameter_tolerance = 1e-10, gradient_tolerance = 1e-12;
   SmoothingOptions smoothing;
-  double warn_relative_std = 0.5;   // warn above this std/θ
-  double warn_correlation = 0.95;   // warn above this |correlation|
+  double warn_relative_std = 0.5;  // warn above this std/θ
+  double warn_correlation = 0.95;  // warn above this |correlation|
 
   bool IsValid(std::string* error) const;
   // The fewest samples a log needs at sampling period Ts: one whole segment
@@ -81,14 +81,14 @@ struct HullIdentificationResult {
   HullParams theta;    // estimate
   HullParams initial;  // equation-error start (after `initial` overrides)
   std::array<bool, HullParams::kSize> fixed{};
-  std::array<double, HullParams::kSize> std_dev{};     // NaN when the covariance failed
+  std::array<double, HullParams::kSize> std_dev{};  // NaN when the covariance failed
   std::array<double, HullParams::kSize> lower95{}, upper95{};
-  std::array<std::string, HullParams::kSize> flag;     // "", "fixed", "poorly excited", "correlated"
+  std::array<std::string, HullParams::kSize> flag;  // "", "fixed", "poorly excited", "correlated"
   Eigen::Matrix<double, 9, 9> correlation = Eigen::Matrix<double, 9, 9>::Identity();
   bool has_bias = false;
   Eigen::Vector3d bias = Eigen::Vector3d::Zero(), bias_std = Eigen::Vector3d::Zero();
-  std::array<bool, kIdentChannels> used{};               // channels fitted
-  std::array<double, kIdentChannels> noise_std{};        // σ used in the final weights
+  std::array<bool, kIdentChannels> used{};         // channels fitted
+  std::array<double, kIdentChannels> noise_std{};  // σ used in the final weights
   std::array<bool, kIdentChannels> noise_estimated{};
   // RMSE / std of the logged channel, pooled over logs; NaN when unused
   // or (validation) without hold-out.

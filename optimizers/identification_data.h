@@ -17,8 +17,8 @@ using Vec6d = Eigen::Matrix<double, 6, 1>;
 
 // Channel order of the state x = [η; ν] (SPEC §1).
 inline constexpr int kIdentChannels = 6;
-inline constexpr std::array<std::string_view, kIdentChannels> kIdentChannelNames = {
-    "x", "y", "psi", "u", "v", "r"};
+inline constexpr std::array<std::string_view, kIdentChannels> kIdentChannelNames = {"x", "y", "psi",
+                                                                                    "u", "v", "r"};
 
 struct IdentificationLog {
   std::string name;                    // names the experiment in reports (its file)

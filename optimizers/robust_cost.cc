@@ -10,9 +10,12 @@ namespace usvtune {
 
 const char* AggregateName(Aggregate a) {
   switch (a) {
-    case Aggregate::kMean: return "mean";
-    case Aggregate::kMax: return "max";
-    case Aggregate::kCvar: return "cvar";
+    case Aggregate::kMean:
+      return "mean";
+    case Aggregate::kMax:
+      return "max";
+    case Aggregate::kCvar:
+      return "cvar";
   }
   return "?";
 }
@@ -41,7 +44,8 @@ double AggregateCosts(std::vector<double> costs, const RobustCostOptions& option
       for (double c : costs) s += c;  // fixed order
       return s / static_cast<double>(costs.size());
     }
-    case Aggregate::kMax: return *std::max_element(costs.begin(), costs.end());
+    case Aggregate::kMax:
+      return *std::max_element(costs.begin(), costs.end());
     case Aggregate::kCvar: {
       const auto n = costs.size();
       const auto tail = std::max<std::size_t>(
@@ -60,8 +64,8 @@ RobustCost EvaluateRobustCost(const std::vector<Scenario>& scenarios, const Cost
   RobustCost out;
   const int n = static_cast<int>(scenarios.size());
   out.scenarios.resize(n);
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, std::max(n, 1));
   // Scenario s goes to worker s mod threads; each writes only its slots.
   auto work = [&](int w) {

@@ -102,12 +102,13 @@ class ShootingResidual {
   template <typename T>
   bool operator()(const T* log_theta, const T* a, const T* b, T* residual) const {
     static_assert(sizeof(T) > 0 && kBias != kNext);
-    if constexpr (kBias) return Evaluate(log_theta, a, b, static_cast<const T*>(nullptr), residual);
-    else return Evaluate(log_theta, static_cast<const T*>(nullptr), a, b, residual);
+    if constexpr (kBias)
+      return Evaluate(log_theta, a, b, static_cast<const T*>(nullptr), residual);
+    else
+      return Evaluate(log_theta, static_cast<const T*>(nullptr), a, b, residual);
   }
   template <typename T>
-  bool operator()(const T* log_theta, const T* bias, const T* s0, const T* s1,
-                  T* residual) const {
+  bool operator()(const T* log_theta, const T* bias, const T* s0, const T* s1, T* residual) const {
     static_assert(sizeof(T) > 0 && kBias && kNext);
     return Evaluate(log_theta, bias, s0, s1, residual);
   }
@@ -120,8 +121,10 @@ class ShootingResidual {
 
   template <typename T>
   static double ValueOf(const T& x) {
-    if constexpr (std::is_same_v<T, double>) return x;
-    else return x.a;  // ceres::Jet
+    if constexpr (std::is_same_v<T, double>)
+      return x;
+    else
+      return x.a;  // ceres::Jet
   }
 
   template <typename T>

@@ -51,8 +51,7 @@ struct Objective {
       best = f;
       best_x = x;
     }
-    if (options->progress)
-      options->progress({phase, evaluations, budget, best, elapsed()});
+    if (options->progress) options->progress({phase, evaluations, budget, best, elapsed()});
     return f;
   }
 
@@ -87,11 +86,16 @@ int RunPhase(nlopt::opt& opt, Objective& obj, const std::vector<double>& start,
 
 const char* TuneStatusName(TuneSummary::Status s) {
   switch (s) {
-    case TuneSummary::Status::kConverged: return "converged";
-    case TuneSummary::Status::kBudget: return "budget";
-    case TuneSummary::Status::kInterrupted: return "interrupted";
-    case TuneSummary::Status::kTimeLimit: return "time_limit";
-    case TuneSummary::Status::kFailure: return "failure";
+    case TuneSummary::Status::kConverged:
+      return "converged";
+    case TuneSummary::Status::kBudget:
+      return "budget";
+    case TuneSummary::Status::kInterrupted:
+      return "interrupted";
+    case TuneSummary::Status::kTimeLimit:
+      return "time_limit";
+    case TuneSummary::Status::kFailure:
+      return "failure";
   }
   return "?";
 }
@@ -203,13 +207,17 @@ TuneSummary Tune(const CostFunction& cost, const std::vector<double>& lower,
   out.cost = obj.best;
   out.evaluations = obj.evaluations;
   out.wall_time_s = obj.elapsed();
-  if (obj.interrupted) out.status = TuneSummary::Status::kInterrupted;
-  else if (obj.timed_out) out.status = TuneSummary::Status::kTimeLimit;
+  if (obj.interrupted)
+    out.status = TuneSummary::Status::kInterrupted;
+  else if (obj.timed_out)
+    out.status = TuneSummary::Status::kTimeLimit;
   else if (out.global_result == static_cast<int>(nlopt::FAILURE) ||
            out.local_result == static_cast<int>(nlopt::FAILURE))
     out.status = TuneSummary::Status::kFailure;
-  else if (budget_hit) out.status = TuneSummary::Status::kBudget;
-  else out.status = TuneSummary::Status::kConverged;
+  else if (budget_hit)
+    out.status = TuneSummary::Status::kBudget;
+  else
+    out.status = TuneSummary::Status::kConverged;
   return out;
 }
 

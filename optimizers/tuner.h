@@ -32,10 +32,10 @@ struct TunerOptions {
   // Local optimizer inside G_MLSL / GN_MLSL(_LDS) (ignored otherwise).
   std::string mlsl_local_algorithm = "LN_BOBYQA";
   std::string local_algorithm = "LN_BOBYQA";
-  int local_evaluations = 100;  // budget of the polish; 0 skips it
-  double local_xtol_rel = 1e-4; // relative x tolerance of the polish (log10 units)
-  std::uint64_t seed = 1;       // nlopt::srand, for the stochastic algorithms
-  double max_time_s = 0.0;      // wall-clock limit over both phases; 0: none
+  int local_evaluations = 100;   // budget of the polish; 0 skips it
+  double local_xtol_rel = 1e-4;  // relative x tolerance of the polish (log10 units)
+  std::uint64_t seed = 1;        // nlopt::srand, for the stochastic algorithms
+  double max_time_s = 0.0;       // wall-clock limit over both phases; 0: none
   // Set (e.g. by a SIGINT handler) to stop at the next evaluation.
   const std::atomic<bool>* stop = nullptr;
   // Called after each evaluation; the callee rate-limits its output.
@@ -48,12 +48,12 @@ struct TuneSummary {
   enum class Status { kConverged, kBudget, kInterrupted, kTimeLimit, kFailure };
   Status status = Status::kFailure;
   std::string message;
-  std::vector<double> x;   // best point evaluated
-  double cost = 0.0;       // its cost
+  std::vector<double> x;  // best point evaluated
+  double cost = 0.0;      // its cost
   long evaluations = 0;
   long global_evaluations = 0;
   long local_evaluations = 0;
-  int global_result = 0;   // nlopt::result codes (0: phase not run)
+  int global_result = 0;  // nlopt::result codes (0: phase not run)
   int local_result = 0;
   double wall_time_s = 0.0;
 

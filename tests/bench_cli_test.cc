@@ -88,8 +88,9 @@ TEST_F(CliBench, WritesTheDirectoryAndAgreesWithSimulate) {
 
   for (const std::string variant : {"LESO", "HESO"}) {
     SCOPED_TRACE(variant);
-    const Result s = RunLine("simulate --config scenario.json --set controller.observer=" +
-                             variant + " --out sim.csv --summary sim.json --quiet");
+    const Result s =
+        RunLine("simulate --config scenario.json --set controller.observer=" + variant +
+                " --out sim.csv --summary sim.json --quiet");
     ASSERT_EQ(s.status, 0) << s.err;
     const json summary = json::parse(Slurp(Work("sim.json")));
     for (const char* ch : {"x", "y", "psi"}) {
@@ -136,7 +137,8 @@ TEST_F(CliBench, WritesTheDirectoryAndAgreesWithSimulate) {
 }
 
 TEST_F(CliBench, ResultsDoNotDependOnTheThreadCount) {
-  ASSERT_EQ(RunLine("bench --config bench.json --out one --no-plots --quiet --threads 1").status, 0);
+  ASSERT_EQ(RunLine("bench --config bench.json --out one --no-plots --quiet --threads 1").status,
+            0);
   ASSERT_EQ(RunLine("bench --config bench.json --out three --no-plots --quiet --threads 3").status,
             0);
   EXPECT_EQ(Slurp(Work("one/results.csv")), Slurp(Work("three/results.csv")));
@@ -148,9 +150,9 @@ TEST_F(CliBench, TunedGainsReplaceTheSharedOnes) {
     {"observer": "LESO", "gains": {"omega0": [20, 20, 20], "omegac": [1.5, 1.5, 1.5]}},
     {"observer": "HESO", "gains": {"omega0": [15, 15, 15], "omegac": [2.5, 2.5, 2.5],
                                    "omegad": [1.1, 1.1, 1.1]}}]})");
-  ASSERT_EQ(RunLine("bench --config bench.json --gains tuned.json --out out --no-plots --quiet")
-                .status,
-            0);
+  ASSERT_EQ(
+      RunLine("bench --config bench.json --gains tuned.json --out out --no-plots --quiet").status,
+      0);
   const std::map<std::string, std::string> results = ReadResults(Work("out/results.csv"));
   const Result s = RunLine(
       "simulate --config scenario.json --set controller.observer=HESO --set controller.omega0=15 "
@@ -189,14 +191,18 @@ TEST_F(CliBench, ConfigErrorsExit2AndWriteNothing) {
        "", "bad.json: variants[0]: \"LESSO\" is not one of"},
       {"unknown key inside a scenario config",
        R"({"base": "scenario.json", "scenarios": [{"name": "calm", "config": {"controler": {}}}]})",
-       "", "bad.json: scenario \"calm\", variant \"LESO\": unknown key \"controler\" at top level; did you mean \"controller\"?"},
+       "",
+       "bad.json: scenario \"calm\", variant \"LESO\": unknown key \"controler\" at top level; did "
+       "you mean \"controller\"?"},
       {"bad value inside a scenario",
        R"({"base": "scenario.json", "scenarios": [{"name": "calm", "set": ["controller.omega0=-3"]}]})",
        "", "controller.omega0: -3 must be > 0"},
       {"unknown study scenario",
        R"({"base": "scenario.json", "scenarios": [{"name": "calm"}],
            "studies": {"omega0_sweep": {"scenario": "clam", "omega0": [5]}}})",
-       "", "studies.omega0_sweep.scenario: \"clam\" is not one of the scenarios (calm); did you mean \"calm\"?"},
+       "",
+       "studies.omega0_sweep.scenario: \"clam\" is not one of the scenarios (calm); did you mean "
+       "\"calm\"?"},
       {"comma in a label",
        R"({"base": "scenario.json", "scenarios": [{"name": "calm"}],
            "variants": [{"name": "HESO[1,2]", "controller": {"observer": "HESO", "omegad": [1, 2]}}]})",

@@ -1,6 +1,8 @@
 // The bench config reader (io/bench_config_reader.h): how scenarios,
 // variants, tuned gains and the studies become runs, and the shipped
 // configs/bench_paper.json. Nothing is simulated here.
+#include "io/bench_config_reader.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "io/bench_config_reader.h"
 #include "io/json_path.h"
 #include "io/tuned_gains_reader.h"
 
@@ -37,10 +38,10 @@ TEST(BenchConfigReader, ScenariosTimesVariantsInOrder) {
   const BenchRun& b = c.runs[2];
   EXPECT_EQ(b.scenario, "b");
   EXPECT_EQ(b.config.controller.adrc.observer, ObserverKind::kNheso);
-  EXPECT_EQ(b.config.sim.Ts, 0.005);                    // merged over the base
-  EXPECT_EQ(b.config.sim.T, 2.0);                       // kept from the base
+  EXPECT_EQ(b.config.sim.Ts, 0.005);                   // merged over the base
+  EXPECT_EQ(b.config.sim.T, 2.0);                      // kept from the base
   EXPECT_EQ(b.config.controller.adrc.omegac[1], 3.0);  // set
-  EXPECT_EQ(b.steady_start, 1.0);                       // T / 2
+  EXPECT_EQ(b.steady_start, 1.0);                      // T / 2
   EXPECT_TRUE(b.log);
 }
 
@@ -74,7 +75,7 @@ TEST(BenchConfigReader, TunedGainsReplaceTheSharedOnesButNotAVariantsOwn) {
   EXPECT_EQ(h.omega0, (std::array<double, 3>{30, 31, 32}));
   EXPECT_EQ(h.omegad[0], (std::vector<double>{0.5}));
   const AdrcOptions& h2 = c.runs[1].config.controller.adrc;
-  EXPECT_EQ(h2.omega0[2], 32.0);                            // tuned
+  EXPECT_EQ(h2.omega0[2], 32.0);                             // tuned
   EXPECT_EQ(h2.omegad[0], (std::vector<double>{1.0, 2.0}));  // its own
   EXPECT_THROW(Load(R"("variants": ["LESO"], "scenarios": [{"name": "a"}])", &tuned), ConfigError);
 }
@@ -132,8 +133,8 @@ TEST(BenchConfigReader, ShippedBenchPaperConfig) {
       LoadBenchConfigFile(std::string(USVTUNE_SOURCE_DIR) + "/configs/bench_paper.json");
   std::vector<std::string> names;
   for (const BenchScenarioInfo& s : c.scenarios) names.push_back(s.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"paper", "paper_noise", "waves", "wind_waves",
-                                             "saturated"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"paper", "paper_noise", "waves", "wind_waves", "saturated"}));
   for (const BenchScenarioInfo& s : c.scenarios) {
     SCOPED_TRACE(s.name);
     const BenchRun& r = c.runs[s.first_run];

@@ -114,8 +114,8 @@ TEST(BenchMetrics, RunSummaryFiguresByHand) {
   const ChannelMetrics m = acc.Finish(RunStatus{}).channel[0];
   EXPECT_NEAR(m.rms_error, std::sqrt(55.0 / 5.0), kTol * 4);  // all five samples
   EXPECT_EQ(m.max_steady_error, 5.0);                         // t ≥ 1 s: |3|, |−4|, |5|
-  EXPECT_EQ(m.iae, 0.5 * (1 + 2 + 3 + 4));                     // k < K
-  EXPECT_EQ(m.effort, 0.5 * (1 + 4 + 9 + 16));                 // k < K
+  EXPECT_EQ(m.iae, 0.5 * (1 + 2 + 3 + 4));                    // k < K
+  EXPECT_EQ(m.effort, 0.5 * (1 + 4 + 9 + 16));                // k < K
 }
 
 TEST(BenchMetrics, EveryMetricOfASyntheticRun) {
@@ -126,9 +126,9 @@ TEST(BenchMetrics, EveryMetricOfASyntheticRun) {
   EXPECT_NEAR(m.rms_error, std::sqrt(11.0), kTol * 4);
   EXPECT_EQ(m.iae, 5.0);
   EXPECT_EQ(m.effort, 15.0);
-  EXPECT_EQ(m.fhat_error_rms, 1.0);         // f̂ − f = 1 on t ≥ 1 s
-  EXPECT_NEAR(m.rate_rms, 2.0, kTol * 2);   // Δτ = 1 every 0.5 s
-  EXPECT_EQ(m.peak_tau_1s, 3.0);            // τ at t = 0, 0.5, 1
+  EXPECT_EQ(m.fhat_error_rms, 1.0);        // f̂ − f = 1 on t ≥ 1 s
+  EXPECT_NEAR(m.rate_rms, 2.0, kTol * 2);  // Δτ = 1 every 0.5 s
+  EXPECT_EQ(m.peak_tau_1s, 3.0);           // τ at t = 0, 0.5, 1
   // p̂ − p on the window: 0.1, −0.1, 0.1; mean 1/30, variance 0.08/9.
   EXPECT_NEAR(m.noise_gain, std::sqrt(0.08 / 9.0) / 0.05, 1e-14);
   // Channels without noise have no noise gain.

@@ -67,13 +67,14 @@ TEST(TrueDisturbance, IsTheEarthAccelerationMinusTheInput) {
     const double tol = max_step + 1e-11;
     double worst = 0.0, size = 0.0;
     for (std::size_t k = k0; k + 1 < s.size(); ++k) {
-      const double fd = (EarthVelocity(s[k + 1])[i] - EarthVelocity(s[k])[i]) / Ts -
-                        s[k].u_applied[i];  // b0 = 1
+      const double fd =
+          (EarthVelocity(s[k + 1])[i] - EarthVelocity(s[k])[i]) / Ts - s[k].u_applied[i];  // b0 = 1
       worst = std::max(worst, std::abs(fd - s[k].f[i]));
       size = std::max(size, std::abs(s[k].f[i]));
     }
     EXPECT_LE(worst, tol) << "channel " << i;
-    RecordProperty("worst_" + std::to_string(i), std::to_string(worst) + " tol " + std::to_string(tol));
+    RecordProperty("worst_" + std::to_string(i),
+                   std::to_string(worst) + " tol " + std::to_string(tol));
     // Not vacuous: f is far larger than the tolerance.
     EXPECT_GT(size, 100 * tol) << "channel " << i;
   }

@@ -113,8 +113,8 @@ TEST_F(CliSimulate, SetChangesTheObserver) {
 TEST_F(CliSimulate, UnstableRunStillWritesItsOutputsAndExitsZero) {
   // y starts 10 m off the reference (eq. (35)): a 0.1 m bound fails at t = 0.
   const Result r = RunLine(Sim() +
-                       " --set sim.T=2 --set sim.error_bound=[0.1,0.1,0.1]"
-                       " -o run.csv -s s.json");
+                           " --set sim.T=2 --set sim.error_bound=[0.1,0.1,0.1]"
+                           " -o run.csv -s s.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const json s = json::parse(Slurp(Work("s.json")));
   EXPECT_EQ(s["stable"], false);

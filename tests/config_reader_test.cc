@@ -546,8 +546,7 @@ TEST(OpenLoopInput, CsvProblemsNameFileLineAndColumn) {
 
 std::string CsvReferenceConfig(const std::string& file, double T = 20.0) {
   std::ostringstream s;
-  s << R"({"reference": {"type": "csv", "file": ")" << file << R"("}, "sim": {"T": )" << T
-    << "}}";
+  s << R"({"reference": {"type": "csv", "file": ")" << file << R"("}, "sim": {"T": )" << T << "}}";
   return s.str();
 }
 
@@ -643,9 +642,8 @@ TEST(CsvReference, ProblemsNameTheFileTheLineAndTheColumn) {
   EXPECT_EQ(error("t,xd,yd,psid\n" + rows), "");
   EXPECT_TRUE(Contains(ErrorOf(R"({"reference": {"type": "csv"}})"),
                        "reference.file: a csv reference needs a \"file\""));
-  EXPECT_TRUE(
-      Contains(ErrorOf(R"({"reference": {"type": "csv", "file": "ref.csv", "radius": 2}})"),
-               "radius"));
+  EXPECT_TRUE(Contains(ErrorOf(R"({"reference": {"type": "csv", "file": "ref.csv", "radius": 2}})"),
+                       "radius"));
   EXPECT_TRUE(Contains(ErrorOf(CsvReferenceConfig("missing.csv"), {}, dir.path()),
                        "missing.csv: cannot open file"));
 }

@@ -52,8 +52,8 @@ Scenario PaperHesoScenario() {
 }
 
 TEST(Conformance, PaperHesoCurrentMatchesSharedVectors) {
-  const Table ref = ReadCsv(std::string(USVTUNE_SHARED_DIR) +
-                            "/vectors/paper_HESO_current_w0_10.csv");
+  const Table ref =
+      ReadCsv(std::string(USVTUNE_SHARED_DIR) + "/vectors/paper_HESO_current_w0_10.csv");
   ASSERT_EQ(ref.rows.size(), 2001u);
   std::vector<StepSample> got;
   const Simulator sim(PaperHesoScenario());

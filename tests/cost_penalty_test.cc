@@ -77,8 +77,8 @@ TEST(Cost, IseAndItaeWeighErrorsAsDefined) {
   EXPECT_LT(e_itae, s.sim.T * e_iae);
   const RunSummary m = Summarize(Simulator(s), 5.0);
   // Σ_k<K e² Ts vs rms² over K+1 samples: equal up to the last sample's term.
-  const double ise_from_rms = m.channel[0].rms_error * m.channel[0].rms_error *
-                              (s.sim.steps() + 1) * s.sim.Ts;
+  const double ise_from_rms =
+      m.channel[0].rms_error * m.channel[0].rms_error * (s.sim.steps() + 1) * s.sim.Ts;
   EXPECT_LE(EvaluateCost(s, ise_x).error, ise_from_rms * (1 + 1e-12));
   EXPECT_GT(EvaluateCost(s, ise_x).error, 0.99 * ise_from_rms);
 }
@@ -199,7 +199,8 @@ TEST(RobustCost, BitIdenticalForAnyThreadCount) {
   ASSERT_TRUE(a.all_stable());
   EXPECT_EQ(a.value, b.value);  // bit-identical, not near
   EXPECT_EQ(a.value, d.value);
-  for (std::size_t i = 0; i < set.size(); ++i) EXPECT_EQ(a.scenarios[i].total, b.scenarios[i].total);
+  for (std::size_t i = 0; i < set.size(); ++i)
+    EXPECT_EQ(a.scenarios[i].total, b.scenarios[i].total);
   // The scenarios really differ (noise seeds, masses).
   EXPECT_NE(a.scenarios[0].total, a.scenarios[1].total);
 }

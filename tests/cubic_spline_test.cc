@@ -15,7 +15,9 @@ namespace usvtune {
 namespace {
 
 // Per channel: a cubic, a quadratic, a line.
-Eigen::Vector3d Poly(double t) { return {0.3 * t * t * t - t * t + 2 * t - 1, 4 * t * t - t, 5 - 2 * t}; }
+Eigen::Vector3d Poly(double t) {
+  return {0.3 * t * t * t - t * t + 2 * t - 1, 4 * t * t - t, 5 - 2 * t};
+}
 Eigen::Vector3d PolyD(double t) { return {0.9 * t * t - 2 * t + 2, 8 * t - 1, -2}; }
 Eigen::Vector3d PolyDD(double t) { return {1.8 * t - 2, 8, 0}; }
 

@@ -2,6 +2,8 @@
 // the sum of terms against hand computation (eq. (36) among them), the
 // seeded JONSWAP wave train (determinism, bins, normalization, variance) and
 // the wind force in hand-computed head, beam, tail and quartering cases.
+#include "core/disturbance.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -10,7 +12,6 @@
 #include <numbers>
 #include <vector>
 
-#include "core/disturbance.h"
 #include "core/waves.h"
 #include "core/wind.h"
 #include "tests/test_util.h"
@@ -203,8 +204,8 @@ TEST(Waves, FrequenciesLieInTheirBinsAndAmplitudesFollowTheSpectrum) {
   // Normalization 4 √m0 = Hs, m0 = α ∫ S dω; the shape is < 1e-12 of its
   // peak outside [0.2, 10] ω_p, and Simpson on 40,000 intervals is
   // converged to ≈ 1e-12 there: 1e-8 relative on α.
-  const double m0_shape = Simpson([&](double x) { return Jonswap(x, wp, o.gamma); }, 0.2 * wp,
-                                  10 * wp, 40000);
+  const double m0_shape =
+      Simpson([&](double x) { return Jonswap(x, wp, o.gamma); }, 0.2 * wp, 10 * wp, 40000);
   EXPECT_TRUE(RelNear(4 * std::sqrt(w.alpha() * m0_shape), o.hs_m, 1e-8L));
   EXPECT_TRUE(RelNear(JonswapShape(1.3 * wp, wp, o.gamma), Jonswap(1.3 * wp, wp, o.gamma), 1e-13L));
 }
@@ -273,10 +274,11 @@ TEST(Waves, ElevationVarianceMatchesSpectrum) {
     // Together: the sampled variance is m0 = (Hs/4)² times the covered
     // fraction, within the two tolerances above.
     EXPECT_NEAR(mean_sq / m0, fraction, (4 * sigma_mc + bound) / m0) << "seed " << seed;
-    std::printf("seed %llu: mean ζ² / m0 = %.4f, Σa²/2 / m0 = %.4f, expected %.4f ± %.4f (MC) "
-                "± %.4f (window)\n",
-                static_cast<unsigned long long>(seed), mean_sq / m0, half_sum / m0, fraction,
-                4 * sigma_mc / m0, bound / m0);
+    std::printf(
+        "seed %llu: mean ζ² / m0 = %.4f, Σa²/2 / m0 = %.4f, expected %.4f ± %.4f (MC) "
+        "± %.4f (window)\n",
+        static_cast<unsigned long long>(seed), mean_sq / m0, half_sum / m0, fraction,
+        4 * sigma_mc / m0, bound / m0);
   }
 }
 

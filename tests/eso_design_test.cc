@@ -7,6 +7,8 @@
 // (tests/test_util.h), never from computed eigenvalues: an n-fold eigenvalue
 // scatters by ≈ ε^{1/n}, which is the only tolerance the eigenvalue check
 // gets.
+#include "core/eso_design.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -19,7 +21,6 @@
 #include <tuple>
 #include <vector>
 
-#include "core/eso_design.h"
 #include "tests/test_util.h"
 
 namespace usvtune {
@@ -118,8 +119,7 @@ INSTANTIATE_TEST_SUITE_P(AllVariants, ContinuousDesign, ::testing::ValuesIn(AllV
                          });
 
 // Gains of the SPEC §6 closed forms, in gain order (state 0 first).
-std::vector<long double> ClosedFormGain(const ObserverSpec& spec, long double w0,
-                                        long double wd) {
+std::vector<long double> ClosedFormGain(const ObserverSpec& spec, long double w0, long double wd) {
   const int n = StateCount(spec);
   std::vector<long double> l;
   if (spec.kind == ObserverKind::kHeso) {
@@ -142,8 +142,8 @@ std::vector<long double> ClosedFormGain(const ObserverSpec& spec, long double w0
 
 TEST(ContinuousClosedForm, PolynomialFamilyIsBinomial) {
   // l_i = C(n, i) ω0^i, eq. (21); the N-variants with their extra state.
-  for (ObserverKind kind : {ObserverKind::kLeso, ObserverKind::kGeso, ObserverKind::kNleso,
-                            ObserverKind::kNgeso}) {
+  for (ObserverKind kind :
+       {ObserverKind::kLeso, ObserverKind::kGeso, ObserverKind::kNleso, ObserverKind::kNgeso}) {
     for (int m : {1, 2, 3, 4}) {
       if ((kind == ObserverKind::kLeso || kind == ObserverKind::kNleso) && m != 1) continue;
       const ObserverSpec spec = Spec(kind, m);
@@ -226,8 +226,9 @@ void ForEachDesign(const ObserverSpec& spec, const F& f) {
   for (double w0 : kOmega0)
     for (double Ts : kTs)
       for (ObserverForm form : {ObserverForm::kCurrent, ObserverForm::kPredictive}) {
-        DesignPoint p{w0, Ts, form, DesignDiscreteEso<double>(spec, w0, Ts, form), 0,
-                      std::exp(-static_cast<long double>(w0) * Ts)};
+        DesignPoint p{w0,   Ts,
+                      form, DesignDiscreteEso<double>(spec, w0, Ts, form),
+                      0,    std::exp(-static_cast<long double>(w0) * Ts)};
         p.n = static_cast<int>(p.d.Ad.rows());
         SCOPED_TRACE(p.Name());
         f(p);
@@ -286,7 +287,8 @@ TEST_P(DiscreteDesign, GainAgreesWithLongDoubleDesign) {
   const ObserverSpec& spec = GetParam().spec;
   double worst = 0;
   ForEachDesign(spec, [&](const DesignPoint& p) {
-    const DiscreteEso<long double> dl = DesignDiscreteEso<long double>(spec, p.omega0, p.Ts, p.form);
+    const DiscreteEso<long double> dl =
+        DesignDiscreteEso<long double>(spec, p.omega0, p.Ts, p.form);
     // SPEC §6: test L against an independent computation to 1e-9 relative
     // (measured ≤ 8e-14).
     constexpr long double kTol = 1e-9L;
@@ -313,7 +315,7 @@ TEST_P(DiscreteDesign, PredictiveGainIsAdTimesCurrentGain) {
     const DiscreteEso<long double> cur =
         DesignDiscreteEso<long double>(spec, p.omega0, p.Ts, ObserverForm::kCurrent);
     const VecX<long double> lp = cur.Ad * cur.L;  // L_p = A_d L_c (SPEC §6)
-    constexpr long double kTol = 1e-9L;  // same budget as the gain itself
+    constexpr long double kTol = 1e-9L;           // same budget as the gain itself
     for (int i = 0; i < p.n; ++i) EXPECT_TRUE(RelNear(p.d.L[i], lp[i], kTol)) << "l" << i;
   });
 }
@@ -330,7 +332,8 @@ TEST(DiscreteModel, LesoMatchesHandDerivedZoh) {
     for (double b0 : {1.0, 2.5}) {
       ObserverSpec spec = Spec(ObserverKind::kLeso);
       spec.b0 = b0;
-      const DiscreteEso<double> d = DesignDiscreteEso<double>(spec, 10.0, Ts, ObserverForm::kCurrent);
+      const DiscreteEso<double> d =
+          DesignDiscreteEso<double>(spec, 10.0, Ts, ObserverForm::kCurrent);
       Eigen::Matrix3d Ad;
       Ad << 1, Ts, Ts * Ts / 2, 0, 1, Ts, 0, 0, 1;
       const Eigen::Vector3d Bd(Ts * Ts / 2 * b0, Ts * b0, 0.0);
@@ -350,8 +353,8 @@ TEST(DiscreteModel, HesoMatchesHandDerivedExponential) {
   // the rotation [[c, s/ωd], [−ωd s, c]] (c = cos ωd Ts, s = sin ωd Ts), and
   // f(Ts) picks up w (1 − c)/ωd² from w.
   const double wd = 1.7, Ts = 0.05;
-  const DiscreteEso<double> d =
-      DesignDiscreteEso<double>(Spec(ObserverKind::kHeso, 3, {wd}), 10.0, Ts, ObserverForm::kCurrent);
+  const DiscreteEso<double> d = DesignDiscreteEso<double>(Spec(ObserverKind::kHeso, 3, {wd}), 10.0,
+                                                          Ts, ObserverForm::kCurrent);
   const double c = std::cos(wd * Ts), s = std::sin(wd * Ts);
   EXPECT_TRUE(RelNear(d.Ad(2, 2), c, 1e-14L));
   EXPECT_TRUE(RelNear(d.Ad(2, 3), s / wd, 1e-14L));

@@ -24,8 +24,8 @@ using testing::ObserverTrace;
 using testing::RunObserverChannel;
 
 constexpr double kOmega0 = 10.0, kTs = 0.01, kSigma = 0.01;
-constexpr double kSteady = 5.0;   // [s]: the transient is e^{−50}(50)⁵/5! ≈ 1e-14
-constexpr double kT = 205.0;      // 20,000 steady samples
+constexpr double kSteady = 5.0;  // [s]: the transient is e^{−50}(50)⁵/5! ≈ 1e-14
+constexpr double kT = 205.0;     // 20,000 steady samples
 
 ObserverSpec Spec(ObserverKind kind) {
   ObserverSpec s;
@@ -84,17 +84,17 @@ NoiseResult Measure(ObserverKind kind, double a, std::uint64_t seed) {
 void ExpectLessNoise(ObserverKind plain, ObserverKind integral, double amp, double max_ratio) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const NoiseResult a = Measure(plain, amp, seed), b = Measure(integral, amp, seed);
-    std::printf("seed %llu: std(f̂ − f) %s %.4f (predicted %.4f), %s %.4f (predicted %.4f), "
-                "ratio %.3f (predicted %.3f)\n",
-                static_cast<unsigned long long>(seed), ObserverName(plain), a.measured_std,
-                a.predicted_std, ObserverName(integral), b.measured_std, b.predicted_std,
-                b.measured_std / a.measured_std, b.predicted_std / a.predicted_std);
+    std::printf(
+        "seed %llu: std(f̂ − f) %s %.4f (predicted %.4f), %s %.4f (predicted %.4f), "
+        "ratio %.3f (predicted %.3f)\n",
+        static_cast<unsigned long long>(seed), ObserverName(plain), a.measured_std, a.predicted_std,
+        ObserverName(integral), b.measured_std, b.predicted_std, b.measured_std / a.measured_std,
+        b.predicted_std / a.predicted_std);
     // Statistical agreement with the prediction: 20,000 samples correlated
     // over ≈ 1/(ω0 Ts) = 10 samples leave ≈ 2,000 independent ones, so the
     // sample std has a relative std of ≈ 1/√(2·2000) ≈ 1.6 %; 6 % is ≈ 4σ.
     EXPECT_NEAR(a.measured_std, a.predicted_std, 0.06 * a.predicted_std) << ObserverName(plain);
-    EXPECT_NEAR(b.measured_std, b.predicted_std, 0.06 * b.predicted_std)
-        << ObserverName(integral);
+    EXPECT_NEAR(b.measured_std, b.predicted_std, 0.06 * b.predicted_std) << ObserverName(integral);
     EXPECT_LT(b.measured_std, max_ratio * a.measured_std)
         << ObserverName(integral) << " vs " << ObserverName(plain);
   }

@@ -15,8 +15,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <complex>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <numbers>
 #include <string>
@@ -116,8 +116,7 @@ std::vector<Case> ClassCases(bool integral) {
       {pre + "LESO_constant", Spec(k(ObserverKind::kLeso, ObserverKind::kNleso), 3), constant},
       {pre + "GESO_m1_constant", Spec(k(ObserverKind::kGeso, ObserverKind::kNgeso), 1), constant},
       {pre + "GESO_m2_ramp", Spec(k(ObserverKind::kGeso, ObserverKind::kNgeso), 2), ramp},
-      {pre + "GESO_m3_quadratic", Spec(k(ObserverKind::kGeso, ObserverKind::kNgeso), 3),
-       quadratic},
+      {pre + "GESO_m3_quadratic", Spec(k(ObserverKind::kGeso, ObserverKind::kNgeso), 3), quadratic},
       {pre + "GESO_m3_constant", Spec(k(ObserverKind::kGeso, ObserverKind::kNgeso), 3), constant},
       {pre + "HESO_sine_bias", Spec(k(ObserverKind::kHeso, ObserverKind::kNheso), 3, {1.0}),
        sine_bias},
@@ -128,10 +127,10 @@ std::vector<Case> ClassCases(bool integral) {
   };
 }
 
-constexpr double kOmega0 = 10.0;   // [rad/s]
-constexpr double kTs = 0.01;       // [s]
-constexpr double kT = 20.0;        // horizon [s]
-constexpr double kSteady = 6.0;    // window start [s]: e^{−ω0 t}(ω0 t)^{n−1}/(n−1)! ≤ 1e-17
+constexpr double kOmega0 = 10.0;  // [rad/s]
+constexpr double kTs = 0.01;      // [s]
+constexpr double kT = 20.0;       // horizon [s]
+constexpr double kSteady = 6.0;  // window start [s]: e^{−ω0 t}(ω0 t)^{n−1}/(n−1)! ≤ 1e-17
 constexpr double kP0 = 0.3, kV0 = -0.2;
 // "Zero error": 1e-6 of each signal's amplitude over the window. With the
 // plant in closed form the residual is rounding (measured ≤ 1e-10 relative);
@@ -139,7 +138,7 @@ constexpr double kP0 = 0.3, kV0 = -0.2;
 constexpr double kZeroTol = 1e-6;
 
 struct WindowError {
-  double p = 0, v = 0, f = 0;           // max |estimate − expected|
+  double p = 0, v = 0, f = 0;              // max |estimate − expected|
   double p_amp = 0, v_amp = 0, f_amp = 0;  // max |expected| over the window
 };
 
@@ -171,8 +170,7 @@ void ExpectZero(const WindowError& w, double tol, const std::string& what) {
               w.f, w.f_amp);
 }
 
-class PlainVariantOnItsClass
-    : public ::testing::TestWithParam<std::tuple<Case, ObserverForm>> {};
+class PlainVariantOnItsClass : public ::testing::TestWithParam<std::tuple<Case, ObserverForm>> {};
 
 TEST_P(PlainVariantOnItsClass, EstimationErrorVanishes) {
   const auto& [c, form] = GetParam();
@@ -212,8 +210,8 @@ double TrapezoidGain(double omega, double Ts) {
   return h / std::tan(h);
 }
 
-class IntegralVariantOnItsClass
-    : public ::testing::TestWithParam<std::tuple<Case, ObserverForm>> {};
+class IntegralVariantOnItsClass : public ::testing::TestWithParam<std::tuple<Case, ObserverForm>> {
+};
 
 TEST_P(IntegralVariantOnItsClass, ConvergesToTrapezoidTrajectory) {
   const auto& [c, form] = GetParam();
@@ -307,8 +305,7 @@ TEST(LesoOnSinusoid, LeavesThePredictedPeriodicError) {
   const double a = 3.0, w = 1.0;
   const std::complex<double> s(0.0, w);
   const double l1 = 3 * kOmega0, l2 = 3 * kOmega0 * kOmega0;
-  const double predicted =
-      a * std::abs(s * (s * s + l1 * s + l2) / std::pow(s + kOmega0, 3.0));
+  const double predicted = a * std::abs(s * (s * s + l1 * s + l2) / std::pow(s + kOmega0, 3.0));
   const double Ts = 0.001;
   const long K = std::lround(30.0 / Ts);
   Disturbance dist{0, 0, 0, {{a, w, 0.0}}};
@@ -351,8 +348,9 @@ FarFit FitBias(const std::vector<double>& t, const std::vector<double>& e) {
   fit.bias = x[0];
   for (std::size_t k = 0; k < t.size(); ++k)
     if (t[k] >= 10.0)
-      fit.residual = std::max(
-          fit.residual, std::abs(e[k] - x.dot(Eigen::Vector3d(1.0, std::sin(t[k]), std::cos(t[k])))));
+      fit.residual =
+          std::max(fit.residual,
+                   std::abs(e[k] - x.dot(Eigen::Vector3d(1.0, std::sin(t[k]), std::cos(t[k])))));
   return fit;
 }
 
@@ -417,7 +415,8 @@ TEST(IntegralVariantsFarFromOrigin, StaircaseIntegralIsBiased) {
   const FarSignal s = Far(kTs);
   for (const ObserverSpec& spec : {Spec(ObserverKind::kNleso, 3), Spec(ObserverKind::kNgeso, 3),
                                    Spec(ObserverKind::kNheso, 3, {1.0})}) {
-    const DiscreteEso<double> d = DesignDiscreteEso<double>(spec, kOmega0, kTs, ObserverForm::kCurrent);
+    const DiscreteEso<double> d =
+        DesignDiscreteEso<double>(spec, kOmega0, kTs, ObserverForm::kCurrent);
     const ObserverTrace z = RunObserverChannel(d, 1, kTs, s.y, s.u, Integrator::kLeftRiemann);
     const FarFit fit = FitBias(s.t, Error(z.p, s));
     const double expected = -kTs / 2 * 0.5;
@@ -434,7 +433,8 @@ TEST(IntegralVariantsFarFromOrigin, DiscretizedContinuousObserverIsBiasedByMetre
   // observer above is unbiased to 1e-6 m; this one must be off by > 0.1 m
   // (SPEC quotes tens of metres).
   const FarSignal s = Far(kTs);
-  for (const ObserverSpec& spec : {Spec(ObserverKind::kNleso, 3), Spec(ObserverKind::kNheso, 3, {1.0})}) {
+  for (const ObserverSpec& spec :
+       {Spec(ObserverKind::kNleso, 3), Spec(ObserverKind::kNheso, 3, {1.0})}) {
     const EsoModel<double> m = ContinuousEsoModel<double>(spec);
     const VecX<double> L = ContinuousEsoGain<double>(spec, kOmega0);
     const int n = static_cast<int>(m.A.rows());

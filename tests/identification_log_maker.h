@@ -19,8 +19,8 @@ namespace usvtune::testing {
 
 struct ExperimentSpec {
   HullParams hull = Cybership2Hull();
-  double T = 60.0;   // [s]
-  double Ts = 0.1;   // [s]
+  double T = 60.0;  // [s]
+  double Ts = 0.1;  // [s]
   // Multisine per DOF (core/open_loop_input.h): mean and RMS force.
   Eigen::Vector3d offset{0.5, 0.0, 0.0};
   Eigen::Vector3d amplitude{1.0, 2.0, 0.5};

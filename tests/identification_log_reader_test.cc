@@ -1,13 +1,13 @@
 // The identification log reader (io/identification_log_reader.h): which
 // channels a log gives, column mapping, ψ unwrapping, and each bad-input
 // class of the issue failing with the file, the line and the column.
+#include "io/identification_log_reader.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <string>
-
-#include "io/identification_log_reader.h"
 
 namespace usvtune {
 namespace {

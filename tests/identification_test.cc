@@ -4,9 +4,8 @@
 // the noise, calibration over seeded draws, the segment Jacobian
 // against central differences, fixed parameters, and the joint fit of two
 // logs that each excite only some DOFs.
-#include <gtest/gtest.h>
-
 #include <ceres/ceres.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
@@ -251,8 +250,7 @@ TEST(HullIdentification, PoorlyExcitedParametersAreFlagged) {
   const HullIdentificationResult weak = IdentifyHull({MakeExperimentLog(spec)}, o);
   for (int i = 0; i < P; ++i) EXPECT_TRUE(std::isnan(weak.std_dev[i])) << HullParams::kNames[i];
   bool rank = false;
-  for (const std::string& w : weak.warnings)
-    rank |= w.find("rank-deficient") != std::string::npos;
+  for (const std::string& w : weak.warnings) rank |= w.find("rank-deficient") != std::string::npos;
   EXPECT_TRUE(rank);
 }
 
@@ -262,8 +260,10 @@ TEST(HullIdentification, PositionsOnlyLogIdentifiesTheHull) {
   const HullParams truth = Cybership2Hull();
   ExperimentSpec spec;
   spec.measured = {true, true, true, false, false, false};
-  const HullIdentificationResult r = IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
-  for (int i = 0; i < P; ++i) EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+  const HullIdentificationResult r =
+      IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
+  for (int i = 0; i < P; ++i)
+    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
   EXPECT_TRUE(std::isnan(r.nrmse_validation[3]));  // u is not fitted
 }
 
@@ -278,7 +278,8 @@ TEST(HullIdentification, ConstantForceBiasIsIdentified) {
   o.estimate_bias = true;
   const HullIdentificationResult r = IdentifyHull({log}, o);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(RelNear(r.bias[i], bias[i], 1e-3)) << i;
-  for (int i = 0; i < P; ++i) EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+  for (int i = 0; i < P; ++i)
+    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
 }
 
 TEST(HullIdentification, RobustLossResistsOutliers) {

@@ -57,13 +57,14 @@ class CliIdentify : public testing::CliTest {
 };
 
 TEST_F(CliIdentify, ShippedExperimentEndToEnd) {
-  const Result sim = RunLine("simulate --config " + kConfigs +
-                             "experiment_cybership2.json --quiet --out exp.csv");
+  const Result sim =
+      RunLine("simulate --config " + kConfigs + "experiment_cybership2.json --quiet --out exp.csv");
   ASSERT_EQ(sim.status, 0) << sim.err;
   const Result r = RunLine("identify --log exp.csv --config " + kConfigs +
                            "ident_cybership2.json --out hull.json");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* part : {"parameter", "estimate", "95% interval", "m11", "Nrr", "NRMSE", "ceres:"})
+  for (const char* part :
+       {"parameter", "estimate", "95% interval", "m11", "Nrr", "NRMSE", "ceres:"})
     EXPECT_NE(r.out.find(part), std::string::npos) << part << " not in:\n" << r.out;
   const json hull = json::parse(Slurp(Work("hull.json")));
   const HullParams truth = Cybership2Hull();

@@ -3,6 +3,8 @@
 //   diagonal: τ = M̂ U;
 //   saturation clips τ per axis, and u_applied is the virtual input of the
 //   clipped force exactly (so the observer does not wind up).
+#include "core/input_mapping.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -10,7 +12,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/input_mapping.h"
 #include "core/random.h"
 #include "core/vessel_model.h"
 #include "tests/test_util.h"
@@ -68,7 +69,8 @@ TEST(InputMapping, RotatedInputGainIsExactAtAnyHeading) {
   const InputMapper diag(InputMapping::kDiagonal, Eigen::Vector3d(p.m11, p.m22, p.m33), false,
                          Eigen::Vector3d::Zero());
   const Eigen::Vector3d tau = diag.Map(Eigen::Vector3d(1, 0, 0), std::numbers::pi / 2).tau_b;
-  const Eigen::Vector3d acc = J(std::numbers::pi / 2) * BodyAcceleration<double>(p, Eigen::Vector3d::Zero(), tau);
+  const Eigen::Vector3d acc =
+      J(std::numbers::pi / 2) * BodyAcceleration<double>(p, Eigen::Vector3d::Zero(), tau);
   EXPECT_NEAR(acc[0], 0.0, 1e-15);
   EXPECT_NEAR(acc[1], 1.0, 1e-15);
 }
@@ -91,8 +93,7 @@ TEST(InputMapping, SaturationClipsAndReportsTheAppliedInput) {
     const InputMapper raw(mapping, kMass, false, tau_max);
     int clipped_cases = 0;
     for (int trial = 0; trial < 500; ++trial) {
-      const Eigen::Vector3d u(rng.Uniform(-1.5, 1.5), rng.Uniform(-1.5, 1.5),
-                              rng.Uniform(-3, 3));
+      const Eigen::Vector3d u(rng.Uniform(-1.5, 1.5), rng.Uniform(-1.5, 1.5), rng.Uniform(-3, 3));
       const double psi = rng.Uniform(-4, 4);
       const MappedInput m = sat.Map(u, psi);
       const Eigen::Vector3d unclipped = raw.Map(u, psi).tau_b;
@@ -116,7 +117,8 @@ TEST(InputMapping, SaturationClipsAndReportsTheAppliedInput) {
             << "axis " << i;
       // And u_applied is J M̂⁻¹ τ_sat (or M̂⁻¹ τ_sat).
       const Eigen::Vector3d a = m.tau_b.cwiseQuotient(kMass);
-      const Eigen::Vector3d want = mapping == InputMapping::kRotated ? Eigen::Vector3d(J(psi) * a) : a;
+      const Eigen::Vector3d want =
+          mapping == InputMapping::kRotated ? Eigen::Vector3d(J(psi) * a) : a;
       for (int i = 0; i < 3; ++i)
         ASSERT_TRUE(RelNear(m.u_applied[i], want[i], kMapTol, a.cwiseAbs().sum()));
     }

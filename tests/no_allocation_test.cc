@@ -104,8 +104,7 @@ struct Counts {
 };
 
 std::ostream& operator<<(std::ostream& os, const Counts& c) {
-  return os << "{new " << c.news << ", delete " << c.deletes << ", Eigen malloc " << c.eigen
-            << "}";
+  return os << "{new " << c.news << ", delete " << c.deletes << ", Eigen malloc " << c.eigen << "}";
 }
 
 // Runs f with both instruments armed. f must not use gtest assertions
@@ -231,9 +230,8 @@ TEST_P(NoAllocation, NoiseAndSaturationPathsAllocateNothing) {
   EXPECT_EQ(c, Counts{});
   // Premise: the clipping branch really ran (checked outside the count).
   long clipped = 0;
-  Simulator(s).Run([&](const StepSample& x) {
-    clipped += (x.tau_b.cwiseAbs() - tau_max).maxCoeff() >= 0.0;
-  });
+  Simulator(s).Run(
+      [&](const StepSample& x) { clipped += (x.tau_b.cwiseAbs() - tau_max).maxCoeff() >= 0.0; });
   EXPECT_GT(clipped, 0);
   RecordProperty("clipped_samples", static_cast<int>(clipped));
 }

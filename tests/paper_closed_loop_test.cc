@@ -66,8 +66,8 @@ double MaxE(const Outcome& o, int ch) { return o.summary.channel[ch].max_steady_
 TEST(PaperClosedLoop, ShippedGainsFromThePaperStart) {
   for (ObserverKind k : kAll) {
     const Outcome o = RunPaper(k);
-    const bool expect_stable = k == ObserverKind::kLeso || k == ObserverKind::kHeso ||
-                               k == ObserverKind::kNleso;
+    const bool expect_stable =
+        k == ObserverKind::kLeso || k == ObserverKind::kHeso || k == ObserverKind::kNleso;
     EXPECT_EQ(o.summary.status.stable, expect_stable) << ObserverName(k);
     if (!expect_stable) {
       EXPECT_EQ(o.summary.status.failure, RunFailure::kErrorBound) << ObserverName(k);
@@ -94,8 +94,7 @@ TEST(PaperClosedLoop, LinearizedChannelLoopsAreStableAtTheShippedGains) {
   // sampled PD loop Φ − Γ K (the observer's β = e^{−ω0 Ts} ≈ 0.905 is
   // smaller), which checks the closed-loop matrix itself.
   Eigen::Matrix2d pd;
-  pd << 1.0 - 0.5 * Ts * Ts * law.kp, Ts - 0.5 * Ts * Ts * law.kd, -Ts * law.kp,
-      1.0 - Ts * law.kd;
+  pd << 1.0 - 0.5 * Ts * Ts * law.kp, Ts - 0.5 * Ts * Ts * law.kd, -Ts * law.kp, 1.0 - Ts * law.kd;
   const double rho_pd = pd.eigenvalues().cwiseAbs().maxCoeff();
   for (ObserverKind k : kAll) {
     ObserverSpec spec;

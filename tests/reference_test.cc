@@ -5,6 +5,8 @@
 //   (r(t+h) − r(t−h)) / 2h        − ṙ = h²/6 r⃛(ξ)           + rounding ≤ 2δ/2h
 //   (r(t+h) − 2r(t) + r(t−h)) / h² − r̈ = h²/12 r⁗(ξ)         + rounding ≤ 4δ/h²
 // with δ the absolute rounding of one evaluation of r.
+#include "core/reference.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -12,8 +14,6 @@
 #include <limits>
 #include <numbers>
 #include <string>
-
-#include "core/reference.h"
 
 namespace usvtune {
 namespace {
@@ -41,8 +41,7 @@ void CheckDerivatives(const Reference& ref, const Bounds& b, double t, const std
   }
   {
     const double h = 1e-2;  // larger: the rounding term 4δ/h² dominates
-    const Eigen::Vector3d d2 =
-        (ref.Evaluate(t + h).r - 2 * s.r + ref.Evaluate(t - h).r) / (h * h);
+    const Eigen::Vector3d d2 = (ref.Evaluate(t + h).r - 2 * s.r + ref.Evaluate(t - h).r) / (h * h);
     const Eigen::Vector3d d1v = (ref.Evaluate(t + h).rd - ref.Evaluate(t - h).rd) / (2 * h);
     for (int i = 0; i < 3; ++i) {
       const double tol2 = h * h / 12 * b.m4[i] + 4 * delta / (h * h);
@@ -64,7 +63,7 @@ TEST(Reference, PaperDerivatives) {
 }
 
 TEST(Reference, PaperValuesAndConstantHeading) {
-  const Reference ref;  // default options: paper
+  const Reference ref;                         // default options: paper
   const double psi_d = 10.0 * std::sin(0.01);  // SPEC §4: ≈ 0.1 rad, constant
   EXPECT_DOUBLE_EQ(Reference::kPaperHeading, psi_d);
   EXPECT_NEAR(psi_d, 0.0999983, 1e-7);

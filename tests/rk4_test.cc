@@ -2,6 +2,8 @@
 // time T is C h⁴ + O(h⁵), so halving h divides it by 16 up to an O(h)
 // relative correction. Every case below keeps λh ≤ 0.2 (λ the fastest rate),
 // where that correction is a few percent: the ratio is asserted in [14, 18].
+#include "core/rk4.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -9,7 +11,6 @@
 #include <cstdio>
 #include <functional>
 
-#include "core/rk4.h"
 #include "core/simulator.h"
 #include "core/vessel_model.h"
 
@@ -28,8 +29,7 @@ State Integrate(const F& f, const State& x0, double T, double h) {
 }
 
 void ExpectFourthOrder(const char* what, double e1, double e2, double e3) {
-  std::printf("%s: errors %.3e %.3e %.3e, ratios %.3f %.3f\n", what, e1, e2, e3, e1 / e2,
-              e2 / e3);
+  std::printf("%s: errors %.3e %.3e %.3e, ratios %.3f %.3f\n", what, e1, e2, e3, e1 / e2, e2 / e3);
   EXPECT_GT(e1 / e2, kRatioLo) << what << ": " << e1 << " / " << e2;
   EXPECT_LT(e1 / e2, kRatioHi) << what << ": " << e1 << " / " << e2;
   EXPECT_GT(e2 / e3, kRatioLo) << what << ": " << e2 << " / " << e3;
@@ -193,9 +193,10 @@ TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
     const Vec6<double> no_carry = sim.StepPlant(1.0, x, Vec3<double>(1, 2, 3));
     const Vec6<double> want = reference_step(1.0, x, Vec3<double>(1, 2, 3));
     EXPECT_LT((no_carry - want).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + want.cwiseAbs().maxCoeff()));
-    std::printf("StepPlant vs Rk4Step, substeps %d: worst relative step difference %.2e, "
-                "after 20 s %.2e\n",
-                substeps, worst_step, (x - x_ref).cwiseAbs().maxCoeff());
+    std::printf(
+        "StepPlant vs Rk4Step, substeps %d: worst relative step difference %.2e, "
+        "after 20 s %.2e\n",
+        substeps, worst_step, (x - x_ref).cwiseAbs().maxCoeff());
   }
 }
 

@@ -31,9 +31,8 @@ inline ::testing::AssertionResult RelNear(long double actual, long double expect
     return ::testing::AssertionSuccess();
   std::ostringstream m;
   m.precision(19);
-  m << "actual " << actual << " vs expected " << expected << ": |diff| = " << diff
-    << " > " << rel_tol << " * scale " << s << " (relative " << (s > 0 ? diff / s : diff)
-    << ")";
+  m << "actual " << actual << " vs expected " << expected << ": |diff| = " << diff << " > "
+    << rel_tol << " * scale " << s << " (relative " << (s > 0 ? diff / s : diff) << ")";
   return ::testing::AssertionFailure() << m.str();
 }
 
@@ -97,9 +96,8 @@ struct ObserverTrace {
 };
 
 template <int N>
-ObserverTrace RunBank(const DiscreteEso<double>& d, int ip, double Ts,
-                      const std::vector<double>& y, const std::vector<double>& u,
-                      Integrator integrator) {
+ObserverTrace RunBank(const DiscreteEso<double>& d, int ip, double Ts, const std::vector<double>& y,
+                      const std::vector<double>& u, Integrator integrator) {
   const std::array<DiscreteEso<double>, 3> designs{d, d, d};
   EsoBank<N> bank(designs, ip);
   const bool integral = ip == 1;
@@ -111,8 +109,7 @@ ObserverTrace RunBank(const DiscreteEso<double>& d, int ip, double Ts,
   double y_int = 0.0;
   for (std::size_t k = 0; k < K; ++k) {
     if (integral && k > 0) {
-      y_int += integrator == Integrator::kTrapezoid ? 0.5 * Ts * (y[k] + y[k - 1])
-                                                     : Ts * y[k - 1];
+      y_int += integrator == Integrator::kTrapezoid ? 0.5 * Ts * (y[k] + y[k - 1]) : Ts * y[k - 1];
     }
     const Eigen::Vector3d y_obs(integral ? y_int : y[k], 0.0, 0.0);
     if (k == 0) {
@@ -130,14 +127,14 @@ ObserverTrace RunBank(const DiscreteEso<double>& d, int ip, double Ts,
 
 // Dispatches on the state count n = rows of the design (3 … kMaxObserverStates).
 inline ObserverTrace RunObserverChannel(const DiscreteEso<double>& d, int ip, double Ts,
-                                        const std::vector<double>& y,
-                                        const std::vector<double>& u,
+                                        const std::vector<double>& y, const std::vector<double>& u,
                                         Integrator integrator = Integrator::kTrapezoid) {
   const int n = static_cast<int>(d.Ad.rows());
   ObserverTrace out;
   [&]<int... Ns>(std::integer_sequence<int, Ns...>) {
     ((n == Ns + 3 ? (out = RunBank<Ns + 3>(d, ip, Ts, y, u, integrator), true) : false) || ...);
-  }(std::make_integer_sequence<int, kMaxObserverStates - 2>{});
+  }
+  (std::make_integer_sequence<int, kMaxObserverStates - 2>{});
   EXPECT_EQ(out.p.size(), y.size()) << "no EsoBank instantiation for n = " << n;
   return out;
 }

@@ -34,10 +34,11 @@ using testing::Slurp;
 using Result = testing::CliResult;
 
 std::vector<std::string> Short(std::vector<std::string> extra) {
-  std::vector<std::string> a = {"tune", "--config", kTunePaper, "--quiet",
-                                "--set", "sim.T=10",
-                                "--set", "tune.global.evaluations=16",
-                                "--set", "tune.local.evaluations=6"};
+  std::vector<std::string> a = {"tune",     "--config",
+                                kTunePaper, "--quiet",
+                                "--set",    "sim.T=10",
+                                "--set",    "tune.global.evaluations=16",
+                                "--set",    "tune.local.evaluations=6"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -96,8 +97,8 @@ TEST_F(CliTune, WritesResultsAndARunnableBestConfig) {
 
 TEST_F(CliTune, SameSeedSameGains) {
   const std::string a = (dir_ / "a.json").string(), b = (dir_ / "b.json").string();
-  const std::vector<std::string> crs = {"--variants", "NLESO", "--set",
-                                        "tune.global.algorithm=GN_CRS2_LM", "--set", "tune.seed=5"};
+  const std::vector<std::string> crs = {
+      "--variants", "NLESO", "--set", "tune.global.algorithm=GN_CRS2_LM", "--set", "tune.seed=5"};
   std::vector<std::string> args = Short(crs);
   args.insert(args.end(), {"--out", a});
   ASSERT_EQ(Run(args).status, 0);
@@ -131,9 +132,9 @@ TEST_F(CliTune, SigintWritesTheBestSoFarAndExits130) {
 
 TEST_F(CliTune, RobustConfigLoadsNineScenarios) {
   // Validation only: zero budgets evaluate the start point once.
-  const Result r = Run({"tune", "--config", kTuneRobust, "--quiet", "--variants", "LESO", "--set",
-                        "sim.T=2", "--set", "tune.global.evaluations=0", "--set",
-                        "tune.local.evaluations=0"});
+  const Result r =
+      Run({"tune", "--config", kTuneRobust, "--quiet", "--variants", "LESO", "--set", "sim.T=2",
+           "--set", "tune.global.evaluations=0", "--set", "tune.local.evaluations=0"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("9 scenarios"), std::string::npos) << r.out;
 }

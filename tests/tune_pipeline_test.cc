@@ -21,7 +21,8 @@ namespace {
 const std::vector<double> kCenter = {1.3, -0.4, 0.6};
 double Quadratic(const std::vector<double>& x) {
   double f = 0.25;
-  for (std::size_t i = 0; i < x.size(); ++i) f += (i + 1.0) * (x[i] - kCenter[i]) * (x[i] - kCenter[i]);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    f += (i + 1.0) * (x[i] - kCenter[i]) * (x[i] - kCenter[i]);
   return f;
 }
 const std::vector<double> kLo = {0.0, -1.0, -1.0}, kHi = {2.0, 1.0, 1.0};
@@ -152,7 +153,8 @@ TEST(Tuner, PaperScenarioSmallBudgetLowersEveryVariantsCost) {
     TunerOptions o;
     o.global_evaluations = 40;
     o.local_evaluations = 20;
-    const TuneSummary s = Tune(f, space.lower(), space.upper(), space.Encode(base.controller.adrc), o);
+    const TuneSummary s =
+        Tune(f, space.lower(), space.upper(), space.Encode(base.controller.adrc), o);
     EXPECT_LT(s.cost, before) << ObserverName(kind) << ": " << s.BriefReport();
     // The tuned gains are a stable run, not a smaller penalty.
     EXPECT_LT(s.cost, cost.penalty) << ObserverName(kind);

@@ -2,6 +2,8 @@
 // the equations written out by hand, energy conservation without damping,
 // the skew-symmetry νᵀ C(ν) ν = 0, the steady surge speed, and the scalar
 // templating (long double, and autodiff against finite differences).
+#include "core/vessel_model.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -11,7 +13,6 @@
 
 #include "core/random.h"
 #include "core/rk4.h"
-#include "core/vessel_model.h"
 #include "tests/test_util.h"
 
 namespace usvtune {
@@ -64,8 +65,8 @@ TEST(VesselModel, CoriolisIsSkewSymmetric) {
   for (int trial = 0; trial < 1000; ++trial) {
     const Vec3<double> nu(rng.Uniform(-5, 5), rng.Uniform(-5, 5), rng.Uniform(-5, 5));
     const double power = nu.dot(CoriolisPlusDamping(p, nu));
-    const double bound = 8.0 * kEps * (p.m11 + p.m22 + std::abs(p.m22 - p.m11)) *
-                         std::abs(nu[0] * nu[1] * nu[2]);
+    const double bound =
+        8.0 * kEps * (p.m11 + p.m22 + std::abs(p.m22 - p.m11)) * std::abs(nu[0] * nu[1] * nu[2]);
     ASSERT_LE(std::abs(power), bound) << "ν = " << nu.transpose();
   }
 }
@@ -99,9 +100,8 @@ TEST(VesselModel, KineticEnergyConservedWithoutDampingToRk4Order) {
   // here (dominated by (m22−m11)/m33 ≈ 10.3); over T/h steps the relative
   // energy error is at most 2 (T/h)(λh)⁵/120 = T λ⁵ h⁴/60.
   const HullParams p = Undamped();
-  const double lambda =
-      std::max({p.m22 / p.m11, p.m11 / p.m22, std::abs(p.m22 - p.m11) / p.m33}) *
-      x0.tail<3>().cwiseAbs().maxCoeff();
+  const double lambda = std::max({p.m22 / p.m11, p.m11 / p.m22, std::abs(p.m22 - p.m11) / p.m33}) *
+                        x0.tail<3>().cwiseAbs().maxCoeff();
   auto bound = [&](double h) { return T * std::pow(lambda, 5) * std::pow(h, 4) / 60.0; };
   EXPECT_LT(d1, bound(0.02));
   EXPECT_LT(d2, bound(0.01));
@@ -121,8 +121,8 @@ TEST(VesselModel, KineticEnergyConservedWithoutDampingToRk4Order) {
   // The surge–sway momentum invariant obeys the same bound.
   EXPECT_LT(m2, bound(0.01));
   RecordProperty("energy_drift_h0.01", testing::Sci(d2));
-  std::printf("energy drift h=0.02: %.3e  h=0.01: %.3e  h=0.005: %.3e  ratios %.2f %.2f\n", d1,
-              d2, d3, d1 / d2, d2 / d3);
+  std::printf("energy drift h=0.02: %.3e  h=0.01: %.3e  h=0.005: %.3e  ratios %.2f %.2f\n", d1, d2,
+              d3, d1 / d2, d2 / d3);
 }
 
 TEST(VesselModel, WithDampingEnergyDecreasesMonotonically) {
@@ -173,8 +173,8 @@ TEST(VesselModel, LongDoubleAgreesWithDouble) {
   const Vec6<double> x(1.0, -2.0, 0.7, -0.4, 0.3, -0.25);
   const Vec3<double> tau(2.0, -1.0, 0.5);
   const Vec6<double> dx = VesselDerivative<double>(p, x, tau);
-  const Vec6<long double> dxl = VesselDerivative<long double>(
-      pl, x.cast<long double>().eval(), tau.cast<long double>().eval());
+  const Vec6<long double> dxl = VesselDerivative<long double>(pl, x.cast<long double>().eval(),
+                                                              tau.cast<long double>().eval());
   // Same formulas; the double result is within ~10 ulp of the largest term.
   constexpr double kTol = 1e-14;
   for (int i = 0; i < 6; ++i) EXPECT_TRUE(RelNear(dx[i], dxl[i], kTol, 10.0)) << "i = " << i;
