@@ -5,7 +5,8 @@ add_executable(usvtune
   simulate_command.cc
   tune_command.cc
   identify_command.cc
-  bench_command.cc)
+  bench_command.cc
+  stop_signals.cc)
 target_link_libraries(usvtune PRIVATE usvtune::io CLI11::CLI11)
 target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(usvtune PRIVATE USVTUNE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_bench.py")

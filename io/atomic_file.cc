@@ -14,6 +14,25 @@ namespace {
 
 std::string Errno() { return std::strerror(errno); }
 
+// The temporaries a signal handler must remove: each slot points at the
+// c_str() of a live AtomicFile's temp_ (stable until its destructor clears
+// the slot). Atomic pointers, so that the handler never sees a torn value.
+std::atomic<const char*> g_live_temps[kMaxLiveTemporaries];
+
+void Register(const std::string& temp) {
+  for (auto& slot : g_live_temps) {
+    const char* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, temp.c_str())) return;
+  }
+}
+
+void Unregister(const std::string& temp) {
+  for (auto& slot : g_live_temps) {
+    const char* expected = temp.c_str();
+    if (slot.compare_exchange_strong(expected, nullptr)) return;
+  }
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::string path, Durability durability)
@@ -33,6 +52,7 @@ AtomicFile::AtomicFile(std::string path, Durability durability)
     if (fd >= 0) {
       ::close(fd);
       temp_ = temp.string();
+      Register(temp_);
       break;
     }
     if (errno != EEXIST || attempt > 100)
@@ -43,6 +63,7 @@ AtomicFile::AtomicFile(std::string path, Durability durability)
   }
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) {
+    Unregister(temp_);
     std::remove(temp_.c_str());
     throw OutputError(path_ + ": cannot open " + temp_ + " for writing");
   }
@@ -53,6 +74,8 @@ AtomicFile::~AtomicFile() {
     out_.close();
     std::remove(temp_.c_str());
   }
+  // After the removal: a signal in between finds the name gone (ENOENT).
+  Unregister(temp_);
 }
 
 void AtomicFile::Commit() {
@@ -79,6 +102,11 @@ void AtomicFile::Commit() {
     throw OutputError(path_ + ": cannot rename " + temp_ + ": " + why);
   }
   committed_ = true;
+}
+
+void RemoveLiveTemporaries() noexcept {
+  for (auto& slot : g_live_temps)
+    if (const char* temp = slot.load()) ::unlink(temp);
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {

@@ -47,6 +47,14 @@ class AtomicFile {
   Durability durability_;
 };
 
+// Removes every temporary of a live, uncommitted AtomicFile in this process.
+// Async-signal-safe (unlink(2) on a fixed table): a handler for SIGINT or
+// SIGTERM calls it before _exit(), so that a killed run leaves no
+// `.name.tmp-PID-N` behind. Holds up to kMaxLiveTemporaries at once; more
+// still work but are not removed by a signal.
+void RemoveLiveTemporaries() noexcept;
+inline constexpr int kMaxLiveTemporaries = 256;
+
 // Convenience: the whole content at once.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
