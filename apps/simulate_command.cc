@@ -1,6 +1,5 @@
 #include "apps/simulate_command.h"
 
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -10,6 +9,7 @@
 #include "core/simulator.h"
 #include "io/atomic_file.h"
 #include "io/config_reader.h"
+#include "io/output_paths.h"
 #include "io/run_log_writer.h"
 #include "io/summary_writer.h"
 
@@ -28,14 +28,6 @@ struct LoggingSink {
     (*log)(s);
   }
 };
-
-bool SameFile(const std::string& a, const std::string& b) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  // absolute() first: weakly_canonical leaves a relative path whose first
-  // component does not exist relative.
-  return fs::weakly_canonical(fs::absolute(a), ec) == fs::weakly_canonical(fs::absolute(b), ec);
-}
 
 }  // namespace
 

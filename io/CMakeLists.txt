@@ -14,6 +14,7 @@ add_library(usvtune_io
   csv_table.cc
   json_path.cc
   json_reader.cc
+  output_paths.cc
   run_log_writer.cc
   summary_writer.cc
   tune_config_reader.cc

@@ -1,0 +1,70 @@
+#include "io/output_paths.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace usvtune {
+namespace {
+
+namespace fs = std::filesystem;
+
+class OutputPathsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("usvtune-output-paths-" + std::to_string(::getpid()));
+    fs::create_directories(dir_ / "sub");
+    std::ofstream(dir_ / "p.json") << "{}";
+    old_cwd_ = fs::current_path();
+    fs::current_path(dir_ / "sub");
+  }
+  void TearDown() override {
+    fs::current_path(old_cwd_);
+    fs::remove_all(dir_);
+  }
+  fs::path dir_, old_cwd_;
+};
+
+TEST_F(OutputPathsTest, SpellingsOfOneFileAreTheSameFile) {
+  const std::string p = (dir_ / "p.json").string();
+  EXPECT_TRUE(SameFile(p, "../p.json"));
+  EXPECT_TRUE(SameFile(p, "./../sub/../p.json"));
+  fs::create_symlink(p, dir_ / "link.json");
+  EXPECT_TRUE(SameFile("../link.json", p));
+  fs::create_hard_link(p, dir_ / "hard.json");
+  EXPECT_TRUE(SameFile("../hard.json", p));
+  EXPECT_FALSE(SameFile(p, "../q.json"));
+  // Neither exists: compared as normalized paths.
+  EXPECT_TRUE(SameFile("new.csv", "./x/../new.csv"));
+  EXPECT_FALSE(SameFile("new.csv", "other.csv"));
+}
+
+TEST_F(OutputPathsTest, ClashNamesBothRoles) {
+  const std::vector<NamedPath> inputs = {{"the config file", (dir_ / "p.json").string()}};
+  std::vector<NamedPath> outputs = {{"--out", "../p.json"}, {"--summary", ""}};
+  const auto clash = FindOutputClash(outputs, inputs);
+  ASSERT_TRUE(clash.has_value());
+  EXPECT_NE(clash->find("--out ../p.json is the config file"), std::string::npos) << *clash;
+
+  outputs = {{"--out", "a.csv"}, {"--summary", "./a.csv"}};
+  ASSERT_TRUE(FindOutputClash(outputs, inputs).has_value());
+  EXPECT_NE(FindOutputClash(outputs, inputs)->find("--out and --summary"), std::string::npos);
+
+  outputs = {{"--out", "a.csv"}, {"--summary", "b.json"}};
+  EXPECT_FALSE(FindOutputClash(outputs, inputs).has_value());
+}
+
+TEST_F(OutputPathsTest, InputInsideAReplacedDirectory) {
+  const std::vector<NamedPath> inputs = {{"the config file", (dir_ / "p.json").string()}};
+  EXPECT_TRUE(FindInputInsideOutputDirectory({"--out", ".."}, inputs).has_value());
+  EXPECT_TRUE(FindInputInsideOutputDirectory({"--out", dir_.string() + "/"}, inputs).has_value());
+  EXPECT_FALSE(FindInputInsideOutputDirectory({"--out", "."}, inputs).has_value());
+  EXPECT_FALSE(FindInputInsideOutputDirectory({"--out", "../p"}, inputs).has_value());
+  EXPECT_TRUE(InsideDirectory("../p.json", "../p.json"));
+}
+
+}  // namespace
+}  // namespace usvtune
