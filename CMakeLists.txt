@@ -52,7 +52,16 @@ include(CMakePackageConfigHelpers)
 install(EXPORT usvtuneTargets NAMESPACE usvtune:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/usvtune)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake
-  "include(CMakeFindDependencyMacro)\nfind_dependency(Eigen3)\nfind_dependency(nlohmann_json)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/usvtuneTargets.cmake)\n")
+# Every package the exported targets link, so that a downstream
+# find_package(usvtune) resolves them (tests/package_consumer).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake [=[
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.3 CONFIG)
+find_dependency(nlohmann_json 3 CONFIG)
+find_dependency(NLopt CONFIG)
+find_dependency(Ceres CONFIG)
+find_dependency(Threads)
+include(${CMAKE_CURRENT_LIST_DIR}/usvtuneTargets.cmake)
+]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/usvtune)

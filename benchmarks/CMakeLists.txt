@@ -6,10 +6,14 @@ add_library(usvtune_bench observer_bench.cc)
 add_library(usvtune::bench ALIAS usvtune_bench)
 target_include_directories(usvtune_bench PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>)
+  # Installed headers include each other as "core/x.h"; downstream code
+  # writes <usvtune/core/x.h>.
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(usvtune_bench PUBLIC usvtune::core Threads::Threads)
 target_compile_features(usvtune_bench PUBLIC cxx_std_20)
 usvtune_warnings(usvtune_bench)
+set_target_properties(usvtune_bench PROPERTIES EXPORT_NAME bench)  # usvtune::bench downstream
 install(TARGETS usvtune_bench EXPORT usvtuneTargets)
 install(FILES observer_bench.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/benchmarks)
 

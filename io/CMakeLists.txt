@@ -22,7 +22,10 @@ add_library(usvtune_io
 add_library(usvtune::io ALIAS usvtune_io)
 target_include_directories(usvtune_io PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>)
+  # Installed headers include each other as "core/x.h"; downstream code
+  # writes <usvtune/core/x.h>.
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(usvtune_io PUBLIC usvtune::core nlohmann_json::nlohmann_json)
 # tune_config_reader fills the optimizers' option structs.
 target_link_libraries(usvtune_io PUBLIC usvtune::optimizers)
@@ -30,6 +33,7 @@ target_link_libraries(usvtune_io PUBLIC usvtune::optimizers)
 target_link_libraries(usvtune_io PUBLIC usvtune_bench)
 target_compile_features(usvtune_io PUBLIC cxx_std_20)
 usvtune_warnings(usvtune_io)
+set_target_properties(usvtune_io PROPERTIES EXPORT_NAME io)  # usvtune::io downstream
 install(TARGETS usvtune_io EXPORT usvtuneTargets)
 install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/io FILES_MATCHING PATTERN "*.h")
 # The identification log, ident.json and hull.json readers and writer.

@@ -35,3 +35,15 @@ if(USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
 else()
   message(STATUS "usvtune: /usr/bin/python3 with matplotlib not found; plot_bench_script test skipped")
 endif()
+
+# find_package(usvtune) from an install prefix: a downstream project links
+# the simulation library and runs a scenario. The sanitizer flags are not
+# part of the exported targets, so a sanitized build hands them over.
+set(USVTUNE_CONSUMER_FLAGS "")
+if(USVTUNE_SANITIZE)
+  set(USVTUNE_CONSUMER_FLAGS "-fsanitize=address,undefined -fno-sanitize-recover=undefined")
+endif()
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCXX_FLAGS=${USVTUNE_CONSUMER_FLAGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer_test.cmake)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
