@@ -1,6 +1,7 @@
 // Closed-loop controller steps per second (3 channels, substeps = 1, no
 // recording) for every observer variant, and one full configs/paper.json
-// run (T = 100 s, Ts = 0.01 s). Target (issue 2): ≥ 5 M steps/s for NHESO.
+// run (T = 100 s, Ts = 0.01 s). Target: ≥ 5 M steps/s for NHESO, so that a tune (~1,300 evaluations
+// of 10,000 steps) takes seconds.
 #include <benchmark/benchmark.h>
 
 #include "core/paper_scenario.h"

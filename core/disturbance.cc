@@ -6,7 +6,6 @@
 namespace usvtune {
 
 DisturbanceSum::DisturbanceSum(const std::vector<DisturbanceTerm>& terms) {
-  is_empty_ = terms.empty();
   for (const DisturbanceTerm& term : terms) {
     std::visit(
         [this](const auto& d) {

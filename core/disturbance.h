@@ -129,8 +129,6 @@ class DisturbanceSum {
     }
   }
 
-  bool empty() const { return is_empty_; }
-
  private:
   struct SineGroup {
     double omega;
@@ -144,7 +142,6 @@ class DisturbanceSum {
   std::vector<WindOptions> winds_;
   std::vector<WaveTrain> waves_;
   double half_step_cache_h_ = -1.0;
-  bool is_empty_ = true;
 };
 
 }  // namespace usvtune

@@ -74,7 +74,6 @@ class EsoBank {
   double position(int i) const { return Z_(ip_, i); }
   double velocity(int i) const { return Z_(ip_ + 1, i); }
   double disturbance(int i) const { return Z_(ip_ + 2, i); }
-  Vec state(int i) const { return Z_.col(i); }
 
  private:
   std::array<Mat, 3> Ad_;

@@ -85,7 +85,6 @@ class Simulator {
   explicit Simulator(const Scenario& scenario);
 
   const Scenario& scenario() const { return s_; }
-  int observer_states() const { return n_; }
   const DiscreteEso<double>& design(int channel) const { return designs_[channel]; }
 
   // Runs the whole horizon, handing each sample to `sink(const StepSample&)`.
@@ -93,9 +92,10 @@ class Simulator {
   RunStatus Run(Sink&& sink) const;
 
   // Trigonometric values carried from one plant step to the next, so that
-  // a step needs no sin/cos call at all: cos/sin of the heading and the
-  // disturbance phasors where the previous step ended. Each carried step
-  // adds a rounding or two, so they are recomputed exactly every
+  // a step needs no sin/cos call for the heading or the sinusoid
+  // disturbances (JONSWAP waves and wind still evaluate their own): cos/sin
+  // of the heading and the sinusoid phasors where the previous step ended.
+  // Each carried step adds a rounding or two, so they are recomputed exactly every
   // kRefreshSteps steps: the drift stays within ~1e-14.
   struct TrigCarry {
     static constexpr int kRefreshSteps = 32;

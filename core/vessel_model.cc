@@ -2,12 +2,6 @@
 
 namespace usvtune {
 
-std::optional<int> HullParamIndex(std::string_view name) {
-  for (int i = 0; i < HullParams::kSize; ++i)
-    if (HullParams::kNames[i] == name) return i;
-  return std::nullopt;
-}
-
 HullParams PaperHull() {
   return {21.8, 13.8, 0.78, 0.72253, 0.88965, 1.9, 1.32742, 36.47287, 0.75};
 }

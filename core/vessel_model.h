@@ -44,9 +44,6 @@ struct HullParamsT {
 using HullParams = HullParamsT<double>;
 static_assert(sizeof(HullParams) == 9 * sizeof(double));
 
-// Index of a coefficient name in kNames, or nullopt.
-std::optional<int> HullParamIndex(std::string_view name);
-
 // Presets of SPEC §1. `paper` is the paper's Table 2; `cybership2` is the
 // diagonal part of CyberShip II (Skjetne, Smogeli, Fossen 2004).
 HullParams PaperHull();

@@ -1,4 +1,4 @@
-# Tuning (NLopt) and, later, identification (Ceres): they see only cost
+# Tuning (NLopt) and identification (Ceres): they see only cost
 # functions and the core model, never files (STYLE.md "The dependency
 # arrows point one way").
 include(GNUInstallDirs)
