@@ -64,7 +64,8 @@ class BenchReader {
     } else {
       out.gains = "shared";
     }
-    out.threads = static_cast<int>(r_.Integer(r_.Child(root, "threads"), 0, 0));
+    // At most 1024, as tune.threads (docs/config_reference.md).
+    out.threads = static_cast<int>(r_.Integer(r_.Child(root, "threads"), 0, 0, 1024));
 
     r_.Require(root, "base");
     const json base = ReadBase(r_.Child(root, "base"));

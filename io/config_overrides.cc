@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "io/json_path.h"
+#include "io/json_reader.h"
 
 namespace usvtune {
 namespace {
@@ -30,34 +31,56 @@ ConfigOverride ParseOverride(std::string_view assignment) {
   const std::string_view value = assignment.substr(eq + 1);
   if (path.empty()) Bad(assignment, "empty path before '='");
 
-  // `a[0].b` is accepted as a spelling of `a.0.b`, so a path copied from
-  // an error message works.
-  std::string dotted;
-  for (char c : path) {
-    if (c == '[') {
-      dotted += '.';
-    } else if (c != ']') {
-      dotted += c;
-    }
-  }
-  std::size_t start = 0;
+  // segment := key ('[' digits ']')*, segments joined by '.'. `a[0].b` is
+  // accepted as a spelling of `a.0.b`, so a path copied from an error
+  // message works.
+  const std::string quoted = "\"" + std::string(path) + "\"";
+  const auto bad_at = [&](std::size_t i, const std::string& why) {
+    Bad(assignment, why + " at character " + std::to_string(i + 1) + " of the path " + quoted);
+  };
+  std::size_t i = 0;
   while (true) {
-    const std::size_t dot = dotted.find('.', start);
-    const std::string seg = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (seg.empty()) Bad(assignment, "empty segment in path \"" + std::string(path) + "\"");
-    std::size_t index = 0;
-    if (IsIndex(seg, &index)) {
-      out.path.emplace_back(index);
-    } else {
-      out.path.emplace_back(seg);
+    const std::size_t start = i;
+    while (i < path.size() && path[i] != '.' && path[i] != '[' && path[i] != ']') ++i;
+    if (i == start) {
+      if (i < path.size() && path[i] == ']') bad_at(i, "']' without '['");
+      Bad(assignment, "empty segment in path " + quoted);
     }
-    if (dot == std::string::npos) break;
-    start = dot + 1;
+    const std::string key(path.substr(start, i - start));
+    std::size_t index = 0;
+    if (IsIndex(key, &index)) {
+      out.path.emplace_back(index);
+      out.target = out.target.Index(index);
+    } else {
+      out.path.emplace_back(key);
+      out.target = out.target.Key(key);
+    }
+    while (i < path.size() && path[i] == '[') {
+      const std::size_t close = path.find(']', i + 1);
+      const std::size_t stop = path.find_first_of(".[", i + 1);
+      if (close == std::string_view::npos || (stop != std::string_view::npos && stop < close))
+        bad_at(i, "'[' without ']'");
+      if (!IsIndex(path.substr(i + 1, close - i - 1), &index))
+        bad_at(i + 1, "\"" + std::string(path.substr(i + 1, close - i - 1)) +
+                          "\" is not an array index (expected [0], [1], …)");
+      out.path.emplace_back(index);
+      out.target = out.target.Index(index);
+      i = close + 1;
+    }
+    if (i == path.size()) break;
+    if (path[i] == ']') bad_at(i, "']' without '['");
+    if (path[i] != '.') bad_at(i, "expected '.' or '['");
+    ++i;  // past the '.'
+    if (i == path.size()) Bad(assignment, "empty segment in path " + quoted);
   }
 
-  // Not valid JSON: the text itself, as a string.
-  out.value = json::parse(value.begin(), value.end(), nullptr, /*allow_exceptions=*/false);
-  if (out.value.is_discarded()) out.value = std::string(value);
+  // Not valid JSON: the text itself, as a string. Valid JSON is read as
+  // strictly as a config, its errors named by the assignment.
+  if (!json::accept(value.begin(), value.end())) {
+    out.value = std::string(value);
+    return out;
+  }
+  out.value = ParseJsonStrict(value, "--set " + std::string(assignment), out.target);
   return out;
 }
 

@@ -4,9 +4,14 @@
 //
 //   path  : dotted keys; a numeric segment indexes an array
 //           (`disturbance.0.amplitude`; `disturbance[0].amplitude` too).
-//   value : parsed as JSON (`200`, `[5,5,5]`, `true`, `null`, `{"type":"bias"}`);
-//           text that is not valid JSON is taken as a string, so
-//           `controller.observer=GESO` needs no quotes.
+//           Each segment is a non-empty key, optionally followed by
+//           `[n]` indices; anything else (`a[0.b`, `a[0]]`, `a..b`,
+//           `a[x]`) is an error naming the assignment.
+//   value : parsed as JSON (`200`, `[5,5,5]`, `true`, `null`, `{"type":"bias"}`),
+//           as strictly as a config file (duplicate keys and nesting
+//           deeper than kMaxJsonDepth are errors); text that is not valid
+//           JSON is taken as a string, so `controller.observer=GESO` needs
+//           no quotes.
 #pragma once
 
 #include <cstddef>
@@ -17,11 +22,14 @@
 #include <variant>
 #include <vector>
 
+#include "io/json_path.h"
+
 namespace usvtune {
 
 struct ConfigOverride {
   std::string text;                                          // as given, for messages
   std::vector<std::variant<std::string, std::size_t>> path;  // keys and indices
+  JsonPath target;  // the same path as the reader names it (`disturbance[0].amplitude`)
   nlohmann::json value;
 };
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <numbers>
@@ -86,6 +88,13 @@ constexpr std::array<std::string_view, 7> kExcitationKeys = {
     "type", "offset", "amplitude", "omega_min", "omega_max", "components", "seed"};
 constexpr std::array<std::string_view, 2> kExcitationTypes = {"multisine", "chirp"};
 
+// Upper bounds of the integer keys (docs/config_reference.md): far above
+// any useful value, low enough that the int they are stored in, and the
+// work they buy (steps, sinusoids per sample), stay bounded.
+constexpr long long kMaxSubsteps = 10000;
+constexpr long long kMaxGesoOrder = 64;  // the state limit below is the real bound
+constexpr long long kMaxComponents = 100000;
+
 constexpr std::array<std::string_view, 7> kSimKeys = {
     "T", "Ts", "substeps", "error_bound", "velocity_bound", "initial_state", "steady_start"};
 
@@ -117,8 +126,8 @@ std::function<std::optional<std::string>(std::string_view)> MisplacedKey(
 
 class ConfigReader {
  public:
-  ConfigReader(std::string source, fs::path base_dir)
-      : r_(std::move(source)), base_dir_(std::move(base_dir)) {}
+  ConfigReader(std::string source, fs::path base_dir, std::span<const PathAnchor> anchors)
+      : r_(std::move(source)), base_dir_(std::move(base_dir)), anchors_(anchors) {}
 
   LoadedConfig Read(const json& document) {
     const JsonNode root = r_.Root(document);
@@ -149,7 +158,7 @@ class ConfigReader {
     if (params_file.present()) {
       const fs::path file = FilePath(params_file);
       try {
-        const json hull = ParseJsonStrict(ReadConfigFileText(file.string()), file.string());
+        const json hull = ParseJsonStrict(ReadConfigFileText(file.string(), "hull"), file.string());
         const JsonReader h(file.string());
         const JsonNode root = h.Root(hull);
         h.ExpectObject(root, "an object (a hull.json written by usvtune identify)");
@@ -272,7 +281,8 @@ class ConfigReader {
             r_.Fail(d.path.Key("gamma"), JsonReader::Show(resolved["gamma"]) + " must be >= 1");
           w.direction_rad = num("direction", w.direction_rad, Bound::kAny);
           w.gain = vec("gain", w.gain, Bound::kAny, false);
-          w.components = static_cast<int>(r_.Integer(r_.Child(d, "components"), w.components, 1));
+          w.components = static_cast<int>(
+              r_.Integer(r_.Child(d, "components"), w.components, 1, kMaxComponents));
           resolved["components"] = w.components;
           w.seed = r_.Seed(r_.Child(d, "seed"), w.seed);
           resolved["seed"] = w.seed;
@@ -382,7 +392,7 @@ class ConfigReader {
     // so that `--set controller.observer=…` can switch variants on a file
     // that carries either; each observer uses what it models.
     const JsonNode order = r_.Child(node, "geso_order");
-    a.geso_order = static_cast<int>(r_.Integer(order, a.geso_order, 1));
+    a.geso_order = static_cast<int>(r_.Integer(order, a.geso_order, 1, kMaxGesoOrder));
     const auto vec3 = [&](std::string_view key, const std::array<double, 3>& fallback) {
       const Eigen::Vector3d d(fallback[0], fallback[1], fallback[2]);
       return ToArray(r_.Vector3(r_.Child(node, key), d, Bound::kPositive, true));
@@ -506,7 +516,8 @@ class ConfigReader {
     if (!(e.omega_max > e.omega_min))
       r_.Fail(omax.path, JsonReader::ShowNumber(e.omega_max) + " must be > omega_min (" +
                              JsonReader::ShowNumber(e.omega_min) + ")");
-    e.components = static_cast<int>(r_.Integer(r_.Child(ex, "components"), e.components, 1));
+    e.components =
+        static_cast<int>(r_.Integer(r_.Child(ex, "components"), e.components, 1, kMaxComponents));
     e.seed = r_.Seed(r_.Child(ex, "seed"), e.seed);
     out["excitation"] = {{"type", kExcitationTypes[static_cast<int>(e.type)]},
                          {"offset", ToJson(e.offset)},
@@ -541,7 +552,8 @@ class ConfigReader {
     SimOptions& s = out_.scenario.sim;
     s.T = r_.Number(r_.Child(node, "T"), s.T, Bound::kPositive);
     s.Ts = r_.Number(r_.Child(node, "Ts"), s.Ts, Bound::kPositive);
-    s.substeps = static_cast<int>(r_.Integer(r_.Child(node, "substeps"), s.substeps, 1));
+    s.substeps =
+        static_cast<int>(r_.Integer(r_.Child(node, "substeps"), s.substeps, 1, kMaxSubsteps));
     s.error_bound =
         r_.Vector3(r_.Child(node, "error_bound"), s.error_bound, Bound::kPositive, false);
     s.velocity_bound =
@@ -562,22 +574,36 @@ class ConfigReader {
   }
 
   // A file named in the config: relative paths are relative to the config
-  // file's directory, so a config and its data move together.
+  // file's directory, so a config and its data move together; a name that
+  // came from --set is relative to where it was typed (PathAnchor).
   fs::path FilePath(const JsonNode& node) const {
     const fs::path given(r_.String(node, ""));
     if (given.empty()) r_.Fail(node.path, "empty path");
-    return fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+    fs::path base = base_dir_;
+    for (const PathAnchor& a : anchors_)
+      if (node.path.Within(a.path)) base = a.dir;
+    return fs::absolute(given.is_absolute() ? given : base / given).lexically_normal();
   }
 
   JsonReader r_;
   fs::path base_dir_;
+  std::span<const PathAnchor> anchors_;
   LoadedConfig out_;
 };
 
 }  // namespace
 
-LoadedConfig ReadConfig(const json& document, const std::string& source, const fs::path& base_dir) {
-  return ConfigReader(source, base_dir).Read(document);
+LoadedConfig ReadConfig(const json& document, const std::string& source, const fs::path& base_dir,
+                        std::span<const PathAnchor> anchors) {
+  return ConfigReader(source, base_dir, anchors).Read(document);
+}
+
+std::vector<PathAnchor> CommandLineAnchors(std::span<const ConfigOverride> overrides) {
+  std::vector<PathAnchor> out;
+  std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  for (const ConfigOverride& o : overrides) out.push_back({o.target, cwd});
+  return out;
 }
 
 LoadedConfig LoadConfigText(std::string_view text, const std::string& source,
@@ -587,14 +613,20 @@ LoadedConfig LoadConfigText(std::string_view text, const std::string& source,
   for (const std::string& a : overrides) parsed.push_back(ParseOverride(a));
   json document = ParseJsonStrict(text, source);
   for (const ConfigOverride& o : parsed) ApplyOverride(o, &document);
-  return ReadConfig(document, source, base_dir);
+  return ReadConfig(document, source, base_dir, CommandLineAnchors(parsed));
 }
 
-std::string ReadConfigFileText(const std::string& path) {
+std::string ReadConfigFileText(const std::string& path, std::string_view kind) {
+  const std::string file = std::string(kind) + " file";
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
+  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a " + file);
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the config file");
+  if (!in) {
+    const int err = errno;
+    throw ConfigError(path + ": cannot open the " + file +
+                      (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+  }
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

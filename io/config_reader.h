@@ -14,8 +14,10 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/scenario.h"
+#include "io/config_overrides.h"
 #include "io/json_path.h"
 
 namespace usvtune {
@@ -29,13 +31,24 @@ struct LoadedConfig {
   nlohmann::json resolved;
 };
 
-// The whole text of a config file; ConfigError when it is a directory or
-// cannot be opened.
-std::string ReadConfigFileText(const std::string& path);
+// The whole text of a JSON input file; `kind` names it in messages
+// ("<path>: cannot open the hull file: No such file or directory",
+// "<path>: is a directory, not a config file"). Throws ConfigError.
+std::string ReadConfigFileText(const std::string& path, std::string_view kind = "config");
+
+// A file name given under `path` (a --set target) resolves against `dir`
+// instead of the config file's folder: a name typed on the command line
+// means what it means in the shell, one written in a file stays relative
+// to that file. The last anchor that contains a value wins.
+struct PathAnchor {
+  JsonPath path;
+  std::filesystem::path dir;
+};
 
 // Reads `path`, applies the `--set` assignments (config_overrides.h) and
 // validates. Relative paths inside the config (controller.input_csv) are
-// resolved against the config file's directory. Throws ConfigError.
+// resolved against the config file's directory, those given by --set
+// against the working directory. Throws ConfigError.
 LoadedConfig LoadConfigFile(const std::string& path, std::span<const std::string> overrides = {});
 
 // The same for config text; `source` names it in messages and `base_dir`
@@ -46,6 +59,10 @@ LoadedConfig LoadConfigText(std::string_view text, const std::string& source,
 
 // Validates an already parsed (and overridden) document.
 LoadedConfig ReadConfig(const nlohmann::json& document, const std::string& source,
-                        const std::filesystem::path& base_dir);
+                        const std::filesystem::path& base_dir,
+                        std::span<const PathAnchor> anchors = {});
+
+// The anchors of command-line --set assignments: the working directory.
+std::vector<PathAnchor> CommandLineAnchors(std::span<const ConfigOverride> overrides);
 
 }  // namespace usvtune

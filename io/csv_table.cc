@@ -1,9 +1,14 @@
 #include "io/csv_table.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "io/json_path.h"
 
 namespace usvtune {
 namespace {
@@ -30,9 +35,21 @@ std::vector<std::string> SplitCells(std::string_view line) {
 
 }  // namespace
 
+CsvError::CsvError(const std::string& what) : std::runtime_error(EscapeControl(what)) {}
+
 CsvTable CsvTable::ReadFile(const std::string& path) {
+  // A directory opens as a stream that reads nothing: say what it is
+  // rather than "empty file".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw CsvError(path + ": is a directory, not a CSV file");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path + ": cannot open file");
+  if (!in) {
+    const int err = errno;
+    throw CsvError(path + ": cannot open file" +
+                   (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+  }
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw CsvError(path + ": read error");
@@ -43,7 +60,8 @@ CsvTable CsvTable::Parse(std::string_view text, std::string source) {
   CsvTable t;
   t.source_ = std::move(source);
   int line_no = 0;
-  std::size_t start = 0;
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  std::size_t start = text.substr(0, kBom.size()) == kBom ? kBom.size() : 0;
   while (start < text.size()) {
     const std::size_t nl = text.find('\n', start);
     const std::string_view line =
@@ -55,12 +73,17 @@ CsvTable CsvTable::Parse(std::string_view text, std::string source) {
     if (t.header_.empty()) {
       t.header_line_ = line_no;
       t.header_ = std::move(cells);
+      // One hash lookup per column: a header of 100k names is checked in
+      // linear time.
+      t.column_.reserve(t.header_.size());
       for (std::size_t i = 0; i < t.header_.size(); ++i) {
         if (t.header_[i].empty())
           t.Fail(line_no, "column " + std::to_string(i + 1) + " of the header has no name");
-        for (std::size_t j = 0; j < i; ++j)
-          if (t.header_[j] == t.header_[i])
-            t.Fail(line_no, "column name \"" + t.header_[i] + "\" appears twice in the header");
+        const auto [it, fresh] = t.column_.emplace(t.header_[i], i);
+        if (!fresh)
+          t.Fail(line_no,
+                 "column name \"" + t.header_[i] + "\" appears twice in the header (columns " +
+                     std::to_string(it->second + 1) + " and " + std::to_string(i + 1) + ")");
       }
       continue;
     }
@@ -78,9 +101,9 @@ void CsvTable::Fail(int line, std::string_view what) const {
 }
 
 std::optional<std::size_t> CsvTable::FindColumn(std::string_view name) const {
-  for (std::size_t i = 0; i < header_.size(); ++i)
-    if (header_[i] == name) return i;
-  return std::nullopt;
+  const auto it = column_.find(std::string(name));
+  if (it == column_.end()) return std::nullopt;
+  return it->second;
 }
 
 std::size_t CsvTable::RequireColumn(std::string_view name) const {

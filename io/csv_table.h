@@ -7,8 +7,10 @@
 //   input.csv:7: column 3 "tau_y": "abc" is not a number
 //
 // Format: the first non-empty line is the header; blank lines are skipped;
-// cells are trimmed of spaces and tabs; CRLF line ends are accepted; no
-// quoting (the cells are numbers).
+// cells are trimmed of spaces and tabs; CRLF line ends are accepted; a
+// UTF-8 byte order mark before the header is skipped (as JSON input
+// skips it: spreadsheet exports write one); no quoting (the cells are
+// numbers).
 #pragma once
 
 #include <cstddef>
@@ -16,19 +18,23 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace usvtune {
 
 class CsvError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // Control characters are escaped as in ConfigError (a header cell may
+  // hold any byte).
+  explicit CsvError(const std::string& what);
 };
 
 class CsvTable {
  public:
-  // Throws CsvError when the file cannot be read, has no header, or a row
-  // has a different number of cells than the header.
+  // Throws CsvError when the file cannot be read (or is a directory), has
+  // no header, names a column twice, or a row has a different number of
+  // cells than the header.
   static CsvTable ReadFile(const std::string& path);
   // `source` names the text in messages.
   static CsvTable Parse(std::string_view text, std::string source);
@@ -58,6 +64,7 @@ class CsvTable {
   std::string source_;
   int header_line_ = 0;
   std::vector<std::string> header_;
+  std::unordered_map<std::string, std::size_t> column_;  // header name → index
   std::vector<Row> rows_;
 };
 

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include <set>
+#include <unordered_set>
 #include <vector>
 
 #include "io/closest_match.h"
@@ -36,22 +36,56 @@ std::string ParseErrorDetail(const std::string& what) {
   return colon == std::string::npos ? what : what.substr(colon + 2);
 }
 
-// Tracks the path of the value being parsed, to name duplicate keys.
-class DuplicateKeyCheck {
- public:
-  explicit DuplicateKeyCheck(std::string_view source) : source_(source) {}
+// Where the first array or object deeper than `limit` levels opens: a
+// scan that skips strings, run only to place the error of a document the
+// parser found too deep (so the brackets before it are well formed).
+std::size_t OffsetTooDeep(std::string_view text, int limit) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return text.size();
+}
 
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+struct TooDeep {};
+
+// Rejects duplicate keys and nesting deeper than kMaxJsonDepth while
+// nlohmann parses. Each open container keeps only its own keys and the
+// member or element being parsed, and the path of a duplicate is built
+// from those when it is reported: O(1) work per event, so the check is
+// linear in the document (a path copied into every frame made it
+// quadratic in the depth).
+class StrictCheck {
+ public:
+  StrictCheck(std::string_view source, const JsonPath& at) : source_(source), at_(at) {}
+
+  bool operator()(int depth, json::parse_event_t event, json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
-        frames_.push_back({event == json::parse_event_t::array_start, {}, {}, 0, ChildPath()});
+        // `depth` counts the containers around this one.
+        if (depth >= kMaxJsonDepth) throw TooDeep{};
+        frames_.push_back({event == json::parse_event_t::array_start, {}, {}, 0});
         break;
       case json::parse_event_t::key: {
         Frame& f = frames_.back();
         f.key = parsed.get<std::string>();
         if (!f.keys.insert(f.key).second)
-          throw ConfigError::At(source_, f.path.Key(f.key), "duplicate key \"" + f.key + "\"");
+          throw ConfigError::At(source_, Path(), "duplicate key " + JsonReader::Quote(f.key));
         break;
       }
       case json::parse_event_t::object_end:
@@ -69,35 +103,44 @@ class DuplicateKeyCheck {
  private:
   struct Frame {
     bool is_array;
-    std::set<std::string> keys;
+    std::unordered_set<std::string> keys;
     std::string key;    // the member being parsed (objects)
     std::size_t index;  // the element being parsed (arrays)
-    JsonPath path;
   };
-  JsonPath ChildPath() const {
-    if (frames_.empty()) return {};
-    const Frame& f = frames_.back();
-    return f.is_array ? f.path.Index(f.index) : f.path.Key(f.key);
+  // The path of the member or element being parsed.
+  JsonPath Path() const {
+    JsonPath p = at_;
+    for (const Frame& f : frames_) p = f.is_array ? p.Index(f.index) : p.Key(f.key);
+    return p;
   }
   void Advance() {
     if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
   }
 
   std::string_view source_;
+  JsonPath at_;
   std::vector<Frame> frames_;
 };
 
+std::string Position(std::string_view text, std::string_view source, std::size_t offset) {
+  const auto [line, column] = LineColumn(text, offset);
+  return std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
 }  // namespace
 
-json ParseJsonStrict(std::string_view text, std::string_view source) {
+json ParseJsonStrict(std::string_view text, std::string_view source, const JsonPath& at) {
   try {
-    DuplicateKeyCheck check(source);
+    StrictCheck check(source, at);
     return json::parse(text.begin(), text.end(), std::ref(check));
+  } catch (const TooDeep&) {
+    throw ConfigError(Position(text, source, OffsetTooDeep(text, kMaxJsonDepth)) +
+                      ": invalid JSON: arrays and objects nested deeper than " +
+                      std::to_string(kMaxJsonDepth) + " levels");
   } catch (const json::parse_error& e) {
     // `byte` counts the characters read, the offending one included.
-    const auto [line, column] = LineColumn(text, e.byte == 0 ? 0 : e.byte - 1);
-    throw ConfigError(std::string(source) + ":" + std::to_string(line) + ":" +
-                      std::to_string(column) + ": invalid JSON: " + ParseErrorDetail(e.what()));
+    throw ConfigError(Position(text, source, e.byte == 0 ? 0 : e.byte - 1) +
+                      ": invalid JSON: " + ParseErrorDetail(e.what()));
   } catch (const json::exception& e) {
     // e.g. a number too large for a double.
     throw ConfigError(std::string(source) + ": invalid JSON: " + e.what());
@@ -109,16 +152,32 @@ void JsonReader::Fail(const JsonPath& path, std::string_view what) const {
 }
 
 std::string JsonReader::Show(const json& value) {
-  std::string s = value.dump();
+  // A --set value that is not JSON is kept as a string of whatever bytes
+  // were given; replacing invalid UTF-8 keeps dump() from throwing.
+  std::string s = value.dump(-1, ' ', false, json::error_handler_t::replace);
   constexpr std::size_t kMax = 60;
   if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
   return s;
+}
+
+std::string JsonReader::Quote(std::string_view s) {
+  return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 std::string JsonReader::ShowNumber(double x) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof(buf), x);
   return std::string(buf, res.ptr);
+}
+
+bool JsonReader::Given(const JsonNode& node) const {
+  if (node.value == nullptr) return false;
+  if (!node.value->is_null()) return true;
+  if (node.path.element())
+    Fail(node.path,
+         "null is not allowed as an array element (null means \"not given\" only for an object "
+         "member)");
+  return false;
 }
 
 JsonNode JsonReader::Root(const json& document) const {
@@ -130,7 +189,7 @@ JsonNode JsonReader::Root(const json& document) const {
 
 JsonNode JsonReader::Child(const JsonNode& object, std::string_view key) const {
   JsonNode out{nullptr, object.path.Key(key)};
-  if (object.present() && object.value->is_object()) {
+  if (Given(object) && object.value->is_object()) {
     const auto it = object.value->find(key);
     if (it != object.value->end()) out.value = &*it;
   }
@@ -138,19 +197,19 @@ JsonNode JsonReader::Child(const JsonNode& object, std::string_view key) const {
 }
 
 void JsonReader::ExpectObject(const JsonNode& node, std::string_view what) const {
-  if (node.present() && !node.value->is_object())
+  if (Given(node) && !node.value->is_object())
     Fail(node.path, Show(*node.value) + " must be " + std::string(what));
 }
 
 void JsonReader::ExpectArray(const JsonNode& node, std::string_view what) const {
-  if (node.present() && !node.value->is_array())
+  if (Given(node) && !node.value->is_array())
     Fail(node.path, Show(*node.value) + " must be " + std::string(what));
 }
 
 void JsonReader::CheckKeys(
     const JsonNode& object, std::span<const std::string_view> allowed,
     const std::function<std::optional<std::string>(std::string_view)>& misplaced) const {
-  if (!object.present()) return;
+  if (!Given(object)) return;
   for (const auto& [key, value] : object.value->items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     if (misplaced)
@@ -201,13 +260,13 @@ double JsonReader::CheckedNumber(const JsonNode& node, Bound bound,
 }
 
 double JsonReader::Number(const JsonNode& node, double fallback, Bound bound) const {
-  if (!node.present()) return fallback;
+  if (!Given(node)) return fallback;
   return CheckedNumber(node, bound, Describe(bound));
 }
 
 Eigen::VectorXd JsonReader::Numbers(const JsonNode& node, const Eigen::VectorXd& fallback, int n,
                                     Bound bound, bool scalar_ok) const {
-  if (!node.present()) return fallback;
+  if (!Given(node)) return fallback;
   const std::string array = "an array of " + std::to_string(n) + " numbers";
   const std::string expected = scalar_ok ? Describe(bound) + " or " + array : array;
   const json& v = *node.value;
@@ -228,21 +287,32 @@ Eigen::Vector3d JsonReader::Vector3(const JsonNode& node, const Eigen::Vector3d&
   return Numbers(node, fallback, 3, bound, scalar_ok);
 }
 
-long long JsonReader::Integer(const JsonNode& node, long long fallback, long long minimum) const {
-  if (!node.present()) return fallback;
+long long JsonReader::Integer(const JsonNode& node, long long fallback, long long minimum,
+                              long long maximum) const {
+  if (!Given(node)) return fallback;
   const json& v = *node.value;
-  const std::string expected = "an integer >= " + std::to_string(minimum);
-  if (!v.is_number_integer()) Fail(node.path, Show(v) + " must be " + expected);
-  if (v.is_number_unsigned() &&
-      v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
-    Fail(node.path, Show(v) + " is too large");
-  const long long x = v.get<long long>();
-  if (x < minimum) Fail(node.path, Show(v) + " must be >= " + std::to_string(minimum));
+  const std::string range = "[" + std::to_string(minimum) + ", " + std::to_string(maximum) + "]";
+  const bool open_ended = maximum == std::numeric_limits<int>::max();
+  if (!v.is_number_integer())
+    Fail(node.path, Show(v) + " must be an integer " +
+                        (open_ended ? ">= " + std::to_string(minimum) : "in " + range));
+  // Compared as written (nlohmann keeps a JSON integer in 64 bits, signed
+  // or unsigned), before any narrowing: 4294967297 must not become 1.
+  const bool too_large =
+      v.is_number_unsigned() &&
+      v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long long>::max());
+  const long long x = too_large ? 0 : v.get<long long>();
+  if (!too_large && x < minimum)
+    Fail(node.path, Show(v) + (open_ended ? " must be >= " + std::to_string(minimum)
+                                          : " must be an integer in " + range));
+  if (too_large || x > maximum)
+    Fail(node.path, Show(v) + (open_ended ? " is too large: must be an integer in " + range
+                                          : " must be an integer in " + range));
   return x;
 }
 
 std::uint64_t JsonReader::Seed(const JsonNode& node, std::uint64_t fallback) const {
-  if (!node.present()) return fallback;
+  if (!Given(node)) return fallback;
   const json& v = *node.value;
   if (v.is_number_unsigned()) return v.get<std::uint64_t>();
   if (v.is_number_integer()) Fail(node.path, Show(v) + " must be >= 0");
@@ -250,20 +320,20 @@ std::uint64_t JsonReader::Seed(const JsonNode& node, std::uint64_t fallback) con
 }
 
 bool JsonReader::Bool(const JsonNode& node, bool fallback) const {
-  if (!node.present()) return fallback;
+  if (!Given(node)) return fallback;
   if (!node.value->is_boolean()) Fail(node.path, Show(*node.value) + " must be true or false");
   return node.value->get<bool>();
 }
 
 std::string JsonReader::String(const JsonNode& node, std::string fallback) const {
-  if (!node.present()) return fallback;
+  if (!Given(node)) return fallback;
   if (!node.value->is_string()) Fail(node.path, Show(*node.value) + " must be a string");
   return node.value->get<std::string>();
 }
 
 int JsonReader::Choice(const JsonNode& node, std::span<const std::string_view> values,
                        int fallback) const {
-  if (!node.present()) return fallback;
+  if (!Given(node)) return fallback;
   const std::string list = JoinNames(values);
   if (!node.value->is_string()) Fail(node.path, Show(*node.value) + " must be one of " + list);
   const std::string s = node.value->get<std::string>();

@@ -7,13 +7,15 @@
 //   paper.json: controller.omega0: "ten" must be a number > 0 or an array of 3 numbers
 //   paper.json: unknown key "controler" at top level; did you mean "controller"?
 //
-// JSON null anywhere means "not given": the default applies. That lets
-// `--set key=null` undo a key without editing the file.
+// JSON null as an object member means "not given": the default applies.
+// That lets `--set key=null` undo a key without editing the file. An array
+// element has no default, so null there is an error naming the element.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -24,10 +26,19 @@
 
 namespace usvtune {
 
+// The deepest nesting of arrays and objects a document may have. Configs
+// need a handful of levels; the limit keeps a hostile `[[[[…` from costing
+// memory and time in proportion to its depth.
+inline constexpr int kMaxJsonDepth = 64;
+
 // Parses `text`, rejecting duplicate keys (the JSON standard leaves them
-// undefined and nlohmann would keep the last one silently). Syntax errors
-// become "<source>:<line>:<column>: invalid JSON: …".
-nlohmann::json ParseJsonStrict(std::string_view text, std::string_view source);
+// undefined and nlohmann would keep the last one silently) and nesting
+// deeper than kMaxJsonDepth. Syntax errors become "<source>:<line>:<column>:
+// invalid JSON: …"; a duplicate key is named by its path, prefixed by
+// `at` (where the text sits in a larger document, for a --set value).
+// Time and memory are linear in the size of the text.
+nlohmann::json ParseJsonStrict(std::string_view text, std::string_view source,
+                               const JsonPath& at = {});
 
 // A value and where it is; `value` is nullptr when the key is absent.
 struct JsonNode {
@@ -48,8 +59,11 @@ class JsonReader {
 
   [[noreturn]] void Fail(const JsonPath& path, std::string_view what) const;
 
-  // The value shown in messages: its JSON text, shortened when long.
+  // The value shown in messages: its JSON text, shortened when long
+  // (control characters escaped, invalid UTF-8 replaced).
   static std::string Show(const nlohmann::json& value);
+  // `s` in double quotes, escaped as Show escapes a string.
+  static std::string Quote(std::string_view s);
   // The shortest text that reads back as x ("10", not JSON's "10.0").
   static std::string ShowNumber(double x);
 
@@ -77,9 +91,12 @@ class JsonReader {
                           Bound bound = Bound::kAny, bool scalar_ok = false) const;
   Eigen::Vector3d Vector3(const JsonNode& node, const Eigen::Vector3d& fallback,
                           Bound bound = Bound::kAny, bool scalar_ok = false) const;
-  // An integer >= minimum (a JSON number with a fraction or exponent is
-  // not an integer here: 3.0 is rejected, so a seed is never rounded).
-  long long Integer(const JsonNode& node, long long fallback, long long minimum) const;
+  // An integer in [minimum, maximum] (a JSON number with a fraction or
+  // exponent is not an integer here: 3.0 is rejected, so a seed is never
+  // rounded). The range is checked on the 64-bit value as written, so a
+  // result stored in an int never wraps: the default maximum is INT_MAX.
+  long long Integer(const JsonNode& node, long long fallback, long long minimum,
+                    long long maximum = std::numeric_limits<int>::max()) const;
   std::uint64_t Seed(const JsonNode& node, std::uint64_t fallback) const;
   bool Bool(const JsonNode& node, bool fallback) const;
   std::string String(const JsonNode& node, std::string fallback) const;
@@ -92,6 +109,9 @@ class JsonReader {
   static std::string Violation(double x, Bound bound);
 
  private:
+  // Whether the node holds a value; null counts as absent for an object
+  // member and fails for an array element.
+  bool Given(const JsonNode& node) const;
   double CheckedNumber(const JsonNode& node, Bound bound, std::string_view expected) const;
 
   std::string source_;

@@ -38,6 +38,22 @@ std::vector<std::string_view> Names(std::span<const NamedAlgorithm> list) {
 
 json Vec(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
+// The largest cost weight (w_e, w_u, w_du, Q_i, R_i). J sums K weighted
+// squares (SPEC §7), so a weight near DBL_MAX overflows on the first
+// nonzero sample and a stable run reads as "non-finite" at t = 0. With
+// each weight <= 1e12, the product w_e Q_i stays below 1e24 and J
+// overflows only when the unweighted sums pass ~1e284, which no run kept
+// within sim.error_bound reaches; 1e12 is still 1e12 times any weight a
+// tuning needs to make one term dominate.
+constexpr double kMaxCostWeight = 1e12;
+// The largest penalty P: the costliest outcome is 4P (a refused scenario),
+// which must stay finite; 1e30 leaves room for that and lies far above the
+// cost of any stable run at weights <= kMaxCostWeight.
+constexpr double kMaxPenalty = 1e30;
+// Integer bounds (docs/config_reference.md).
+constexpr long long kMaxEvaluations = 100000000;
+constexpr long long kMaxThreads = 1024;
+
 class TuneReader {
  public:
   explicit TuneReader(const std::string& source) : r_(source) {}
@@ -52,12 +68,15 @@ class TuneReader {
     const JsonNode w = r_.Child(node, "weights");
     r_.ExpectObject(w);
     r_.CheckKeys(w, kWeightKeys);
-    c.w_error = r_.Number(r_.Child(w, "error"), c.w_error, Bound::kNonNegative);
-    c.w_effort = r_.Number(r_.Child(w, "effort"), c.w_effort, Bound::kNonNegative);
-    c.w_rate = r_.Number(r_.Child(w, "rate"), c.w_rate, Bound::kNonNegative);
-    c.Q = r_.Vector3(r_.Child(node, "Q"), c.Q, Bound::kNonNegative, true);
-    c.R = r_.Vector3(r_.Child(node, "R"), c.R, Bound::kNonNegative, true);
-    c.penalty = r_.Number(r_.Child(node, "penalty"), c.penalty, Bound::kPositive);
+    c.w_error = Weight(r_.Child(w, "error"), c.w_error);
+    c.w_effort = Weight(r_.Child(w, "effort"), c.w_effort);
+    c.w_rate = Weight(r_.Child(w, "rate"), c.w_rate);
+    c.Q = Weights(r_.Child(node, "Q"), c.Q);
+    c.R = Weights(r_.Child(node, "R"), c.R);
+    const JsonNode penalty = r_.Child(node, "penalty");
+    c.penalty = r_.Number(penalty, c.penalty, Bound::kPositive);
+    CheckAtMost(penalty.path, c.penalty, kMaxPenalty,
+                "1e30 (4 P, the largest cost, must be finite)");
     c.min_bandwidth_ratio = r_.Number(r_.Child(node, "min_bandwidth_ratio"), c.min_bandwidth_ratio,
                                       Bound::kNonNegative);
 
@@ -77,16 +96,16 @@ class TuneReader {
     static const std::vector<std::string_view> global = Names(GlobalAlgorithms());
     static const std::vector<std::string_view> local = Names(LocalAlgorithms());
     t.global_algorithm = Algorithm(r_.Child(gl, "algorithm"), global, t.global_algorithm);
-    t.global_evaluations =
-        static_cast<int>(r_.Integer(r_.Child(gl, "evaluations"), t.global_evaluations, 0));
+    t.global_evaluations = static_cast<int>(
+        r_.Integer(r_.Child(gl, "evaluations"), t.global_evaluations, 0, kMaxEvaluations));
     t.mlsl_local_algorithm =
         Algorithm(r_.Child(gl, "local_algorithm"), local, t.mlsl_local_algorithm);
     const JsonNode lo = r_.Child(node, "local");
     r_.ExpectObject(lo);
     r_.CheckKeys(lo, kLocalKeys);
     t.local_algorithm = Algorithm(r_.Child(lo, "algorithm"), local, t.local_algorithm);
-    t.local_evaluations =
-        static_cast<int>(r_.Integer(r_.Child(lo, "evaluations"), t.local_evaluations, 0));
+    t.local_evaluations = static_cast<int>(
+        r_.Integer(r_.Child(lo, "evaluations"), t.local_evaluations, 0, kMaxEvaluations));
     t.local_xtol_rel = r_.Number(r_.Child(lo, "xtol_rel"), t.local_xtol_rel, Bound::kPositive);
     t.seed = r_.Seed(r_.Child(node, "seed"), t.seed);
     t.max_time_s = r_.Number(r_.Child(node, "max_time"), t.max_time_s, Bound::kNonNegative);
@@ -98,7 +117,8 @@ class TuneReader {
     ro.cvar_alpha = r_.Number(alpha, ro.cvar_alpha, Bound::kNonNegative);
     if (!(ro.cvar_alpha < 1.0))
       r_.Fail(alpha.path, JsonReader::ShowNumber(ro.cvar_alpha) + " must be < 1");
-    ro.threads = static_cast<int>(r_.Integer(r_.Child(node, "threads"), ro.threads, 0));
+    ro.threads =
+        static_cast<int>(r_.Integer(r_.Child(node, "threads"), ro.threads, 0, kMaxThreads));
 
     out->resolved_tune = {
         {"variants", VariantNames(out->variants)},
@@ -153,6 +173,24 @@ class TuneReader {
   const JsonReader& reader() const { return r_; }
 
  private:
+  void CheckAtMost(const JsonPath& path, double x, double max, const std::string& why) const {
+    if (x > max) r_.Fail(path, JsonReader::ShowNumber(x) + " must be <= " + why);
+  }
+  static constexpr const char* kWeightRule = "1e12 (a larger weight overflows the cost)";
+  double Weight(const JsonNode& node, double fallback) const {
+    const double x = r_.Number(node, fallback, Bound::kNonNegative);
+    CheckAtMost(node.path, x, kMaxCostWeight, kWeightRule);
+    return x;
+  }
+  // A number for all three channels, or an array of three.
+  Eigen::Vector3d Weights(const JsonNode& node, const Eigen::Vector3d& fallback) const {
+    const Eigen::Vector3d v = r_.Vector3(node, fallback, Bound::kNonNegative, true);
+    const bool array = node.present() && node.value->is_array();
+    for (int i = 0; i < 3; ++i)
+      CheckAtMost(array ? node.path.Index(i) : node.path, v[i], kMaxCostWeight, kWeightRule);
+    return v;
+  }
+
   GainBounds ReadBounds(const JsonNode& node, GainBounds fallback) {
     const Eigen::VectorXd v =
         r_.Numbers(node, Eigen::Vector2d(fallback.lo, fallback.hi), 2, Bound::kPositive);
@@ -224,7 +262,8 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
   TuneConfig out;
   out.variants = {ObserverKind::kLeso,  ObserverKind::kGeso,  ObserverKind::kHeso,
                   ObserverKind::kNleso, ObserverKind::kNgeso, ObserverKind::kNheso};
-  out.base = ReadConfig(document, source, base_dir);
+  const std::vector<PathAnchor> cli = CommandLineAnchors(parsed);
+  out.base = ReadConfig(document, source, base_dir, cli);
   if (out.base.scenario.controller.type != ControllerOptions::Type::kAdrc)
     throw ConfigError(source + ": controller.type: tuning needs an \"adrc\" controller");
   TuneReader reader(source);
@@ -239,11 +278,17 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
   }
   for (std::size_t i = 0; i < list.size(); ++i) {
     json doc = document;
-    for (const std::string& a : list[i].second) ApplyOverride(ParseOverride(a), &doc);
+    // A file name in a scenario's `set` is written in the config file.
+    std::vector<PathAnchor> anchors = cli;
+    for (const std::string& a : list[i].second) {
+      const ConfigOverride o = ParseOverride(a);
+      ApplyOverride(o, &doc);
+      anchors.push_back({o.target, base_dir});
+    }
     // Named in messages by the scenario, so that a bad `set` is found.
     LoadedConfig c = ReadConfig(
         doc, source + " (tune.scenarios[" + std::to_string(i) + "] \"" + list[i].first + "\")",
-        base_dir);
+        base_dir, anchors);
     if (c.scenario.controller.type != ControllerOptions::Type::kAdrc)
       throw ConfigError(source + ": tune.scenarios[" + std::to_string(i) +
                         "]: tuning needs an \"adrc\" controller");

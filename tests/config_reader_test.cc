@@ -409,7 +409,7 @@ TEST(ConfigErrors, WrongType) {
   EXPECT_EQ(ErrorOf(R"({"controller": {"feedforward": 1}})"),
             "test.json: controller.feedforward: 1 must be true or false");
   EXPECT_EQ(ErrorOf(R"({"sim": {"substeps": 2.5}})"),
-            "test.json: sim.substeps: 2.5 must be an integer >= 1");
+            "test.json: sim.substeps: 2.5 must be an integer in [1, 10000]");
   EXPECT_EQ(ErrorOf(R"({"sim": {"error_bound": 3}})"),
             "test.json: sim.error_bound: 3 must be an array of 3 numbers");
   EXPECT_EQ(ErrorOf(R"({"sim": [1]})"), "test.json: sim: [1] must be an object");
@@ -492,7 +492,8 @@ TEST(ConfigErrors, MissingFile) {
     LoadConfigFile("/nonexistent/usvtune.json");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/usvtune.json: cannot open the config file");
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/usvtune.json: cannot open the config file: No such file or directory");
   }
 }
 
