@@ -34,7 +34,7 @@ ConfigOverride ParseOverride(std::string_view assignment) {
   // segment := key ('[' digits ']')*, segments joined by '.'. `a[0].b` is
   // accepted as a spelling of `a.0.b`, so a path copied from an error
   // message works.
-  const std::string quoted = "\"" + std::string(path) + "\"";
+  const std::string quoted = JsonReader::Quote(path);
   const auto bad_at = [&](std::size_t i, const std::string& why) {
     Bad(assignment, why + " at character " + std::to_string(i + 1) + " of the path " + quoted);
   };
@@ -61,8 +61,8 @@ ConfigOverride ParseOverride(std::string_view assignment) {
       if (close == std::string_view::npos || (stop != std::string_view::npos && stop < close))
         bad_at(i, "'[' without ']'");
       if (!IsIndex(path.substr(i + 1, close - i - 1), &index))
-        bad_at(i + 1, "\"" + std::string(path.substr(i + 1, close - i - 1)) +
-                          "\" is not an array index (expected [0], [1], …)");
+        bad_at(i + 1, JsonReader::Quote(path.substr(i + 1, close - i - 1)) +
+                          " is not an array index (expected [0], [1], …)");
       out.path.emplace_back(index);
       out.target = out.target.Index(index);
       i = close + 1;

@@ -291,7 +291,10 @@ long long JsonReader::Integer(const JsonNode& node, long long fallback, long lon
                               long long maximum) const {
   if (!Given(node)) return fallback;
   const json& v = *node.value;
-  const std::string range = "[" + std::to_string(minimum) + ", " + std::to_string(maximum) + "]";
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) about
+  // "[" + std::to_string(…).
+  std::string range = "[";
+  range.append(std::to_string(minimum)).append(", ").append(std::to_string(maximum)).append("]");
   const bool open_ended = maximum == std::numeric_limits<int>::max();
   if (!v.is_number_integer())
     Fail(node.path, Show(v) + " must be an integer " +

@@ -306,6 +306,10 @@ TEST(ControlCharacters, AreEscapedSoTheMessageIsWhole) {
             "error_bound, velocity_bound, initial_state, steady_start)");
   EXPECT_EQ(std::strlen(msg.c_str()), msg.size());  // what() as a C string is all of it
   EXPECT_EQ(std::string(CsvError(std::string("a\nb\x01", 4)).what()), "a\\nb\\u0001");
+  // A --set value that is not JSON may hold any bytes; showing it must
+  // not throw (nlohmann's dump() rejects invalid UTF-8 by default).
+  EXPECT_TRUE(Contains(ConfigErrorOf("{}", {"controller.observer=\xff"}),
+                       "controller.observer: \"\xEF\xBF\xBD\" is not one of"));
   EXPECT_TRUE(
       Contains(ErrorFrom([] { CsvTable::Parse(std::string("t,x\0y,x\0y\n", 10), "n.csv"); }),
                "column name \"x\\u0000y\" appears twice"));
