@@ -278,12 +278,18 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
   }
   for (std::size_t i = 0; i < list.size(); ++i) {
     json doc = document;
-    // A file name in a scenario's `set` is written in the config file.
+    // A file name in a scenario's `set` is relative to where the `set`
+    // entry was written: the config file, or the command line when a
+    // --set supplied the entry itself.
     std::vector<PathAnchor> anchors = cli;
-    for (const std::string& a : list[i].second) {
-      const ConfigOverride o = ParseOverride(a);
+    for (std::size_t j = 0; j < list[i].second.size(); ++j) {
+      const ConfigOverride o = ParseOverride(list[i].second[j]);
       ApplyOverride(o, &doc);
-      anchors.push_back({o.target, base_dir});
+      const JsonPath entry = JsonPath().Key("tune").Key("scenarios").Index(i).Key("set").Index(j);
+      fs::path dir = base_dir;
+      for (const PathAnchor& a : cli)
+        if (entry.Within(a.path)) dir = a.dir;
+      anchors.push_back({o.target, dir});
     }
     // Named in messages by the scenario, so that a bad `set` is found.
     LoadedConfig c = ReadConfig(

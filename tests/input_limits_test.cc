@@ -347,6 +347,9 @@ TEST(FileAnchors, SetPathsResolveAgainstTheWorkingDirectory) {
   const TuneConfig t = LoadTuneConfigFile(tune.string(), Sets{"vessel.params_file=hull.json"});
   EXPECT_EQ(t.base.scenario.nominal[0], 7.0);
   EXPECT_EQ(t.scenarios[0].scenario.nominal[0], 9.0);
+  // Unless the scenario list itself came from the command line.
+  const Sets list = {R"(tune.scenarios=[{"name": "s", "set": ["vessel.params_file=hull.json"]}])"};
+  EXPECT_EQ(LoadTuneConfigFile(tune.string(), list).scenarios[0].scenario.nominal[0], 7.0);
 }
 
 TEST(FileAnchors, AMissingHullFileIsNamedByKeyAndKind) {
