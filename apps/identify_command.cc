@@ -127,9 +127,12 @@ int RunIdentify(const IdentifyFlags& flags) {
     std::cerr << kPrefix << e.what() << "\n";
     return kExitFailure;
   }
-  // Ceres reports through glog: a rank-deficient covariance or a rejected
-  // trial step would print a warning to stderr. Our own warnings say it.
-  FLAGS_minloglevel = google::GLOG_ERROR;
+  // Ceres reports through glog: a rank-deficient covariance, a rejected
+  // trial step or a failed evaluation would print to stderr (ERROR lines
+  // and glog's "Logging before InitGoogleLogging()" included), also under
+  // --quiet. Our warnings and the failure message say all of it, so only
+  // a FATAL line, before the abort it announces, may still appear.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   HullIdentificationResult result;
   try {
     result = IdentifyHull(logs, config->identifier);
@@ -137,6 +140,14 @@ int RunIdentify(const IdentifyFlags& flags) {
     // What the readers cannot see: no channel to fit left, and the like.
     std::cerr << kPrefix << e.what() << "\n";
     return kExitUsage;
+  }
+  // A failed or undetermined fit has no usable θ: a hull.json would be
+  // taken as one by vessel.params_file, so none is written. The table still
+  // shows what the fit reached, for the diagnosis.
+  if (result.failure != HullFitFailure::kNone) {
+    if (!flags.quiet) std::cout << Table(result, logs);
+    std::cerr << kPrefix << "the fit failed: " << result.failure_message << "; nothing written\n";
+    return kExitFitFailed;
   }
   try {
     if (out) {

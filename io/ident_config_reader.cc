@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cmath>
+#include <string_view>
+#include <utility>
 
 #include "io/config_overrides.h"
 #include "io/config_reader.h"
@@ -32,6 +34,29 @@ ordered_json Optional(const std::optional<double>& v) {
   return v ? ordered_json(*v) : ordered_json(nullptr);
 }
 
+// HullIdentifierOptions::IsValid's message starts with the field's C++
+// name; the config spells some of them differently.
+std::string ConfigPathOf(const std::string& why) {
+  static constexpr std::pair<std::string_view, std::string_view> kPaths[] = {
+      {"segment_length_s", "segment_length"},
+      {"holdout_fraction", "holdout"},
+      {"use", "channels"},
+      {"loss_scale", "loss.scale"},
+      {"max_iterations", "solver.max_iterations"},
+      {"threads", "solver.threads"},
+      {"function_tolerance", "solver.function_tolerance"},
+      {"parameter_tolerance", "solver.parameter_tolerance"},
+      {"gradient_tolerance", "solver.gradient_tolerance"},
+      {"smoothing.window_s", "smoothing.window"},
+      {"warn_relative_std", "warnings.relative_std"},
+      {"warn_correlation", "warnings.correlation"},
+  };
+  const std::string_view field = std::string_view(why).substr(0, why.find(':'));
+  for (const auto& [from, to] : kPaths)
+    if (field == from) return std::string(to) + why.substr(field.size());
+  return why;  // substeps, fixed.m11, noise_std.x, …: the same in both
+}
+
 class IdentReader {
  public:
   explicit IdentReader(std::string source) : r_(std::move(source)) {}
@@ -45,10 +70,8 @@ class IdentReader {
 
     o.segment_length_s =
         r_.Number(r_.Child(root, "segment_length"), o.segment_length_s, Bound::kPositive);
-    const JsonNode hold = r_.Child(root, "holdout");
-    o.holdout_fraction = r_.Number(hold, o.holdout_fraction, Bound::kNonNegative);
-    if (o.holdout_fraction > 0.9)
-      r_.Fail(hold.path, JsonReader::ShowNumber(o.holdout_fraction) + " must be <= 0.9");
+    o.holdout_fraction =
+        r_.Number(r_.Child(root, "holdout"), o.holdout_fraction, Bound::kNonNegative);
     o.substeps = static_cast<int>(r_.Integer(r_.Child(root, "substeps"), o.substeps, 1));
     res["segment_length"] = o.segment_length_s;
     res["holdout"] = o.holdout_fraction;
@@ -146,18 +169,18 @@ class IdentReader {
     r_.CheckKeys(w, kWarningKeys);
     o.warn_relative_std =
         r_.Number(r_.Child(w, "relative_std"), o.warn_relative_std, Bound::kPositive);
-    const JsonNode corr = r_.Child(w, "correlation");
-    o.warn_correlation = r_.Number(corr, o.warn_correlation, Bound::kPositive);
-    if (o.warn_correlation > 1)
-      r_.Fail(corr.path, JsonReader::ShowNumber(o.warn_correlation) + " must be <= 1");
+    o.warn_correlation =
+        r_.Number(r_.Child(w, "correlation"), o.warn_correlation, Bound::kPositive);
     res["warnings"] = {{"relative_std", o.warn_relative_std}, {"correlation", o.warn_correlation}};
 
+    // The ranges are HullIdentifierOptions::IsValid's; only the names are ours.
     std::string why;
-    if (!o.IsValid(&why)) throw ConfigError(r_.source() + ": " + why);
+    if (!o.IsValid(&why)) throw ConfigError(r_.source() + ": " + ConfigPathOf(why));
     const HullIdentifierOptions copy = o;
     out_.log.minimum_samples = [copy](double Ts) { return copy.MinimumSamples(Ts); };
-    out_.log.needs = "one " + JsonReader::ShowNumber(o.segment_length_s) + " s segment plus a " +
-                     JsonReader::ShowNumber(100 * o.holdout_fraction) + " % hold-out";
+    out_.log.needs = "one segment_length = " + JsonReader::ShowNumber(o.segment_length_s) +
+                     " s segment plus holdout = " + JsonReader::ShowNumber(o.holdout_fraction) +
+                     " (" + JsonReader::ShowNumber(100 * o.holdout_fraction) + " %)";
     return std::move(out_);
   }
 

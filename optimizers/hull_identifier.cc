@@ -2,6 +2,9 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,6 +13,7 @@
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <string_view>
 
 namespace usvtune {
 namespace {
@@ -17,6 +21,8 @@ namespace {
 constexpr int P = HullParams::kSize;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
+constexpr double kMaxCell = 1e150;          // largest |log value| whose square sums stay finite
+constexpr std::string_view kTauNames[3] = {"tau_x", "tau_y", "tau_n"};
 
 std::string Num(double x) {
   char buf[32];
@@ -34,12 +40,24 @@ struct LogPlan {
   std::array<bool, 6> held{};  // initial-state components nothing observes
 };
 
+constexpr std::size_t kUnreachable = std::numeric_limits<std::size_t>::max();
+// Beyond this a sample count is no log's (2^62 samples), and the double
+// arithmetic below is still exact in the integer part that matters.
+constexpr double kMaxCount = 4.611686018427388e18;
+
+// Samples per segment, round(L / Ts) ≥ 1; kUnreachable when it overflows.
 std::size_t SegmentSteps(double segment_length_s, double Ts) {
-  return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(segment_length_s / Ts)));
+  const double r = segment_length_s / Ts;
+  if (!(r < kMaxCount)) return kUnreachable;
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(r)));
 }
 
+// The last sample of the estimation part. The 1e-9 keeps an exact product
+// such as 0.8 · 10 from rounding down; a positive hold-out keeps at least
+// one sample, so that a tiny fraction is not silently none.
 std::size_t EstimationEnd(std::size_t n, double holdout) {
-  return static_cast<std::size_t>(std::floor((1.0 - holdout) * double(n - 1) + 1e-9));
+  const auto end = static_cast<std::size_t>(std::floor((1.0 - holdout) * double(n - 1) + 1e-9));
+  return holdout > 0 ? std::min(end, n - 2) : end;
 }
 
 double MeanPeriod(const IdentificationLog& log) {
@@ -66,10 +84,28 @@ void ValidateLogs(const std::vector<IdentificationLog>& logs, const HullIdentifi
     if (!any) throw std::invalid_argument(name + ": none of the channels to fit is in the log");
     const std::size_t need = o.MinimumSamples(MeanPeriod(log));
     if (log.size() < need)
-      throw std::invalid_argument(name + ": " + std::to_string(log.size()) +
-                                  " samples are too few for one " + Num(o.segment_length_s) +
-                                  " s segment plus a " + Num(100 * o.holdout_fraction) +
-                                  " % hold-out; at least " + std::to_string(need) + " needed");
+      throw std::invalid_argument(
+          name + ": " + std::to_string(log.size()) + " samples (Ts = " + Num(MeanPeriod(log)) +
+          " s) are too few for one segment_length_s = " + Num(o.segment_length_s) +
+          " s segment plus a holdout_fraction = " + Num(o.holdout_fraction) + " hold-out; " +
+          (need == kUnreachable ? std::string("no log can be that long")
+                                : "at least " + std::to_string(need) + " needed"));
+    // The fit squares (x̂ − z)/σ and sums it over the log: a cell beyond
+    // 1e150 overflows that to inf, and Ceres then fails on a garbage θ.
+    const auto check = [&](double v, std::size_t k, std::string_view what) {
+      if (!(std::abs(v) <= kMaxCell))
+        throw std::invalid_argument(
+            name + ": sample " + std::to_string(k) + " (t = " + Num(log.t[k]) +
+            "): " + std::string(what) + " = " + Num(v) +
+            (std::isfinite(v) ? " is too large (|value| must be <= " + Num(kMaxCell) + ")"
+                              : " is not finite"));
+    };
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      check(log.t[k], k, "t");
+      for (int i = 0; i < 3; ++i) check(log.tau_b[k][i], k, kTauNames[i]);
+      for (int c = 0; c < kIdentChannels; ++c)
+        if (log.measured[c]) check(log.z[k][c], k, kIdentChannelNames[c]);
+    }
   }
 }
 
@@ -276,6 +312,110 @@ class ShootingProblem {
   long free_parameters_ = 0;
 };
 
+// The free θ and bias components the logs do not determine. The columns
+// of J for log θ are already comparable: the change of the residuals in σ
+// units per relative change of θ; the bias columns are put in units of the
+// logged force's RMS (`force_scale`). The segment states s are eliminated
+// from JᵀJ: S = A − B C⁻¹ Bᵀ is the information on the parameters left once
+// every state is fitted (and does not depend on the states' units). A
+// direction v with vᵀ S v below 1e-6 (a relative std above 1000) or below
+// 1e-12 of the largest (numerically null) is not determined; its large
+// components are the parameters to name. Called when the covariance has
+// failed, so such a direction does exist: with none below the tolerance,
+// the weakest one is taken.
+std::vector<std::string> UndeterminedParameters(ShootingProblem& sp, const HullIdentifierOptions& o,
+                                                const Eigen::Vector3d& force_scale) {
+  std::vector<std::string> names;
+  std::vector<double> scale;
+  std::vector<double*> blocks;
+  for (int i = 0; i < P; ++i)
+    if (!o.fixed[i]) {
+      names.emplace_back(HullParams::kNames[i]);
+      scale.push_back(1.0);
+    }
+  if (!names.empty()) blocks.push_back(sp.log_theta());
+  if (o.estimate_bias) {
+    blocks.push_back(sp.bias());
+    const char* bias_names[3] = {"bias_x", "bias_y", "bias_n"};
+    for (int i = 0; i < 3; ++i) {
+      names.emplace_back(bias_names[i]);
+      scale.push_back(force_scale[i]);
+    }
+  }
+  const int q = static_cast<int>(names.size());
+  if (q == 0) return {};
+  for (const SegmentRef& s : sp.segments()) blocks.push_back(s.state);
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  eo.num_threads = o.threads;
+  ceres::CRSMatrix crs;
+  if (!sp.problem().Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return names;
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> J(
+      crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(),
+      crs.cols.data(), crs.values.data());
+  const int n = crs.num_cols, m = n - q;
+  const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
+  std::vector<std::string> out;
+  std::vector<int> live;  // parameter columns that move some residual
+  for (int j = 0; j < q; ++j) {
+    if (H.coeff(j, j) > 0 && std::isfinite(H.coeff(j, j)))
+      live.push_back(j);
+    else
+      out.push_back(names[j]);
+  }
+  if (!live.empty()) {
+    Eigen::MatrixXd S = Eigen::MatrixXd(H.topLeftCorner(q, q));
+    if (m > 0) {
+      // States scaled to a unit diagonal (S does not depend on it), and a
+      // ridge that keeps C factorable when a state is itself undetermined.
+      Eigen::VectorXd d(m);
+      for (int j = 0; j < m; ++j) {
+        const double h = H.coeff(q + j, q + j);
+        d[j] = h > 0 && std::isfinite(h) ? 1.0 / std::sqrt(h) : 0.0;
+      }
+      Eigen::SparseMatrix<double> C = d.asDiagonal() * H.bottomRightCorner(m, m) * d.asDiagonal();
+      Eigen::SparseMatrix<double> ridge(m, m);
+      ridge.setIdentity();
+      C += 1e-12 * ridge;
+      for (int j = 0; j < m; ++j)
+        if (d[j] == 0.0) C.coeffRef(j, j) = 1.0;
+      const Eigen::MatrixXd B = Eigen::MatrixXd(H.topRightCorner(q, m)) * d.asDiagonal();
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(C);
+      if (ldlt.info() != Eigen::Success) return names;
+      S -= B * ldlt.solve(Eigen::MatrixXd(B.transpose()));
+    }
+    const int k = static_cast<int>(live.size());
+    Eigen::MatrixXd Sl(k, k);
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b)
+        Sl(a, b) =
+            0.5 * (S(live[a], live[b]) + S(live[b], live[a])) * scale[live[a]] * scale[live[b]];
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Sl);
+    if (es.info() != Eigen::Success) return names;
+    const Eigen::VectorXd& lambda = es.eigenvalues();  // ascending
+    const double tol = std::max(1e-6, 1e-12 * lambda[k - 1]);
+    std::vector<bool> named(k, false);
+    for (int e = 0; e < k; ++e) {
+      if (!(lambda[e] <= tol) && (e > 0 || !out.empty())) break;
+      // A unit vector: a component of 0.2 carries 4 % of the direction.
+      for (int a = 0; a < k; ++a) named[a] = named[a] || std::abs(es.eigenvectors()(a, e)) >= 0.2;
+    }
+    for (int a = 0; a < k; ++a)
+      if (named[a]) out.push_back(names[live[a]]);
+  }
+  // In θ order.
+  std::vector<std::string> sorted;
+  for (const std::string& nm : names)
+    if (std::find(out.begin(), out.end(), nm) != out.end()) sorted.push_back(nm);
+  return sorted;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i == 0 ? "" : ", ") + v[i];
+  return s;
+}
+
 const char* StatusName(HullIdentificationSummary::Status s) {
   switch (s) {
     case HullIdentificationSummary::Status::kConverged:
@@ -314,26 +454,42 @@ bool HullIdentifierOptions::IsValid(std::string* error) const {
                   " must be > 0");
   if (!std::any_of(use.begin(), use.end(), [](bool b) { return b; }))
     return fail("use: no channel to fit");
-  if (!(continuity_std_ratio > 0))
+  if (!(continuity_std_ratio > 0) || !std::isfinite(continuity_std_ratio))
     return fail("continuity_std_ratio: " + Num(continuity_std_ratio) + " must be > 0");
-  if (!(loss_scale > 0)) return fail("loss_scale: " + Num(loss_scale) + " must be > 0");
+  if (!(loss_scale > 0) || !std::isfinite(loss_scale))
+    return fail("loss_scale: " + Num(loss_scale) + " must be > 0");
   if (max_iterations < 1)
     return fail("max_iterations: " + std::to_string(max_iterations) + " must be >= 1");
   if (threads < 1) return fail("threads: " + std::to_string(threads) + " must be >= 1");
-  if (!(smoothing.window_s > 0)) return fail("smoothing.window_s must be > 0");
-  if (smoothing.order < 2) return fail("smoothing.order must be >= 2");
-  if (!(warn_relative_std > 0)) return fail("warn_relative_std must be > 0");
+  for (const auto& [name, tol] : {std::pair{"function_tolerance", function_tolerance},
+                                  std::pair{"parameter_tolerance", parameter_tolerance},
+                                  std::pair{"gradient_tolerance", gradient_tolerance}})
+    if (!(tol > 0) || !std::isfinite(tol))
+      return fail(std::string(name) + ": " + Num(tol) + " must be > 0");
+  if (!(smoothing.window_s > 0) || !std::isfinite(smoothing.window_s))
+    return fail("smoothing.window_s: " + Num(smoothing.window_s) + " must be > 0");
+  if (smoothing.order < 2)
+    return fail("smoothing.order: " + std::to_string(smoothing.order) + " must be >= 2");
+  if (!(warn_relative_std > 0) || !std::isfinite(warn_relative_std))
+    return fail("warn_relative_std: " + Num(warn_relative_std) + " must be > 0");
   if (!(warn_correlation > 0 && warn_correlation <= 1))
-    return fail("warn_correlation must be in (0, 1]");
+    return fail("warn_correlation: " + Num(warn_correlation) + " must be in (0, 1]");
   return true;
 }
 
 std::size_t HullIdentifierOptions::MinimumSamples(double Ts) const {
   const std::size_t steps = SegmentSteps(segment_length_s, Ts);
-  std::size_t n = steps + 1;
-  while (EstimationEnd(n, holdout_fraction) < steps) ++n;
-  if (holdout_fraction > 0)
-    while (EstimationEnd(n, holdout_fraction) + 1 >= n) ++n;  // ≥ 1 hold-out step
+  if (steps == kUnreachable) return kUnreachable;
+  // EstimationEnd(n) ≥ steps ⟺ (1 − h)(n − 1) + 1e-9 ≥ steps (and n − 2 ≥
+  // steps with a hold-out); the floating-point candidate is then corrected
+  // by the exact test, which is monotone in n.
+  const double h = holdout_fraction;
+  const double guess = std::ceil((double(steps) - 1e-9) / (1.0 - h)) + 1.0;
+  if (!(guess < kMaxCount)) return kUnreachable;
+  std::size_t n =
+      std::max<std::size_t>({static_cast<std::size_t>(guess), steps + (h > 0 ? 2 : 1), 3});
+  while (n > 3 && EstimationEnd(n - 1, h) >= steps && (h == 0 || n - 1 >= steps + 2)) --n;
+  while (EstimationEnd(n, h) < steps) ++n;
   return n;
 }
 
@@ -480,7 +636,12 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   for (int i = 0; i < P; ++i) any_free |= !res.fixed[i];
   Eigen::Matrix<double, P, P, Eigen::RowMajor> C =
       Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
-  sum.covariance_ok = (any_free || o.estimate_bias) && cov.Compute(blocks, &sp.problem());
+  // After a failed solve the Jacobian is not finite, and SuiteSparseQR
+  // would only fail on it too (printing through CHOLMOD, which no Ceres option
+  // silences).
+  const bool solved =
+      sum.status != HullIdentificationSummary::Status::kFailure && std::isfinite(cs.final_cost);
+  sum.covariance_ok = solved && (any_free || o.estimate_bias) && cov.Compute(blocks, &sp.problem());
   if (sum.covariance_ok)
     sum.covariance_ok = cov.GetCovarianceBlock(sp.log_theta(), sp.log_theta(), C.data());
   Eigen::Matrix3d Cb = Eigen::Matrix3d::Zero();
@@ -510,10 +671,54 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
     res.upper95[i] = th * std::exp(kZ95 * sl);
   }
   for (int i = 0; i < 3; ++i) res.bias_std[i] = sum.covariance_ok ? std::sqrt(Cb(i, i)) : kNaN;
-  if (!sum.covariance_ok && any_free)
+  // θ = exp(log θ) at 0 or inf: the fit ran a parameter off, which no
+  // data that determined it would allow.
+  std::vector<std::string> ran_off;
+  for (int i = 0; i < P; ++i)
+    if (!(res.theta[i] > 0 && std::isfinite(res.theta[i])))
+      ran_off.emplace_back(HullParams::kNames[i]);
+  if (!solved || !res.bias.allFinite()) {
+    res.failure = HullFitFailure::kSolver;
+    res.failure_message =
+        sum.status == HullIdentificationSummary::Status::kFailure
+            ? "Ceres failed (" + sum.termination + "): " + cs.message
+            : "the fit diverged: the cost or the bias is not finite (" + cs.message + ")";
+  } else if (!ran_off.empty() || (!sum.covariance_ok && (any_free || o.estimate_bias))) {
+    Eigen::Vector3d force_scale;
+    for (int i = 0; i < 3; ++i) {
+      double ss = 0.0, cnt = 0.0;
+      for (const IdentificationLog& log : logs)
+        for (const Eigen::Vector3d& tau : log.tau_b) ss += tau[i] * tau[i], cnt += 1;
+      force_scale[i] = ss > 0 ? std::sqrt(ss / cnt) : 1.0;
+    }
+    // Union: a θ driven towards 0 has a vanishing log-θ column, so it is
+    // usually in both.
+    std::vector<std::string> found;
+    if (!sum.covariance_ok) found = UndeterminedParameters(sp, o, force_scale);
+    for (int i = 0; i < P; ++i) {
+      const std::string_view nm = HullParams::kNames[i];
+      if (std::find(found.begin(), found.end(), nm) != found.end() ||
+          std::find(ran_off.begin(), ran_off.end(), nm) != ran_off.end())
+        res.undetermined.emplace_back(nm);
+    }
+    for (const char* b : {"bias_x", "bias_y", "bias_n"})
+      if (std::find(found.begin(), found.end(), b) != found.end()) res.undetermined.emplace_back(b);
+    res.failure = HullFitFailure::kUndetermined;
+    res.failure_message = "the logs do not determine " + Join(res.undetermined) +
+                          (sum.covariance_ok ? std::string(" (the fit drove them to 0 or infinity)")
+                                             : " (rank-deficient Jacobian)") +
+                          ": excite " + (res.undetermined.size() == 1 ? "it" : "them") +
+                          " more, or hold " + (res.undetermined.size() == 1 ? "it" : "them") +
+                          " with `fixed`";
+    for (int i = 0; i < P; ++i)
+      if (std::find(res.undetermined.begin(), res.undetermined.end(), HullParams::kNames[i]) !=
+          res.undetermined.end())
+        res.flag[i] = "undetermined";
+  }
+  if (solved && !sum.covariance_ok && (any_free || o.estimate_bias))
     res.warnings.push_back(
-        "the covariance could not be computed (rank-deficient Jacobian: some parameter is "
-        "not excited by the logs); std and intervals are NaN");
+        "the covariance could not be computed (rank-deficient Jacobian); std and intervals are "
+        "NaN");
   res.correlation.setIdentity();
   if (sum.covariance_ok) {
     for (int i = 0; i < P; ++i)

@@ -33,8 +33,10 @@ namespace usvtune {
 
 struct HullIdentifierOptions {
   double segment_length_s = 5.0;  // multiple-shooting segment [s]
-  double holdout_fraction = 0.2;  // last part of each log kept for validation, [0, 0.9]
-  int substeps = 1;               // RK4 steps per sample interval
+  // Last part of each log kept for validation, [0, 0.9]; a positive
+  // fraction keeps at least one sample.
+  double holdout_fraction = 0.2;
+  int substeps = 1;  // RK4 steps per sample interval
   // A value holds that parameter fixed; θ index order of HullParams::kNames.
   std::array<std::optional<double>, HullParams::kSize> fixed;
   // A value replaces the equation-error start for that parameter.
@@ -55,9 +57,12 @@ struct HullIdentifierOptions {
   double warn_relative_std = 0.5;  // warn above this std/θ
   double warn_correlation = 0.95;  // warn above this |correlation|
 
+  // The message starts with the field's name as spelled here ("holdout_fraction:
+  // …", "fixed.m11: …"), so that a reader can name its own key instead.
   bool IsValid(std::string* error) const;
   // The fewest samples a log needs at sampling period Ts: one whole segment
-  // in the estimation part, plus the hold-out.
+  // in the estimation part, plus the hold-out. In closed form (O(1) for any
+  // segment length and Ts); SIZE_MAX when no log could be that long.
   std::size_t MinimumSamples(double Ts) const;
 };
 
@@ -75,6 +80,13 @@ struct HullIdentificationSummary {
   long residuals = 0, parameters = 0;
   bool covariance_ok = false;
   std::string BriefReport() const;
+};
+
+// Why a result must not be used as a hull (HullIdentificationResult::Failure).
+enum class HullFitFailure {
+  kNone,
+  kSolver,        // Ceres failed, or θ or the cost is not finite
+  kUndetermined,  // the logs do not determine some parameters (rank-deficient Jacobian)
 };
 
 struct HullIdentificationResult {
@@ -96,6 +108,13 @@ struct HullIdentificationResult {
   long samples_estimation = 0, samples_validation = 0;
   std::vector<std::string> warnings;
   HullIdentificationSummary summary;
+  // The free parameters ("m11" … "Nrr", "bias_x", "bias_y", "bias_n") the
+  // logs cannot determine: those in the null space of the θ-and-bias
+  // information left after the segment states are eliminated (a Schur
+  // complement of JᵀJ). Found only when the covariance fails.
+  std::vector<std::string> undetermined;
+  HullFitFailure failure = HullFitFailure::kNone;
+  std::string failure_message;  // one line naming the cause; empty when usable
 };
 
 // Throws std::invalid_argument for invalid options or logs (sizes,

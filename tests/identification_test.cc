@@ -7,7 +7,9 @@
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -245,13 +247,140 @@ TEST(HullIdentification, PoorlyExcitedParametersAreFlagged) {
   EXPECT_TRUE(warned);
 
   // Surge at 0.03 N: the Jacobian is numerically rank-deficient. No
-  // interval is invented: every std is NaN, and a warning says why.
+  // interval is invented: every std is NaN, the result is marked unusable,
+  // and the parameters the data cannot determine are named. At this seed
+  // the noise makes the fit prefer Xu ≤ 0 and Nrr ≤ 0: log θ runs off to
+  // −∞ (θ = 0 and 1e-19), where the log-θ column θ ∂r/∂θ vanishes. Those
+  // two, and only those.
   spec.amplitude = {0.03, 2.0, 0.5};
   const HullIdentificationResult weak = IdentifyHull({MakeExperimentLog(spec)}, o);
   for (int i = 0; i < P; ++i) EXPECT_TRUE(std::isnan(weak.std_dev[i])) << HullParams::kNames[i];
+  EXPECT_EQ(weak.failure, HullFitFailure::kUndetermined);
+  EXPECT_EQ(weak.undetermined, (std::vector<std::string>{"Xu", "Nrr"})) << weak.failure_message;
+  EXPECT_EQ(weak.flag[3], "undetermined");
+  EXPECT_EQ(weak.flag[8], "undetermined");
+  EXPECT_EQ(weak.flag[xuu], "no covariance");
   bool rank = false;
   for (const std::string& w : weak.warnings) rank |= w.find("rank-deficient") != std::string::npos;
   EXPECT_TRUE(rank);
+}
+
+TEST(HullIdentification, UnexcitedDofsAreNamedAndTheFitIsUnusable) {
+  // Surge only, noise-free (v = r = 0 throughout, exactly): the sway and
+  // yaw equations are 0 = 0 whatever m22, m33, Yv, Nr, Yvv, Nrr are, so
+  // their Jacobian columns vanish once the segment states are fitted. The
+  // surge coefficients stay determined.
+  ExperimentSpec spec;
+  spec.amplitude = {1.0, 0.0, 0.0};
+  const HullIdentificationResult r =
+      IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
+  EXPECT_EQ(r.failure, HullFitFailure::kUndetermined) << r.summary.BriefReport();
+  EXPECT_EQ(r.undetermined, (std::vector<std::string>{"m22", "m33", "Yv", "Nr", "Yvv", "Nrr"}))
+      << r.failure_message;
+  EXPECT_NE(r.failure_message.find("m22, m33, Yv, Nr, Yvv, Nrr"), std::string::npos)
+      << r.failure_message;
+
+  // An all-zero log (no force, no motion) determines nothing; the solver
+  // "converges" at once, which must not pass for a result.
+  IdentificationLog zero = MakeExperimentLog(ExperimentSpec{});
+  for (Vec6d& z : zero.z) z.setZero();
+  for (Eigen::Vector3d& tau : zero.tau_b) tau.setZero();
+  const HullIdentificationResult z = IdentifyHull({zero}, HullIdentifierOptions{});
+  EXPECT_EQ(z.failure, HullFitFailure::kUndetermined);
+  EXPECT_EQ(z.undetermined.size(), std::size_t(P)) << z.failure_message;
+
+  // A good log is usable and names nothing.
+  const HullIdentificationResult good =
+      IdentifyHull({MakeExperimentLog(ExperimentSpec{})}, HullIdentifierOptions{});
+  EXPECT_EQ(good.failure, HullFitFailure::kNone) << good.failure_message;
+  EXPECT_TRUE(good.undetermined.empty());
+  EXPECT_TRUE(good.failure_message.empty());
+}
+
+TEST(HullIdentification, MinimumSamplesIsClosedFormAndMatchesCounting) {
+  // The reference: count n up until one segment fits in the estimation part
+  // (with a hold-out, of at least one sample), on small cases.
+  const auto estimation_end = [](std::size_t n, double h) {
+    const auto e = static_cast<std::size_t>(std::floor((1.0 - h) * double(n - 1) + 1e-9));
+    return h > 0 ? std::min(e, n - 2) : e;
+  };
+  for (double L : {0.05, 0.3, 1.0, 5.0, 7.3, 100.0})
+    for (double Ts : {0.01, 0.05, 0.1, 0.3})
+      for (double h : {0.0, 1e-300, 1e-20, 0.05, 0.2, 0.5, 0.9}) {
+        HullIdentifierOptions o;
+        o.segment_length_s = L;
+        o.holdout_fraction = h;
+        const std::size_t steps =
+            std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(L / Ts)));
+        std::size_t n = 3;
+        while (estimation_end(n, h) < steps) ++n;
+        EXPECT_EQ(o.MinimumSamples(Ts), n) << "L " << L << " Ts " << Ts << " h " << h;
+      }
+  // Where the count would take minutes or never end: at once, and SIZE_MAX
+  // when no log can be that long.
+  HullIdentifierOptions o;
+  o.segment_length_s = 1e9;
+  EXPECT_EQ(o.MinimumSamples(0.05), std::size_t(25'000'000'001));
+  o.segment_length_s = 4294967297.0;
+  EXPECT_GT(o.MinimumSamples(0.05), std::size_t(1) << 36);
+  for (double L : {1e19, 1e308}) {
+    o.segment_length_s = L;
+    EXPECT_EQ(o.MinimumSamples(0.05), std::numeric_limits<std::size_t>::max()) << L;
+  }
+  o.segment_length_s = 5.0;
+  EXPECT_EQ(o.MinimumSamples(5e-11), std::size_t(125'000'000'001));  // t in ns read as s
+  EXPECT_EQ(o.MinimumSamples(5e-320), std::numeric_limits<std::size_t>::max());
+}
+
+TEST(HullIdentification, TinyHoldoutKeepsOneSampleAndScaledTimeIsRejected) {
+  // A positive hold-out fraction far below one sample keeps one sample.
+  const IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  HullIdentifierOptions o;
+  o.holdout_fraction = 1e-300;
+  const HullIdentificationResult r = IdentifyHull({log}, o);
+  EXPECT_EQ(r.samples_validation, 1);
+  EXPECT_EQ(r.samples_estimation, static_cast<long>(log.size()) - 1);
+
+  // t in nanoseconds read as seconds (Ts = 1e-10 s): a 5 s segment is 5e10 samples.
+  IdentificationLog ns = log;
+  for (double& t : ns.t) t *= 1e-9;
+  try {
+    IdentifyHull({ns}, HullIdentifierOptions{});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("segment_length_s = 5 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("at least 62500000001"), std::string::npos) << m;  // Ts = 1e-10 s
+  }
+  HullIdentifierOptions huge;
+  huge.segment_length_s = 1e308;
+  try {
+    IdentifyHull({log}, huge);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no log can be that long"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HullIdentification, AbsurdOrNonFiniteCellsAreRejectedNamingTheSample) {
+  // One 1e308 in x: its square overflows the cost, and Ceres used to stop
+  // on a garbage θ. Rejected up front, naming the channel, sample and value.
+  for (double bad :
+       {1e308, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+    log.z[17][0] = bad;
+    try {
+      IdentifyHull({log}, HullIdentifierOptions{});
+      ADD_FAILURE() << "expected std::invalid_argument for " << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("sample 17"), std::string::npos) << m;
+      EXPECT_NE(m.find(": x = "), std::string::npos) << m;
+    }
+  }
+  IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  log.tau_b[3][2] = -1e200;
+  EXPECT_THROW(IdentifyHull({log}, HullIdentifierOptions{}), std::invalid_argument);
 }
 
 TEST(HullIdentification, PositionsOnlyLogIdentifiesTheHull) {

@@ -5,10 +5,14 @@
 // and nothing written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/vessel_model.h"
@@ -173,13 +177,128 @@ TEST_F(CliIdentify, ConfigAndUsageErrors) {
   WriteWork("bad.json", R"({"segment_lenght": 5})");
   ExpectRejected("exp.csv", {"bad.json", "unknown key \"segment_lenght\"", "segment_length"},
                  " --config bad.json");
-  ExpectRejected("exp.csv", {"holdout", "must be <= 0.9"}, " --set holdout=0.95");
+  ExpectRejected("exp.csv", {"holdout: 0.95 must be in [0, 0.9]"}, " --set holdout=0.95");
+  // IsValid's field names come out as the config's keys.
+  ExpectRejected("exp.csv", {"warnings.correlation: 1.5 must be in (0, 1]"},
+                 " --set warnings.correlation=1.5");
   ExpectRejected("exp.csv", {"fixed.m33", "must be > 0"}, " --set fixed.m33=-1");
   ExpectRejected("exp.csv", {"missing column \"x_m\""}, " --set columns.x=x_m");
   ExpectRejected("nothere.csv", {"nothere.csv", "cannot open"});
   const Result none = RunLine("identify --out hull.json");
   EXPECT_EQ(none.status, 2);
   EXPECT_FALSE(fs::exists(Work("hull.json")));
+}
+
+// Bounds that used to be found by counting samples one at a time (minutes,
+// or never for 1e308 or a 2^32 + 1 s segment): now closed form, rejected at
+// once by the log reader with the key and value in the message.
+TEST_F(CliIdentify, HugeSegmentLengthOrNanosecondTimeIsRejectedAtOnce) {
+  MakeLog("exp.csv");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"1e9",
+       "segment_length = 1e+09 s segment plus holdout = 0.2 (20 %) needs at least "
+       "25000000001"},
+      {"4294967297", "segment_length = 4294967297 s"},
+      {"1e308", "segment_length = 1e+308 s"}};
+  for (const auto& [len, shown] : cases) {
+    const auto start = std::chrono::steady_clock::now();
+    ExpectRejected("exp.csv", {"exp.csv:", "only 601 samples", shown},
+                   " --set segment_length=" + len);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0)
+        << len;
+  }
+  // The same log with t in ns read as s: Ts = 5e-11 s, a 5 s segment is 1e11 samples.
+  std::vector<std::string> rows = GoodRows(600, 5e-11);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%.17g", double(k) * 5e-11);
+    rows[k] = std::string(t) + ",0,0,0,1,0,0";
+  }
+  WriteLog("ns.csv", rows);
+  ExpectRejected("ns.csv",
+                 {"ns.csv:", "Ts = 5.0000", "segment_length = 5 s", "at least 125000000001"});
+}
+
+TEST_F(CliIdentify, TinyHoldoutKeepsOneSample) {
+  // 1e-20 and 1e-300 are in [0, 0.9]: the hold-out is one sample, not an
+  // endless search for a log long enough.
+  MakeLog("exp.csv");
+  for (const std::string h : {"1e-20", "1e-300"}) {
+    const Result r = RunLine("identify --log exp.csv --config " + kConfigs +
+                             "ident_cybership2.json --set holdout=" + h + " --out hull.json -q");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, "") << "-q must print nothing on success";
+    const json hull = json::parse(Slurp(Work("hull.json")));
+    EXPECT_EQ(hull["samples"]["validation"].get<long>(), 1) << hull["samples"];
+    fs::remove(Work("hull.json"));
+  }
+}
+
+// A fit that determines nothing is not a result: exit 3, the parameters
+// named, no hull.json; under -q nothing but that line on stderr (no glog
+// or CHOLMOD lines from Ceres).
+TEST_F(CliIdentify, UnexcitedLogFailsNamingTheParameters) {
+  std::vector<std::string> rows;
+  for (int k = 0; k < 200; ++k) rows.push_back(std::to_string(k * 0.1) + ",0,0,0,0,0,0");
+  WriteLog("zero.csv", rows);
+  const Result r = RunLine("identify --log zero.csv --out hull.json -q");
+  EXPECT_EQ(r.status, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("the fit failed: the logs do not determine m11, m22, m33, Xu, Yv, Nr, "
+                       "Xuu, Yvv, Nrr"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("nothing written"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(Work("hull.json")));
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{"zero.csv"});
+  // Without -q the table is shown (std and intervals "-"), still exit 3.
+  const Result loud = RunLine("identify --log zero.csv --out hull.json");
+  EXPECT_EQ(loud.status, 3);
+  EXPECT_NE(loud.out.find("undetermined"), std::string::npos) << loud.out;
+  EXPECT_FALSE(fs::exists(Work("hull.json")));
+}
+
+// One cell of the log's x_meas column (data row `row`, from 0) set to `value`.
+std::string WithCell(std::string text, int row, const std::string& value) {
+  const std::size_t header_end = text.find('\n');
+  const std::string header = text.substr(0, header_end);
+  int column = 0;
+  for (std::size_t p = 0; p < header.find("x_meas"); ++p) column += header[p] == ',';
+  std::size_t cell = header_end + 1;
+  for (int k = 0; k < row; ++k) cell = text.find('\n', cell) + 1;
+  for (int c = 0; c < column; ++c) cell = text.find(',', cell) + 1;
+  text.replace(cell, text.find_first_of(",\n", cell) - cell, value);
+  return text;
+}
+
+TEST_F(CliIdentify, AbsurdLogCellIsRejectedOrFailsTheFit) {
+  // One 1e308 in x_meas used to give exit 0, solver status failure and a
+  // hull.json usable as params_file. Its square overflows: a bad log.
+  MakeLog("exp.csv");
+  const std::string good = Slurp(Work("exp.csv"));
+  WriteWork("exp.csv", WithCell(good, 9, "1e308"));
+  const std::string run =
+      "identify --log exp.csv --config " + kConfigs + "ident_cybership2.json --out hull.json -q";
+  Result r = RunLine(run);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("exp.csv: sample 9"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("x = 1e+308 is too large"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Work("hull.json")));
+  // 1e20 m is representable but breaks the integration at the start: Ceres
+  // fails, and that is exit 3 with one line on stderr (no glog lines, no
+  // CHOLMOD line on stdout) and nothing written.
+  WriteWork("exp.csv", WithCell(good, 9, "1e20"));
+  r = RunLine(run);
+  EXPECT_EQ(r.status, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("usvtune identify: error: the fit failed: Ceres failed (FAILURE)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(Work("hull.json")));
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{"exp.csv"});
 }
 
 }  // namespace
