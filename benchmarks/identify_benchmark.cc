@@ -7,9 +7,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "optimizers/hull_identifier.h"
 #include "tests/identification_log_maker.h"
@@ -84,6 +86,10 @@ void BM_IntervalCoverage(benchmark::State& state) {
   const HullParams truth = Cybership2Hull();
   const int draws = static_cast<int>(state.range(0));
   int inside = 0, total = 0, per_param[HullParams::kSize] = {};
+  // Per parameter, log θ̂ and its reported std per draw: the spread of the
+  // estimates in units of that std is 1 for calibrated intervals (< 1: too
+  // wide), as in tests/identification_test.cc.
+  std::vector<std::array<double, HullParams::kSize>> est(draws), sd(draws);
   for (auto _ : state) {
     inside = total = 0;
     for (int& p : per_param) p = 0;
@@ -97,9 +103,20 @@ void BM_IntervalCoverage(benchmark::State& state) {
         const bool in = r.lower95[i] <= truth[i] && truth[i] <= r.upper95[i];
         inside += in;
         per_param[i] += in;
+        est[d][i] = std::log(r.theta[i]);
+        sd[d][i] = r.std_dev[i] / r.theta[i];
       }
     }
   }
+  double pooled = 0.0;
+  for (int i = 0; i < HullParams::kSize; ++i) {
+    double mean = 0.0, ss = 0.0;
+    for (int d = 0; d < draws; ++d) mean += est[d][i] / draws;
+    for (int d = 0; d < draws; ++d)
+      ss += (est[d][i] - mean) * (est[d][i] - mean) / (sd[d][i] * sd[d][i]);
+    pooled += ss;
+  }
+  state.counters["spread_over_std"] = std::sqrt(pooled / (HullParams::kSize * (draws - 1)));
   state.counters["coverage"] = double(inside) / total;
   for (int i = 0; i < HullParams::kSize; ++i)
     state.counters[std::string("cov_") + std::string(HullParams::kNames[i])] =

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -33,17 +34,22 @@ double RelError(const HullParams& a, const HullParams& b, int i) {
   return std::abs(a[i] / b[i] - 1.0);
 }
 
-TEST(HullIdentification, NoiseFreeLogRecoversEveryParameterWithinHalfAPercent) {
+TEST(HullIdentification, NoiseFreeLogRecoversEveryParameterToRounding) {
   // The identifier integrates the simulator's model with the simulator's
-  // RK4 step, so without noise the only residual is rounding: θ comes back
-  // essentially exactly, far inside the issue's 0.5 %.
+  // RK4 step, so without noise the residual at the truth is rounding, and
+  // Gauss–Newton converges quadratically on a zero-residual problem: what
+  // is left is ε times the conditioning of the θ block. Measured: at most
+  // 3e-12 (Yv); 1e-9 allows a condition number of ~1e7, and is 5e6 times
+  // inside the issue's 0.5 %.
   const HullParams truth = Cybership2Hull();
   const IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
   const HullIdentificationResult r = IdentifyHull({log}, HullIdentifierOptions{});
   EXPECT_EQ(r.summary.status, HullIdentificationSummary::Status::kConverged)
       << r.summary.BriefReport();
+  EXPECT_EQ(r.failure, HullFitFailure::kNone) << r.failure_message;
   for (int i = 0; i < P; ++i)
-    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 1e-9))
+        << HullParams::kNames[i] << ": " << r.theta[i] / truth[i] - 1;
   // Simulated versus logged: the free runs reproduce the log to rounding.
   for (int c = 0; c < kIdentChannels; ++c) {
     EXPECT_LT(r.nrmse_estimation[c], 1e-6) << kIdentChannelNames[c];
@@ -80,25 +86,65 @@ TEST(HullIdentification, NoisyLogMassesAndLinearDampingWithinFivePercent) {
 }
 
 TEST(HullIdentification, NinetyFivePercentIntervalsAreCalibrated) {
-  // 12 seeded noise draws on a short log: a calibrated 95 % interval holds
-  // the truth in 95 % of the 108 (parameter, draw) pairs; a count of 80 %
-  // or fewer would be 5 binomial standard deviations below that. The
-  // larger version is benchmarks/identify_benchmark.cc.
+  // 12 seeded noise draws on a short log, 108 (parameter, draw) pairs.
+  // Containing the truth is not enough (an infinite interval does), so the
+  // width is checked against what the draws show, in log θ, where the
+  // interval is ±1.96 std:
+  //  - the spread of the 12 estimates in units of their own reported std
+  //    (s = √(Σ ((log θ̂ − mean)/std)² / 11)) is 1 for calibrated intervals;
+  //    pooled over the 9 parameters (99 degrees of freedom if they were
+  //    independent, fewer as they are correlated) it is within [0.73, 1.26]
+  //    at 99.9 %. Measured: 0.82, per parameter 0.42 (m11), 0.48 (m22),
+  //    0.8 … 1.03 for the others: the intervals are conservative, mostly on
+  //    the masses, since the continuity residuals are weighted as if they
+  //    were measurements with σ/10 (SPEC §9) while their true defect is
+  //    noise-free. The bounds allow that (pooled ≥ 0.6: at most 1.7 times
+  //    too wide on average, per parameter ≥ 0.3) but not an interval that
+  //    is too narrow (pooled ≤ 1.3, per parameter ≤ 2: 11 degrees of
+  //    freedom put a calibrated one below 1.73 at 99.9 %).
+  //  - coverage from below: ≤ 80 % would be 5 binomial standard deviations
+  //    under 95 %; from above: all 108 inside has probability 0.95^108 =
+  //    0.4 % for calibrated intervals. Measured: 107.
+  // The larger version is benchmarks/identify_benchmark.cc.
   const HullParams truth = Cybership2Hull();
+  constexpr int kDraws = 12;
   int inside = 0, total = 0;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+  std::array<std::array<double, kDraws>, P> est{}, sd{};
+  for (int d = 0; d < kDraws; ++d) {
     ExperimentSpec spec;
     spec.T = 40.0;
     spec.noise = IssueNoise();
-    spec.noise_seed = 100 + seed;
+    spec.noise_seed = 101 + d;
     const HullIdentificationResult r =
         IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
-    ASSERT_TRUE(r.summary.covariance_ok) << "seed " << seed;
-    for (int i = 0; i < P; ++i, ++total)
+    ASSERT_TRUE(r.summary.covariance_ok) << "draw " << d;
+    for (int i = 0; i < P; ++i, ++total) {
       inside += r.lower95[i] <= truth[i] && truth[i] <= r.upper95[i];
+      est[i][d] = std::log(r.theta[i]);
+      sd[i][d] = r.std_dev[i] / r.theta[i];  // std of log θ (delta method, exact here)
+      ASSERT_TRUE(std::isfinite(sd[i][d]) && sd[i][d] > 0) << HullParams::kNames[i];
+    }
   }
+  double pooled = 0.0;
+  for (int i = 0; i < P; ++i) {
+    double mean = 0.0, ss = 0.0;
+    for (int d = 0; d < kDraws; ++d) mean += est[i][d] / kDraws;
+    for (int d = 0; d < kDraws; ++d)
+      ss += (est[i][d] - mean) * (est[i][d] - mean) / (sd[i][d] * sd[i][d]);
+    const double spread = std::sqrt(ss / (kDraws - 1));
+    RecordProperty(std::string("spread_over_std_") + std::string(HullParams::kNames[i]),
+                   testing::Sci(spread));
+    EXPECT_GE(spread, 0.3) << HullParams::kNames[i] << ": interval far wider than the spread";
+    EXPECT_LE(spread, 2.0) << HullParams::kNames[i] << ": interval narrower than the spread";
+    pooled += ss;
+  }
+  pooled = std::sqrt(pooled / (P * (kDraws - 1)));
+  RecordProperty("spread_over_std", testing::Sci(pooled));
   RecordProperty("coverage", testing::Sci(double(inside) / total));
-  EXPECT_GE(inside, 0.8 * total) << inside << " of " << total << " intervals hold the truth";
+  EXPECT_GE(pooled, 0.6);
+  EXPECT_LE(pooled, 1.3);
+  EXPECT_GT(inside, 0.8 * total) << inside << " of " << total << " intervals hold the truth";
+  EXPECT_LT(inside, total) << "every interval holds the truth: too wide";
 }
 
 TEST(HullIdentification, SegmentJacobianMatchesCentralDifferences) {
