@@ -100,8 +100,9 @@ Subcommand AddIdentifyCommand(CLI::App& parent) {
       ->type_name("FILE");
   cmd->add_flag("-q,--quiet", flags->quiet, "Do not print the table on stdout");
   cmd->footer(
-      "A bad config or log exits with status 2 and writes nothing; hull.json is written "
-      "atomically.");
+      "A bad config or log exits with status 2 and writes nothing; a fit that fails or leaves "
+      "parameters undetermined exits with status 3, naming them, and writes nothing; hull.json "
+      "is written atomically.");
   return {cmd, [flags] { return RunIdentify(*flags); }};
 }
 

@@ -118,7 +118,9 @@ struct HullIdentificationResult {
 };
 
 // Throws std::invalid_argument for invalid options or logs (sizes,
-// ordering, no usable channel, too few samples).
+// ordering, no usable channel, too few samples, a value that is not finite
+// or above 1e150 in magnitude). A fit that fails or leaves parameters
+// undetermined is returned with `failure` set: its θ is not a hull.
 HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs,
                                       const HullIdentifierOptions& options);
 
