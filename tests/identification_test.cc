@@ -7,7 +7,10 @@
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,17 +34,22 @@ double RelError(const HullParams& a, const HullParams& b, int i) {
   return std::abs(a[i] / b[i] - 1.0);
 }
 
-TEST(HullIdentification, NoiseFreeLogRecoversEveryParameterWithinHalfAPercent) {
+TEST(HullIdentification, NoiseFreeLogRecoversEveryParameterToRounding) {
   // The identifier integrates the simulator's model with the simulator's
-  // RK4 step, so without noise the only residual is rounding: θ comes back
-  // essentially exactly, far inside the issue's 0.5 %.
+  // RK4 step, so without noise the residual at the truth is rounding, and
+  // Gauss–Newton converges quadratically on a zero-residual problem: what
+  // is left is ε times the conditioning of the θ block. Measured: at most
+  // 3e-12 (Yv); 1e-9 allows a condition number of ~1e7, and is 5e6 times
+  // inside the issue's 0.5 %.
   const HullParams truth = Cybership2Hull();
   const IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
   const HullIdentificationResult r = IdentifyHull({log}, HullIdentifierOptions{});
   EXPECT_EQ(r.summary.status, HullIdentificationSummary::Status::kConverged)
       << r.summary.BriefReport();
+  EXPECT_EQ(r.failure, HullFitFailure::kNone) << r.failure_message;
   for (int i = 0; i < P; ++i)
-    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 0.005)) << HullParams::kNames[i];
+    EXPECT_TRUE(RelNear(r.theta[i], truth[i], 1e-9))
+        << HullParams::kNames[i] << ": " << r.theta[i] / truth[i] - 1;
   // Simulated versus logged: the free runs reproduce the log to rounding.
   for (int c = 0; c < kIdentChannels; ++c) {
     EXPECT_LT(r.nrmse_estimation[c], 1e-6) << kIdentChannelNames[c];
@@ -78,25 +86,65 @@ TEST(HullIdentification, NoisyLogMassesAndLinearDampingWithinFivePercent) {
 }
 
 TEST(HullIdentification, NinetyFivePercentIntervalsAreCalibrated) {
-  // 12 seeded noise draws on a short log: a calibrated 95 % interval holds
-  // the truth in 95 % of the 108 (parameter, draw) pairs; a count of 80 %
-  // or fewer would be 5 binomial standard deviations below that. The
-  // larger version is benchmarks/identify_benchmark.cc.
+  // 12 seeded noise draws on a short log, 108 (parameter, draw) pairs.
+  // Containing the truth is not enough (an infinite interval does), so the
+  // width is checked against what the draws show, in log θ, where the
+  // interval is ±1.96 std:
+  //  - the spread of the 12 estimates in units of their own reported std
+  //    (s = √(Σ ((log θ̂ − mean)/std)² / 11)) is 1 for calibrated intervals;
+  //    pooled over the 9 parameters (99 degrees of freedom if they were
+  //    independent, fewer as they are correlated) it is within [0.73, 1.26]
+  //    at 99.9 %. Measured: 0.82, per parameter 0.42 (m11), 0.48 (m22),
+  //    0.8 … 1.03 for the others: the intervals are conservative, mostly on
+  //    the masses, since the continuity residuals are weighted as if they
+  //    were measurements with σ/10 (SPEC §9) while their true defect is
+  //    noise-free. The bounds allow that (pooled ≥ 0.6: at most 1.7 times
+  //    too wide on average, per parameter ≥ 0.3) but not an interval that
+  //    is too narrow (pooled ≤ 1.3, per parameter ≤ 2: 11 degrees of
+  //    freedom put a calibrated one below 1.73 at 99.9 %).
+  //  - coverage from below: ≤ 80 % would be 5 binomial standard deviations
+  //    under 95 %; from above: all 108 inside has probability 0.95^108 =
+  //    0.4 % for calibrated intervals. Measured: 107.
+  // The larger version is benchmarks/identify_benchmark.cc.
   const HullParams truth = Cybership2Hull();
+  constexpr int kDraws = 12;
   int inside = 0, total = 0;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+  std::array<std::array<double, kDraws>, P> est{}, sd{};
+  for (int d = 0; d < kDraws; ++d) {
     ExperimentSpec spec;
     spec.T = 40.0;
     spec.noise = IssueNoise();
-    spec.noise_seed = 100 + seed;
+    spec.noise_seed = 101 + d;
     const HullIdentificationResult r =
         IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
-    ASSERT_TRUE(r.summary.covariance_ok) << "seed " << seed;
-    for (int i = 0; i < P; ++i, ++total)
+    ASSERT_TRUE(r.summary.covariance_ok) << "draw " << d;
+    for (int i = 0; i < P; ++i, ++total) {
       inside += r.lower95[i] <= truth[i] && truth[i] <= r.upper95[i];
+      est[i][d] = std::log(r.theta[i]);
+      sd[i][d] = r.std_dev[i] / r.theta[i];  // std of log θ (delta method, exact here)
+      ASSERT_TRUE(std::isfinite(sd[i][d]) && sd[i][d] > 0) << HullParams::kNames[i];
+    }
   }
+  double pooled = 0.0;
+  for (int i = 0; i < P; ++i) {
+    double mean = 0.0, ss = 0.0;
+    for (int d = 0; d < kDraws; ++d) mean += est[i][d] / kDraws;
+    for (int d = 0; d < kDraws; ++d)
+      ss += (est[i][d] - mean) * (est[i][d] - mean) / (sd[i][d] * sd[i][d]);
+    const double spread = std::sqrt(ss / (kDraws - 1));
+    RecordProperty(std::string("spread_over_std_") + std::string(HullParams::kNames[i]),
+                   testing::Sci(spread));
+    EXPECT_GE(spread, 0.3) << HullParams::kNames[i] << ": interval far wider than the spread";
+    EXPECT_LE(spread, 2.0) << HullParams::kNames[i] << ": interval narrower than the spread";
+    pooled += ss;
+  }
+  pooled = std::sqrt(pooled / (P * (kDraws - 1)));
+  RecordProperty("spread_over_std", testing::Sci(pooled));
   RecordProperty("coverage", testing::Sci(double(inside) / total));
-  EXPECT_GE(inside, 0.8 * total) << inside << " of " << total << " intervals hold the truth";
+  EXPECT_GE(pooled, 0.6);
+  EXPECT_LE(pooled, 1.3);
+  EXPECT_GT(inside, 0.8 * total) << inside << " of " << total << " intervals hold the truth";
+  EXPECT_LT(inside, total) << "every interval holds the truth: too wide";
 }
 
 TEST(HullIdentification, SegmentJacobianMatchesCentralDifferences) {
@@ -245,13 +293,140 @@ TEST(HullIdentification, PoorlyExcitedParametersAreFlagged) {
   EXPECT_TRUE(warned);
 
   // Surge at 0.03 N: the Jacobian is numerically rank-deficient. No
-  // interval is invented: every std is NaN, and a warning says why.
+  // interval is invented: every std is NaN, the result is marked unusable,
+  // and the parameters the data cannot determine are named. At this seed
+  // the noise makes the fit prefer Xu ≤ 0 and Nrr ≤ 0: log θ runs off to
+  // −∞ (θ = 0 and 1e-19), where the log-θ column θ ∂r/∂θ vanishes. Those
+  // two, and only those.
   spec.amplitude = {0.03, 2.0, 0.5};
   const HullIdentificationResult weak = IdentifyHull({MakeExperimentLog(spec)}, o);
   for (int i = 0; i < P; ++i) EXPECT_TRUE(std::isnan(weak.std_dev[i])) << HullParams::kNames[i];
+  EXPECT_EQ(weak.failure, HullFitFailure::kUndetermined);
+  EXPECT_EQ(weak.undetermined, (std::vector<std::string>{"Xu", "Nrr"})) << weak.failure_message;
+  EXPECT_EQ(weak.flag[3], "undetermined");
+  EXPECT_EQ(weak.flag[8], "undetermined");
+  EXPECT_EQ(weak.flag[xuu], "no covariance");
   bool rank = false;
   for (const std::string& w : weak.warnings) rank |= w.find("rank-deficient") != std::string::npos;
   EXPECT_TRUE(rank);
+}
+
+TEST(HullIdentification, UnexcitedDofsAreNamedAndTheFitIsUnusable) {
+  // Surge only, noise-free (v = r = 0 throughout, exactly): the sway and
+  // yaw equations are 0 = 0 whatever m22, m33, Yv, Nr, Yvv, Nrr are, so
+  // their Jacobian columns vanish once the segment states are fitted. The
+  // surge coefficients stay determined.
+  ExperimentSpec spec;
+  spec.amplitude = {1.0, 0.0, 0.0};
+  const HullIdentificationResult r =
+      IdentifyHull({MakeExperimentLog(spec)}, HullIdentifierOptions{});
+  EXPECT_EQ(r.failure, HullFitFailure::kUndetermined) << r.summary.BriefReport();
+  EXPECT_EQ(r.undetermined, (std::vector<std::string>{"m22", "m33", "Yv", "Nr", "Yvv", "Nrr"}))
+      << r.failure_message;
+  EXPECT_NE(r.failure_message.find("m22, m33, Yv, Nr, Yvv, Nrr"), std::string::npos)
+      << r.failure_message;
+
+  // An all-zero log (no force, no motion) determines nothing; the solver
+  // "converges" at once, which must not pass for a result.
+  IdentificationLog zero = MakeExperimentLog(ExperimentSpec{});
+  for (Vec6d& z : zero.z) z.setZero();
+  for (Eigen::Vector3d& tau : zero.tau_b) tau.setZero();
+  const HullIdentificationResult z = IdentifyHull({zero}, HullIdentifierOptions{});
+  EXPECT_EQ(z.failure, HullFitFailure::kUndetermined);
+  EXPECT_EQ(z.undetermined.size(), std::size_t(P)) << z.failure_message;
+
+  // A good log is usable and names nothing.
+  const HullIdentificationResult good =
+      IdentifyHull({MakeExperimentLog(ExperimentSpec{})}, HullIdentifierOptions{});
+  EXPECT_EQ(good.failure, HullFitFailure::kNone) << good.failure_message;
+  EXPECT_TRUE(good.undetermined.empty());
+  EXPECT_TRUE(good.failure_message.empty());
+}
+
+TEST(HullIdentification, MinimumSamplesIsClosedFormAndMatchesCounting) {
+  // The reference: count n up until one segment fits in the estimation part
+  // (with a hold-out, of at least one sample), on small cases.
+  const auto estimation_end = [](std::size_t n, double h) {
+    const auto e = static_cast<std::size_t>(std::floor((1.0 - h) * double(n - 1) + 1e-9));
+    return h > 0 ? std::min(e, n - 2) : e;
+  };
+  for (double L : {0.05, 0.3, 1.0, 5.0, 7.3, 100.0})
+    for (double Ts : {0.01, 0.05, 0.1, 0.3})
+      for (double h : {0.0, 1e-300, 1e-20, 0.05, 0.2, 0.5, 0.9}) {
+        HullIdentifierOptions o;
+        o.segment_length_s = L;
+        o.holdout_fraction = h;
+        const std::size_t steps =
+            std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(L / Ts)));
+        std::size_t n = 3;
+        while (estimation_end(n, h) < steps) ++n;
+        EXPECT_EQ(o.MinimumSamples(Ts), n) << "L " << L << " Ts " << Ts << " h " << h;
+      }
+  // Where the count would take minutes or never end: at once, and SIZE_MAX
+  // when no log can be that long.
+  HullIdentifierOptions o;
+  o.segment_length_s = 1e9;
+  EXPECT_EQ(o.MinimumSamples(0.05), std::size_t(25'000'000'001));
+  o.segment_length_s = 4294967297.0;
+  EXPECT_GT(o.MinimumSamples(0.05), std::size_t(1) << 36);
+  for (double L : {1e19, 1e308}) {
+    o.segment_length_s = L;
+    EXPECT_EQ(o.MinimumSamples(0.05), std::numeric_limits<std::size_t>::max()) << L;
+  }
+  o.segment_length_s = 5.0;
+  EXPECT_EQ(o.MinimumSamples(5e-11), std::size_t(125'000'000'001));  // t in ns read as s
+  EXPECT_EQ(o.MinimumSamples(5e-320), std::numeric_limits<std::size_t>::max());
+}
+
+TEST(HullIdentification, TinyHoldoutKeepsOneSampleAndScaledTimeIsRejected) {
+  // A positive hold-out fraction far below one sample keeps one sample.
+  const IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  HullIdentifierOptions o;
+  o.holdout_fraction = 1e-300;
+  const HullIdentificationResult r = IdentifyHull({log}, o);
+  EXPECT_EQ(r.samples_validation, 1);
+  EXPECT_EQ(r.samples_estimation, static_cast<long>(log.size()) - 1);
+
+  // t in nanoseconds read as seconds (Ts = 1e-10 s): a 5 s segment is 5e10 samples.
+  IdentificationLog ns = log;
+  for (double& t : ns.t) t *= 1e-9;
+  try {
+    IdentifyHull({ns}, HullIdentifierOptions{});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("segment_length_s = 5 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("at least 62500000001"), std::string::npos) << m;  // Ts = 1e-10 s
+  }
+  HullIdentifierOptions huge;
+  huge.segment_length_s = 1e308;
+  try {
+    IdentifyHull({log}, huge);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no log can be that long"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HullIdentification, AbsurdOrNonFiniteCellsAreRejectedNamingTheSample) {
+  // One 1e308 in x: its square overflows the cost, and Ceres used to stop
+  // on a garbage θ. Rejected up front, naming the channel, sample and value.
+  for (double bad :
+       {1e308, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+    log.z[17][0] = bad;
+    try {
+      IdentifyHull({log}, HullIdentifierOptions{});
+      ADD_FAILURE() << "expected std::invalid_argument for " << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("sample 17"), std::string::npos) << m;
+      EXPECT_NE(m.find(": x = "), std::string::npos) << m;
+    }
+  }
+  IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
+  log.tau_b[3][2] = -1e200;
+  EXPECT_THROW(IdentifyHull({log}, HullIdentifierOptions{}), std::invalid_argument);
 }
 
 TEST(HullIdentification, PositionsOnlyLogIdentifiesTheHull) {
