@@ -149,6 +149,7 @@ class ConfigReader {
     if (params_file.present()) {
       const fs::path file = FilePath(params_file);
       try {
+        out_.input_files.push_back({"the vessel.params_file", file.string()});
         const json hull = ParseJsonStrict(ReadConfigFileText(file.string()), file.string());
         const JsonReader h(file.string());
         const JsonNode root = h.Root(hull);
@@ -310,6 +311,7 @@ class ConfigReader {
       const JsonNode file_node = r_.Child(node, "file");
       if (!file_node.present()) r_.Fail(file_node.path, "a csv reference needs a \"file\"");
       const fs::path file = FilePath(file_node);
+      out_.input_files.push_back({"the reference.file", file.string()});
       o.table = ReadReferenceTable(file_node.path, file.string());
       out["file"] = file.string();
       return;
@@ -489,6 +491,7 @@ class ConfigReader {
                              (csv.present() ? "both are given" : "neither is given"));
     if (csv.present()) {
       const fs::path file = FilePath(csv);
+      out_.input_files.push_back({"the controller.input_csv", file.string()});
       o.schedule = ReadSchedule(csv.path, file.string());
       out["input_csv"] = file.string();
       return;
@@ -601,7 +604,10 @@ std::string ReadConfigFileText(const std::string& path) {
 }
 
 LoadedConfig LoadConfigFile(const std::string& path, std::span<const std::string> overrides) {
-  return LoadConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(), overrides);
+  LoadedConfig c =
+      LoadConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(), overrides);
+  c.input_files.insert(c.input_files.begin(), {"the config file", path});
+  return c;
 }
 
 }  // namespace usvtune

@@ -14,9 +14,11 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/scenario.h"
 #include "io/json_path.h"
+#include "io/output_paths.h"
 
 namespace usvtune {
 
@@ -27,6 +29,9 @@ struct LoadedConfig {
   // in its canonical form (per-channel arrays, absolute input_csv path).
   // Reading it back gives the same Scenario.
   nlohmann::json resolved;
+  // Every file read: the config itself (LoadConfigFile) and the files it
+  // names, each with its JSON path, so that no output may replace one.
+  std::vector<NamedPath> input_files;
 };
 
 // The whole text of a config file; ConfigError when it is a directory or

@@ -193,7 +193,9 @@ IdentConfig LoadIdentConfigText(std::string_view text, const std::string& source
 
 IdentConfig LoadIdentConfigFile(const std::string& path, std::span<const std::string> overrides) {
   if (path.empty()) return LoadIdentConfigText("{}", "(defaults)", overrides);
-  return LoadIdentConfigText(ReadConfigFileText(path), path, overrides);
+  IdentConfig c = LoadIdentConfigText(ReadConfigFileText(path), path, overrides);
+  c.input_files.push_back({"the config file", path});
+  return c;
 }
 
 }  // namespace usvtune

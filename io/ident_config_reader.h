@@ -27,8 +27,10 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/identification_log_reader.h"
+#include "io/output_paths.h"
 #include "optimizers/hull_identifier.h"
 
 namespace usvtune {
@@ -37,6 +39,8 @@ struct IdentConfig {
   HullIdentifierOptions identifier;
   LogReadOptions log;               // columns, required, tolerance, minimum samples
   nlohmann::ordered_json resolved;  // every key, defaults filled in
+  // Every file read (the config, if any), so that no output may replace one.
+  std::vector<NamedPath> input_files;
 };
 
 // Without a file (path empty) the defaults apply; `overrides` are the

@@ -6,9 +6,11 @@
 // work, and against each other.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace usvtune {
 
@@ -38,5 +40,22 @@ std::optional<std::string> FindOutputClash(std::span<const NamedPath> outputs,
 // the first input that lies inside it, as a message, or nullopt.
 std::optional<std::string> FindInputInsideOutputDirectory(const NamedPath& dir,
                                                           std::span<const NamedPath> inputs);
+
+// JSON text is UTF-8 (RFC 8259 §8.1), and a file name need not be: a path
+// that an output records (the config path, a resolved input_csv) is checked
+// before the work, so that a run is not lost to a write that must fail.
+bool IsValidUtf8(std::string_view s);
+
+// `s` for a message: every byte of an ill-formed sequence as \xHH.
+std::string ShowBytes(std::string_view s);
+
+// The first of `texts` that is not valid UTF-8, as `<role> "<ShowBytes>"`,
+// or nullopt.
+std::optional<std::string> FindNonUtf8(std::span<const NamedPath> texts);
+
+// The same for every key and string of `doc`: `<role>: <json path>
+// "<ShowBytes>"`, e.g. `the resolved config: controller.input_csv "/d/\xFF/u.csv"`.
+std::optional<std::string> FindNonUtf8(const nlohmann::json& doc, const std::string& role);
+std::optional<std::string> FindNonUtf8(const nlohmann::ordered_json& doc, const std::string& role);
 
 }  // namespace usvtune

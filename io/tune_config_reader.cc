@@ -252,12 +252,17 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
     names.push_back({{"name", list[i].first}, {"set", list[i].second}});
   }
   out.resolved_tune["scenarios"] = names;
+  out.input_files = out.base.input_files;
+  for (const LoadedConfig& c : out.scenarios)
+    out.input_files.insert(out.input_files.end(), c.input_files.begin(), c.input_files.end());
   return out;
 }
 
 TuneConfig LoadTuneConfigFile(const std::string& path, std::span<const std::string> overrides) {
-  return LoadTuneConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(),
-                            overrides);
+  TuneConfig c =
+      LoadTuneConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(), overrides);
+  c.input_files.insert(c.input_files.begin(), {"the config file", path});
+  return c;
 }
 
 }  // namespace usvtune

@@ -46,6 +46,8 @@ struct TuneConfig {
   GainSpaceOptions gains;
   TunerOptions tuner;            // stop and progress are left for the caller
   nlohmann::json resolved_tune;  // the tune section, defaults filled in
+  // Every file read: the config and those the base and each scenario name.
+  std::vector<NamedPath> input_files;
 };
 
 TuneConfig LoadTuneConfigFile(const std::string& path, std::span<const std::string> overrides = {});

@@ -66,5 +66,36 @@ TEST_F(OutputPathsTest, InputInsideAReplacedDirectory) {
   EXPECT_TRUE(InsideDirectory("../p.json", "../p.json"));
 }
 
+TEST(Utf8, WellFormedAndIllFormedSequences) {
+  EXPECT_TRUE(IsValidUtf8(""));
+  EXPECT_TRUE(IsValidUtf8("configs/paper.json"));
+  EXPECT_TRUE(
+      IsValidUtf8("\xCF\x89"
+                  "0.json"));                     // ω
+  EXPECT_TRUE(IsValidUtf8("\xF0\x9F\x9A\xA2"));   // U+1F6A2
+  EXPECT_FALSE(IsValidUtf8("\xFF.json"));         // never in UTF-8
+  EXPECT_FALSE(IsValidUtf8("a\xCF"));             // truncated
+  EXPECT_FALSE(IsValidUtf8("\xC0\xAF"));          // overlong '/'
+  EXPECT_FALSE(IsValidUtf8("\xED\xA0\x80"));      // a surrogate
+  EXPECT_FALSE(IsValidUtf8("\xF4\x90\x80\x80"));  // above U+10FFFF
+  EXPECT_EQ(ShowBytes("d/\xFF\xFE/\xCF\x89.csv"), "d/\\xFF\\xFE/\xCF\x89.csv");
+}
+
+TEST(Utf8, FindsTheFirstBadStringOfADocument) {
+  nlohmann::json doc = {{"sim", {{"T", 1.0}}},
+                        {"controller", {{"type", "open_loop"}, {"input_csv", "/d/\xFF/u.csv"}}}};
+  const auto bad = FindNonUtf8(doc, "the resolved config");
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_EQ(*bad, "the resolved config: controller.input_csv \"/d/\\xFF/u.csv\"");
+  doc["controller"]["input_csv"] = "/d/u.csv";
+  EXPECT_FALSE(FindNonUtf8(doc, "x").has_value());
+  doc["list"] = {"ok",
+                 "b\xE9"
+                 "d"};
+  EXPECT_EQ(FindNonUtf8(doc, "x").value_or(""), "x: list[1] \"b\\xE9d\"");
+  const std::vector<NamedPath> paths = {{"the config file", "ok.json"}, {"the log", "\xFF.csv"}};
+  EXPECT_EQ(FindNonUtf8(paths).value_or(""), "the log \"\\xFF.csv\"");
+}
+
 }  // namespace
 }  // namespace usvtune
