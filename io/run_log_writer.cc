@@ -12,6 +12,27 @@ RunLogRow ToRunLogRow(const StepSample& s) {
           s.f_hat[2], s.y[0],     s.y[1],     s.y[2]};
 }
 
+void WriteRunLogHeader(std::ostream& out) {
+  std::string line;
+  for (std::size_t i = 0; i < kRunLogHeader.size(); ++i) {
+    if (i) line += ',';
+    line += kRunLogHeader[i];
+  }
+  out << line << '\n';
+}
+
+std::size_t FormatRunLogRow(const RunLogRow& row, char (&buf)[kRunLogRowChars]) {
+  // %.17g by to_chars: every double reads back to itself.
+  char* p = buf;
+  char* const end = buf + kRunLogRowChars;
+  for (int i = 0; i < kRunLogColumns; ++i) {
+    if (i) *p++ = ',';
+    p = std::to_chars(p, end, row[i], std::chars_format::general, 17).ptr;
+  }
+  *p++ = '\n';
+  return static_cast<std::size_t>(p - buf);
+}
+
 void WriteRunLogCsv(const std::vector<RunLogRow>& rows, std::ostream& out) {
   std::string line;
   for (std::size_t i = 0; i < kRunLogHeader.size(); ++i) {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <ostream>
 #include <string_view>
 #include <vector>
@@ -51,5 +52,39 @@ class RunLogRecorder {
 };
 
 void WriteRunLogCsv(const std::vector<RunLogRow>& rows, std::ostream& out);
+
+// The header line, "t,x,…,psi_meas\n".
+void WriteRunLogHeader(std::ostream& out);
+
+// Room for one formatted row: 22 numbers of at most 24 characters
+// ("-1.2345678901234567e-308"), their commas and the newline.
+inline constexpr std::size_t kRunLogRowChars = kRunLogColumns * 25 + 1;
+
+// Formats `row` as one CSV line ending in '\n' into `buf`; returns its
+// length. No allocation, no locale (std::to_chars).
+std::size_t FormatRunLogRow(const RunLogRow& row, char (&buf)[kRunLogRowChars]);
+
+// A Simulator sink that writes each row to `out` as it is produced, so a
+// long run's log never sits in memory (WriteRunLogCsv's bytes, row for
+// row). The row is formatted into a member buffer and handed to the
+// stream's buffer: the step loop allocates nothing. Write the header first.
+class RunLogStreamSink {
+ public:
+  static constexpr bool kWantsDisturbance = true;
+
+  explicit RunLogStreamSink(std::ostream& out) : out_(&out) {}
+
+  void operator()(const StepSample& s) {
+    out_->write(line_, static_cast<std::streamsize>(FormatRunLogRow(ToRunLogRow(s), line_)));
+    ++rows_;
+  }
+
+  long rows() const { return rows_; }
+
+ private:
+  std::ostream* out_;
+  long rows_ = 0;
+  char line_[kRunLogRowChars];
+};
 
 }  // namespace usvtune

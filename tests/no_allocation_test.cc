@@ -23,12 +23,15 @@ void UsvtuneRecordEigenAssert(const char* what, const char* file, int line);
 #include <memory>
 #include <new>
 #include <numbers>
+#include <ostream>
+#include <streambuf>
 #include <string>
 #include <vector>
 
 #include "core/paper_scenario.h"
 #include "core/run_metrics.h"
 #include "core/simulator.h"
+#include "io/run_log_writer.h"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -247,6 +250,52 @@ TEST_P(NoAllocation, ReservedRecordingSinkAllocatesNothing) {
   ASSERT_EQ(log.size(), static_cast<std::size_t>(s.sim.steps() + 1));
   EXPECT_EQ(c, Counts{});
   EXPECT_EQ(log.back().k, s.sim.steps());
+}
+
+// A stream buffer that only counts: what `simulate --out` streams the log
+// through, without a file. Its put area is a fixed array, so that overflow()
+// runs as a file's would.
+class CountingStreamBuf : public std::streambuf {
+ public:
+  CountingStreamBuf() { setp(buf_, buf_ + sizeof buf_); }
+  long bytes() const { return bytes_ + (pptr() - pbase()); }
+
+ protected:
+  int_type overflow(int_type c) override {
+    bytes_ += pptr() - pbase();
+    setp(buf_, buf_ + sizeof buf_);
+    if (!traits_type::eq_int_type(c, traits_type::eof())) sputc(traits_type::to_char_type(c));
+    return traits_type::not_eof(c);
+  }
+
+ private:
+  char buf_[8192];
+  long bytes_ = 0;
+};
+
+// simulate's LoggingSink: metrics and log in one pass, τ_w computed.
+struct MetricsAndLog {
+  static constexpr bool kWantsDisturbance = true;
+  MetricsAccumulator* acc;
+  RunLogStreamSink* log;
+  void operator()(const StepSample& x) const {
+    (*acc)(x);
+    (*log)(x);
+  }
+};
+
+TEST_P(NoAllocation, StreamingLogSinkAllocatesNothing) {
+  const Config cfg = GetParam();
+  const Scenario s = PaperWithWavesAndWind(cfg.kind, cfg.form, 20.0);
+  const Simulator sim(s);
+  CountingStreamBuf buf;
+  std::ostream out(&buf);
+  RunLogStreamSink log(out);
+  MetricsAccumulator acc(s.sim.Ts, s.sim.steps(), 0.5 * s.sim.T);
+  const Counts c = Counted([&] { sim.Run(MetricsAndLog{&acc, &log}); });
+  EXPECT_EQ(c, Counts{});
+  EXPECT_EQ(log.rows(), s.sim.steps() + 1);
+  EXPECT_GT(buf.bytes(), 100 * log.rows());  // the rows really went out
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVariants, NoAllocation, ::testing::ValuesIn(AllConfigs()),
