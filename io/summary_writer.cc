@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <sstream>
 
 namespace usvtune {
@@ -22,6 +23,17 @@ constexpr Metric kMetrics[] = {
     {"effort", &ChannelMetrics::effort},
     {"tau_rms", &ChannelMetrics::tau_rms},
 };
+// An open-loop run follows no reference: only its excitation is a metric.
+constexpr std::span<const Metric> kOpenLoopMetrics(kMetrics + 3, 2);
+
+constexpr const char* kStateNames[6] = {"x", "y", "psi", "u", "v", "r"};
+
+bool IsOpenLoop(const LoadedConfig& config) {
+  return config.scenario.controller.type == ControllerOptions::Type::kOpenLoop;
+}
+std::span<const Metric> MetricsOf(const LoadedConfig& config) {
+  return IsOpenLoop(config) ? kOpenLoopMetrics : std::span<const Metric>(kMetrics);
+}
 
 std::string Num(double x) {
   char buf[32];
@@ -59,8 +71,12 @@ nlohmann::ordered_json SummaryToJson(const RunSummary& summary, const LoadedConf
   }
   for (int i = 0; i < 3; ++i) {
     nlohmann::ordered_json& c = out["channels"][kChannelNames[i]];
-    for (const Metric& m : kMetrics) c[m.name] = Finite(summary.channel[i].*m.field);
+    for (const Metric& m : MetricsOf(config)) c[m.name] = Finite(summary.channel[i].*m.field);
   }
+  if (IsOpenLoop(config))
+    for (int j = 0; j < 6; ++j)
+      out["state_range"][kStateNames[j]] = {Finite(summary.state_min[j]),
+                                            Finite(summary.state_max[j])};
   out["config"] = config.resolved;
   return out;
 }
@@ -83,7 +99,7 @@ std::string FormatSummaryTable(const RunSummary& summary, const LoadedConfig& co
   char cell[64];
   std::snprintf(cell, sizeof(cell), "%-*s", kNameWidth, "channel");
   out << cell;
-  for (const Metric& m : kMetrics) {
+  for (const Metric& m : MetricsOf(config)) {
     std::snprintf(cell, sizeof(cell), "%*s", kWidth, m.name);
     out << cell;
   }
@@ -91,13 +107,29 @@ std::string FormatSummaryTable(const RunSummary& summary, const LoadedConfig& co
   for (int i = 0; i < 3; ++i) {
     std::snprintf(cell, sizeof(cell), "%-*s", kNameWidth, kChannelNames[i]);
     out << cell;
-    for (const Metric& m : kMetrics) {
+    for (const Metric& m : MetricsOf(config)) {
       std::snprintf(cell, sizeof(cell), "%*.6g", kWidth, summary.channel[i].*m.field);
       out << cell;
     }
     out << "\n";
   }
-  out << "(units: x, y in m, N; psi in rad, N m)\n\n";
+  out << "(units: x, y in m, N; psi in rad, N m)\n";
+  if (IsOpenLoop(config)) {
+    out << "\nopen loop: no reference is tracked; the excitation above, the states reached:\n";
+    std::snprintf(cell, sizeof(cell), "%-*s%*s%*s\n", kNameWidth, "state", kWidth, "min", kWidth,
+                  "max");
+    out << cell;
+    for (int j = 0; j < 6; ++j) {
+      std::snprintf(cell, sizeof(cell), "%-*s%*.6g%*.6g\n", kNameWidth, kStateNames[j], kWidth,
+                    summary.state_min[j], kWidth, summary.state_max[j]);
+      out << cell;
+    }
+    out << "(units: x, y in m; psi in rad; u, v in m/s; r in rad/s)\n";
+  } else if (!summary.status.stable) {
+    out << "(max_steady_error is nan: the run stopped before its steady window ended; the other "
+           "figures cover the samples up to the failure)\n";
+  }
+  out << "\n";
   if (summary.status.stable) {
     out << "status: stable (" << summary.status.samples << " samples)\n";
   } else {

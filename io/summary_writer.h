@@ -8,9 +8,13 @@
 //     "observer", "observer_form", "omega0", "omegac", "omegad"   (adrc only),
 //     "channels": { "x" | "y" | "psi": { "rms_error", "max_steady_error", "iae",
 //                                        "effort", "tau_rms" } },
+//     "state_range": { "x" | "y" | "psi" | "u" | "v" | "r": [min, max] }   (open_loop only),
 //     "config": the resolved config }
-// A non-finite metric (a run that blew up) is written as null, JSON having
-// no NaN.
+// An open-loop run tracks no reference: its channels carry only "effort"
+// and "tau_rms" (the excitation), and state_range says where it went.
+// A non-finite or undefined metric (a run that blew up; max_steady_error of
+// an unstable run, core/run_metrics.h) is written as null, JSON having no
+// NaN, and printed as nan.
 #pragma once
 
 #include <nlohmann/json.hpp>
