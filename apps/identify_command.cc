@@ -10,12 +10,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
+#include "apps/stop_signals.h"
 #include "io/atomic_file.h"
 #include "io/hull_file.h"
 #include "io/ident_config_reader.h"
 #include "io/identification_log_reader.h"
 #include "io/json_path.h"
+#include "io/output_paths.h"
 #include "optimizers/hull_identifier.h"
 
 namespace usvtune::cli {
@@ -88,7 +91,8 @@ Subcommand AddIdentifyCommand(CLI::App& parent) {
   cmd->add_option("-c,--config", flags->config,
                   "Identification config JSON (docs/config_reference.md, \"identify config\"); "
                   "default: every key at its default")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("--set", flags->sets,
                   "Override one ident config value (PATH=VALUE, as for simulate); repeatable")
       ->type_name("PATH=VALUE")
@@ -97,16 +101,20 @@ Subcommand AddIdentifyCommand(CLI::App& parent) {
   cmd->add_option("-o,--out", flags->out,
                   "Write hull.json here: θ, std, 95% intervals, correlations, NRMSE, the Ceres "
                   "run, warnings; usable as vessel.params_file")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_flag("-q,--quiet", flags->quiet, "Do not print the table on stdout");
   cmd->footer(
-      "A bad config or log exits with status 2 and writes nothing; hull.json is written "
-      "atomically.");
+      "A bad config or log, or an --out that names one of the inputs, exits with status 2 and "
+      "writes nothing; hull.json is written atomically. SIGINT, SIGTERM, SIGHUP or SIGQUIT stop "
+      "the fit at once, remove the temporary and exit with 128 + the signal number.");
   return {cmd, [flags] { return RunIdentify(*flags); }};
 }
 
 int RunIdentify(const IdentifyFlags& flags) {
   const char* kPrefix = "usvtune identify: error: ";
+  // Before the temporary exists, so that a signal always finds it.
+  const StopSignals signals(StopSignals::Mode::kExitNow);
   std::optional<IdentConfig> config;
   std::vector<IdentificationLog> logs;
   try {
@@ -119,6 +127,25 @@ int RunIdentify(const IdentifyFlags& flags) {
   } catch (const CsvError& e) {
     std::cerr << kPrefix << e.what() << "\n";
     return kExitUsage;
+  }
+  std::vector<NamedPath> inputs = config->input_files, log_paths;
+  for (const std::string& path : flags.logs) log_paths.push_back({"the log file", path});
+  inputs.insert(inputs.end(), log_paths.begin(), log_paths.end());
+  const NamedPath outputs[] = {{"--out", flags.out}};
+  if (const auto clash = FindOutputClash(outputs, inputs)) {
+    std::cerr << kPrefix << *clash << "\n";
+    return kExitUsage;
+  }
+  // hull.json records the log paths and the resolved config.
+  if (!flags.out.empty()) {
+    std::optional<std::string> bad = FindNonUtf8(log_paths);
+    if (!bad) bad = FindNonUtf8(config->resolved, "the resolved config");
+    if (bad) {
+      std::cerr << kPrefix << *bad
+                << " is not valid UTF-8, which the --out JSON cannot hold (rename the file, or "
+                   "leave out --out)\n";
+      return kExitUsage;
+    }
   }
   std::optional<AtomicFile> out;
   try {

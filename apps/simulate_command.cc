@@ -4,7 +4,9 @@
 #include <memory>
 #include <optional>
 
+#include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
+#include "apps/stop_signals.h"
 #include "core/run_metrics.h"
 #include "core/simulator.h"
 #include "io/atomic_file.h"
@@ -16,13 +18,14 @@
 namespace usvtune::cli {
 namespace {
 
-// One pass feeds both the metrics and the log. Declaring
+// One pass feeds both the metrics and the log, each row written out as it
+// is produced (a long run's log never sits in memory). Declaring
 // kWantsDisturbance makes the simulator compute τ_w for the log's tauw_*
 // columns, a cost the metrics-only run does not pay.
 struct LoggingSink {
   static constexpr bool kWantsDisturbance = true;
   MetricsAccumulator* metrics;
-  RunLogRecorder* log;
+  RunLogStreamSink* log;
   void operator()(const StepSample& s) const {
     (*metrics)(s);
     (*log)(s);
@@ -54,32 +57,47 @@ Subcommand AddSimulateCommand(CLI::App& parent) {
                   "Write the run log CSV here: one row per controller period, columns "
                   "t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,"
                   "fhat_x,fhat_y,fhat_n,x_meas,y_meas,psi_meas")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("-s,--summary", flags->summary,
                   "Write the run summary JSON here: per-channel rms_error, max_steady_error, "
-                  "iae, effort, tau_rms; stability status; the resolved config")
-      ->type_name("FILE");
+                  "iae, effort, tau_rms (open loop: effort, tau_rms and state_range); "
+                  "stability status; the resolved config")
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_flag("-q,--quiet", flags->quiet, "Do not print the summary table on stdout");
   cmd->footer(
-      "Outputs are written atomically (a temporary file, then a rename). A config error exits "
-      "with status 2 and writes nothing; an unstable run still writes its outputs and exits 0, "
-      "its status being in the summary.");
+      "Outputs are written atomically (a temporary file, then a rename). A config error, or an "
+      "output that names one of the inputs, exits with status 2 and writes nothing; an unstable "
+      "run still writes its outputs and exits 0, its status being in the summary. SIGINT, "
+      "SIGTERM, SIGHUP or SIGQUIT stop the run at once, remove the temporaries and exit with "
+      "128 + the signal number.");
   return {cmd, [flags] { return RunSimulate(*flags); }};
 }
 
 int RunSimulate(const SimulateFlags& flags) {
+  const char* kPrefix = "usvtune simulate: error: ";
+  // Before the first temporary exists, so that none outlives a signal.
+  const StopSignals signals(StopSignals::Mode::kExitNow);
   std::optional<LoadedConfig> config;
   try {
     config = LoadConfigFile(flags.config, flags.sets);
   } catch (const ConfigError& e) {
-    std::cerr << "usvtune simulate: error: " << e.what() << "\n";
+    std::cerr << kPrefix << e.what() << "\n";
     return kExitUsage;
   }
-  if (!flags.out.empty() && !flags.summary.empty() && SameFile(flags.out, flags.summary)) {
-    std::cerr << "usvtune simulate: error: --out and --summary name the same file: " << flags.out
-              << "\n";
+  const NamedPath outputs[] = {{"--out", flags.out}, {"--summary", flags.summary}};
+  if (const auto clash = FindOutputClash(outputs, config->input_files)) {
+    std::cerr << kPrefix << *clash << "\n";
     return kExitUsage;
   }
+  // The summary JSON holds the resolved config, whose paths must be UTF-8.
+  if (!flags.summary.empty())
+    if (const auto bad = FindNonUtf8(config->resolved, "the resolved config")) {
+      std::cerr << kPrefix << *bad << " is not valid UTF-8, which the --summary JSON cannot hold "
+                << "(rename the file, or leave out --summary)\n";
+      return kExitUsage;
+    }
 
   // Temporaries are created before the run, so that an unwritable
   // directory fails in a second rather than after the simulation.
@@ -88,17 +106,18 @@ int RunSimulate(const SimulateFlags& flags) {
     if (!flags.out.empty()) csv_file.emplace(flags.out);
     if (!flags.summary.empty()) summary_file.emplace(flags.summary);
   } catch (const OutputError& e) {
-    std::cerr << "usvtune simulate: error: " << e.what() << "\n";
+    std::cerr << kPrefix << e.what() << "\n";
     return kExitFailure;
   }
 
   const Simulator simulator(config->scenario);
   const SimOptions& sim = config->scenario.sim;
   MetricsAccumulator metrics(sim.Ts, sim.steps(), config->steady_start);
-  std::optional<RunLogRecorder> log;
+  std::optional<RunLogStreamSink> log;
   RunStatus status;
   if (csv_file) {
-    log.emplace(sim.steps());
+    WriteRunLogHeader(csv_file->stream());
+    log.emplace(csv_file->stream());
     status = simulator.Run(LoggingSink{&metrics, &*log});
   } else {
     status = simulator.Run(metrics);
@@ -106,22 +125,19 @@ int RunSimulate(const SimulateFlags& flags) {
   const RunSummary summary = metrics.Finish(status);
 
   try {
-    if (csv_file) {
-      WriteRunLogCsv(log->rows(), csv_file->stream());
-      csv_file->Commit();
-    }
+    if (csv_file) csv_file->Commit();
     if (summary_file) {
       summary_file->stream() << SummaryToJson(summary, *config).dump(2) << "\n";
       summary_file->Commit();
     }
   } catch (const OutputError& e) {
-    std::cerr << "usvtune simulate: error: " << e.what() << "\n";
+    std::cerr << kPrefix << e.what() << "\n";
     return kExitFailure;
   }
 
   if (!flags.quiet) {
     std::cout << "config: " << flags.config << "\n" << FormatSummaryTable(summary, *config);
-    if (csv_file) std::cout << "wrote " << flags.out << " (" << log->rows().size() << " rows)\n";
+    if (csv_file) std::cout << "wrote " << flags.out << " (" << log->rows() << " rows)\n";
     if (summary_file) std::cout << "wrote " << flags.summary << "\n";
   }
   return kExitOk;

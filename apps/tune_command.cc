@@ -2,19 +2,22 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
 
+#include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
+#include "apps/stop_signals.h"
 #include "core/run_metrics.h"
 #include "core/simulator.h"
 #include "io/atomic_file.h"
+#include "io/output_paths.h"
 #include "io/summary_writer.h"
 #include "io/tune_config_reader.h"
 #include "optimizers/gain_space.h"
@@ -26,30 +29,6 @@ namespace {
 
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-
-// 128 + SIGINT, the shell's convention for a run stopped by Ctrl-C.
-constexpr int kExitInterrupted = 130;
-
-// Lock-free, so that the handler may set it.
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void OnSigint(int) { g_interrupted.store(true, std::memory_order_relaxed); }
-
-// Installs the handler for the lifetime of the tune; restores the old one.
-class SigintGuard {
- public:
-  SigintGuard() {
-    g_interrupted.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = OnSigint;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_);
-  }
-  ~SigintGuard() { sigaction(SIGINT, &old_, nullptr); }
-
- private:
-  struct sigaction old_ {};
-};
 
 std::string Num(double x) {
   char buf[32];
@@ -112,6 +91,32 @@ struct VariantResult {
   RunSummary metrics;  // of the first scenario at the tuned gains
   TuneSummary summary;
 };
+
+const char* SignalName(int sig) {
+  switch (sig) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    case SIGQUIT:
+      return "SIGQUIT";
+    default:
+      return "a signal";
+  }
+}
+
+// A run that could not be summarized: no metric is defined.
+RunSummary UndefinedMetrics() {
+  RunSummary m;
+  m.status.stable = false;
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  for (ChannelMetrics& c : m.channel) c = {kNan, kNan, kNan, kNan, kNan};
+  m.state_min.fill(kNan);
+  m.state_max.fill(kNan);
+  return m;
+}
 
 std::vector<Scenario> WithGains(const TuneConfig& config, const GainSpace& space, const Gains& g) {
   std::vector<Scenario> out;
@@ -225,7 +230,8 @@ Subcommand AddTuneCommand(CLI::App& parent) {
   cmd->add_option("--variants", flags->variants,
                   "Comma-separated observers to tune (default: the config's tune.variants, "
                   "else all six): LESO,GESO,HESO,NLESO,NGESO,NHESO")
-      ->type_name("LIST");
+      ->type_name("LIST")
+      ->check(NonEmptyList());
   cmd->add_option("--set", flags->sets,
                   "Override one config value before validation (as for simulate; tune.* keys "
                   "too); repeatable")
@@ -236,16 +242,20 @@ Subcommand AddTuneCommand(CLI::App& parent) {
                   "Write the results JSON here (per variant: gains, cost and breakdown, "
                   "channel metrics, evaluations, timings, NLopt codes; and best_config, a "
                   "ready-to-run config for the best variant)")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("--max-time", flags->max_time_s,
                   "Wall-clock limit in seconds over all variants, shared equally among those "
                   "not yet tuned (default: tune.max_time; 0: none)")
       ->type_name("S")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeSeconds());
   cmd->add_flag("-q,--quiet", flags->quiet, "No progress on stderr");
   cmd->footer(
-      "SIGINT stops the search at the next evaluation: the best gains so far are written "
-      "and the exit status is 130. A config error exits with status 2 and writes nothing.");
+      "SIGINT, SIGTERM, SIGHUP or SIGQUIT stop the search at the next evaluation: the best "
+      "gains so far are printed (and written to --out, if given) and the exit status is 128 + "
+      "the signal number (130 for SIGINT, 143 for SIGTERM); a second signal exits at once, "
+      "writing nothing. A config error, or an --out that names one of the inputs, exits with "
+      "status 2 and writes nothing.");
   return {cmd, [flags] { return RunTune(*flags); }};
 }
 
@@ -253,7 +263,14 @@ int RunTune(const TuneFlags& flags) {
   std::optional<TuneConfig> config;
   try {
     config = LoadTuneConfigFile(flags.config, flags.sets);
-    if (!flags.variants.empty()) config->variants = ParseVariantList(flags.variants);
+    if (!flags.variants.empty()) {
+      config->variants = ParseVariantList(flags.variants);
+      for (std::size_t i = 0; i < config->variants.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+          if (config->variants[j] == config->variants[i])
+            throw ConfigError(std::string("--variants: \"") + ObserverName(config->variants[i]) +
+                              "\" is listed twice in \"" + flags.variants + "\"");
+    }
     std::string why;
     if (!config->cost.IsValid(&why) || !config->robust.IsValid(&why) ||
         !config->gains.IsValid(&why) || !config->tuner.IsValid(&why))
@@ -262,6 +279,27 @@ int RunTune(const TuneFlags& flags) {
     std::cerr << "usvtune tune: error: " << e.what() << "\n";
     return kExitUsage;
   }
+  const NamedPath outputs[] = {{"--out", flags.out}};
+  if (const auto clash = FindOutputClash(outputs, config->input_files)) {
+    std::cerr << "usvtune tune: error: " << *clash << "\n";
+    return kExitUsage;
+  }
+  // The results JSON records the config path and holds the resolved
+  // configs; a path JSON cannot hold must not cost the whole tune.
+  if (!flags.out.empty()) {
+    const NamedPath config_path[] = {{"the config file path", flags.config}};
+    std::optional<std::string> bad = FindNonUtf8(config_path);
+    if (!bad) bad = FindNonUtf8(config->base.resolved, "the resolved config");
+    if (!bad) bad = FindNonUtf8(config->resolved_tune, "the resolved tune section");
+    if (bad) {
+      std::cerr << "usvtune tune: error: " << *bad
+                << " is not valid UTF-8, which the --out JSON cannot hold (rename the file, or "
+                   "leave out --out)\n";
+      return kExitUsage;
+    }
+  }
+  // Before the temporary exists, so that a signal always finds it.
+  const StopSignals signals(StopSignals::Mode::kGraceful);
   std::optional<AtomicFile> out_file;
   try {
     if (!flags.out.empty()) out_file.emplace(flags.out);
@@ -271,7 +309,6 @@ int RunTune(const TuneFlags& flags) {
   }
 
   const double max_time = flags.max_time_s >= 0.0 ? flags.max_time_s : config->tuner.max_time_s;
-  SigintGuard sigint;
   ProgressPrinter progress(flags.quiet);
   const auto start = Clock::now();
   std::vector<VariantResult> results;
@@ -294,7 +331,7 @@ int RunTune(const TuneFlags& flags) {
         EvaluateRobustCost(WithGains(*config, space, g0), config->cost, config->robust).value;
 
     TunerOptions topt = config->tuner;
-    topt.stop = &g_interrupted;
+    topt.stop = &StopSignals::stop_flag();
     if (max_time > 0.0) {
       const double used = std::chrono::duration<double>(Clock::now() - start).count();
       topt.max_time_s = std::max(1e-3, (max_time - used) / (config->variants.size() - v));
@@ -311,9 +348,9 @@ int RunTune(const TuneFlags& flags) {
     try {
       r.metrics = Summarize(Simulator(best.front()), config->scenarios.front().steady_start);
     } catch (const std::exception&) {
-      r.metrics = RunSummary{};  // the cost says why (status invalid)
+      r.metrics = UndefinedMetrics();  // the cost says why (status invalid)
     }
-    interrupted = r.summary.interrupted() || g_interrupted.load();
+    interrupted = r.summary.interrupted() || StopSignals::stop_requested();
     results.push_back(std::move(r));
   }
 
@@ -348,8 +385,12 @@ int RunTune(const TuneFlags& flags) {
   if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
   if (interrupted) {
-    std::cerr << "usvtune tune: interrupted; wrote the best gains so far\n";
-    return kExitInterrupted;
+    std::cerr << "usvtune tune: interrupted by " << SignalName(StopSignals::signal_number()) << "; "
+              << (out_file ? "wrote the best gains so far to " + flags.out
+                           : std::string("the best gains so far are in the table above (no "
+                                         "--out: nothing written)"))
+              << "\n";
+    return StopSignals::exit_code();
   }
   return kExitOk;
 }

@@ -58,6 +58,9 @@ class CliTest : public ::testing::Test {
     argv.insert(argv.end(), args.begin(), args.end());
     const std::string out = (dir_ / "stdout").string(), err = (dir_ / "stderr").string();
     const std::string work = (dir_ / "work").string();
+    // So that StderrSoFar() never shows the previous run's output.
+    std::remove(out.c_str());
+    std::remove(err.c_str());
     const pid_t pid = ::fork();
     if (pid == 0) {
       if (::chdir(work.c_str()) != 0) ::_exit(127);
@@ -107,6 +110,30 @@ class CliTest : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
+
+  // The `.name.tmp-PID-N` files of io/atomic_file.h in `dir`, sorted.
+  static std::vector<std::string> Temporaries(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() > 1 && n[0] == '.' && n.find(".tmp-") != std::string::npos) names.push_back(n);
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  // Polls `done` every 10 ms until it holds (true) or `timeout_s` passed
+  // (false): for a test that must act on an event of a running command
+  // (a temporary written to, a progress line), not after a fixed sleep.
+  template <typename Predicate>
+  static bool WaitUntil(Predicate done, double timeout_s = 60.0) {
+    for (int i = 0; i < static_cast<int>(timeout_s * 100); ++i) {
+      if (done()) return true;
+      ::usleep(10000);
+    }
+    return done();
+  }
+  // What the running (or finished) command has written to stderr so far.
+  std::string StderrSoFar() const { return Slurp(dir_ / "stderr"); }
 
   fs::path dir_;
 };

@@ -6,7 +6,6 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -14,7 +13,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "tests/cli_test_util.h"
@@ -28,10 +26,29 @@ using nlohmann::json;
 const std::string kTunePaper = std::string(USVTUNE_SOURCE_DIR) + "/configs/tune_paper.json";
 const std::string kTuneRobust = std::string(USVTUNE_SOURCE_DIR) + "/configs/tune_robust.json";
 
-class CliTune : public testing::CliTest {};
-
 using testing::Slurp;
 using Result = testing::CliResult;
+
+class CliTune : public testing::CliTest {
+ protected:
+  // A tune with a budget that would take minutes, stopped by `sig` once
+  // its first progress line is on stderr (the search is under way),
+  // writing its results to work/tuned.json when `with_out`.
+  Result InterruptedTune(int sig, bool with_out) {
+    std::vector<std::string> args = {"tune",       "--config", kTunePaper,
+                                     "--variants", "LESO",     "--set",
+                                     "sim.T=20",   "--set",    "tune.global.evaluations=1000000"};
+    if (with_out) args.insert(args.end(), {"--out", "tuned.json"});
+    const pid_t pid = Spawn(args);
+    EXPECT_GT(pid, 0);
+    if (pid <= 0) return {};
+    const bool started =
+        WaitUntil([&] { return StderrSoFar().find(" evals") != std::string::npos; });
+    EXPECT_TRUE(started) << StderrSoFar();
+    EXPECT_EQ(::kill(pid, sig), 0);
+    return Wait(pid);
+  }
+};
 
 std::vector<std::string> Short(std::vector<std::string> extra) {
   std::vector<std::string> a = {"tune",     "--config",
@@ -108,18 +125,7 @@ TEST_F(CliTune, SameSeedSameGains) {
             json::parse(Slurp(b))["variants"][0]["gains"]);
 }
 
-TEST_F(CliTune, SigintWritesTheBestSoFarAndExits130) {
-  const std::string out = (dir_ / "tuned.json").string();
-  // A budget that would take minutes; stopped after a moment.
-  const pid_t pid = Spawn({"tune", "--config", kTunePaper, "--quiet", "--set",
-                           "tune.global.evaluations=1000000", "--set", "sim.T=20", "--out", out});
-  ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
-  const Result r = Wait(pid);
-  EXPECT_EQ(r.status, 130) << r.err;
-  ASSERT_TRUE(fs::exists(out));
-  const json doc = json::parse(Slurp(out));
+void ExpectBestSoFar(const json& doc) {
   EXPECT_TRUE(doc["interrupted"].get<bool>());
   ASSERT_GE(doc["variants"].size(), 1u);
   const json& v = doc["variants"].back();
@@ -128,6 +134,91 @@ TEST_F(CliTune, SigintWritesTheBestSoFarAndExits130) {
   EXPECT_TRUE(std::isfinite(v["cost"].get<double>()));
   EXPECT_LE(v["cost"].get<double>(), v["default_cost"].get<double>());
   EXPECT_TRUE(doc.contains("best_config"));
+}
+
+TEST_F(CliTune, SigintWritesTheBestSoFarAndExits130) {
+  const Result r = InterruptedTune(SIGINT, true);
+  EXPECT_EQ(r.status, 130) << r.err;
+  ASSERT_TRUE(fs::exists(Work("tuned.json")));
+  ExpectBestSoFar(json::parse(Slurp(Work("tuned.json"))));
+  EXPECT_NE(r.err.find("interrupted by SIGINT; wrote the best gains so far to tuned.json"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{"tuned.json"});  // no temporary left
+}
+
+// SIGTERM and SIGHUP (a closed terminal, a `kill`) stop the search as
+// SIGINT does: the best point kept, 128 + the signal, no temporary.
+TEST_F(CliTune, SigtermAndSighupKeepTheBestSoFar) {
+  for (const int sig : {SIGTERM, SIGHUP}) {
+    const Result r = InterruptedTune(sig, true);
+    EXPECT_EQ(r.status, 128 + sig) << r.err;
+    ASSERT_TRUE(fs::exists(Work("tuned.json"))) << sig;
+    ExpectBestSoFar(json::parse(Slurp(Work("tuned.json"))));
+    EXPECT_EQ(WorkFiles(), std::vector<std::string>{"tuned.json"}) << sig;
+    fs::remove(Work("tuned.json"));
+  }
+}
+
+// Without --out nothing is written: the message must not claim otherwise.
+TEST_F(CliTune, InterruptedWithoutOutSaysNothingWasWritten) {
+  const Result r = InterruptedTune(SIGINT, false);
+  EXPECT_EQ(r.status, 130) << r.err;
+  EXPECT_EQ(r.err.find("wrote"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no --out: nothing written"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("LESO"), std::string::npos) << r.out;  // the table still shows them
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{});
+}
+
+// -o over the config (in any spelling) exits 2 at once: the config intact.
+TEST_F(CliTune, OutputOverTheConfigExitsTwo) {
+  const std::string text = Slurp(kTunePaper);
+  WriteWork("t.json", text);
+  fs::create_symlink("t.json", Work("link.json"));
+  for (const char* out : {"t.json", "./t.json", "link.json", "../work/t.json"}) {
+    const Result c = Run({"tune", "--config", "t.json", "--quiet", "--out", out});
+    EXPECT_EQ(c.status, 2) << out << c.err;
+    EXPECT_NE(c.err.find(std::string("--out ") + out + " is the config file (t.json)"),
+              std::string::npos)
+        << c.err;
+    EXPECT_EQ(Slurp(Work("t.json")), text) << out;
+  }
+  EXPECT_EQ(WorkFiles(), (std::vector<std::string>{"link.json", "t.json"}));
+}
+
+// A config path JSON cannot hold: exit 2 before the tune, not exit 1 after.
+TEST_F(CliTune, NonUtf8ConfigPathIsRejectedBeforeTheTune) {
+  fs::copy_file(kTunePaper, Work("\xFF.json"));
+  const Result r = Run({"tune", "--config", "\xFF.json", "--quiet", "--out", "t.json"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("the config file path \"\\xFF.json\" is not valid UTF-8"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out, "");  // no table: nothing was tuned
+  EXPECT_FALSE(fs::exists(Work("t.json")));
+}
+
+// Bad flag values: short messages naming the value, exit 2, nothing run.
+TEST_F(CliTune, BadFlagValuesExitTwo) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  } cases[] = {
+      {{"--max-time", "-1"}, "--max-time: \"-1\" must be a finite number of seconds >= 0"},
+      {{"--max-time", "nan"}, "--max-time: \"nan\" must be a finite number of seconds >= 0"},
+      {{"--max-time", "abc"}, "--max-time: \"abc\""},
+      {{"--out", ""}, "--out: empty path"},
+      {{"--variants", ""}, "--variants: empty list"},
+      {{"--variants", "LESO,HESO,LESO"}, "--variants: \"LESO\" is listed twice"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"tune", "--config", kTunePaper};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const Result r = Run(args);
+    EXPECT_EQ(r.status, 2) << c.args.back();
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_LT(r.err.size(), 200u) << r.err;  // no 309-digit DBL_MAX
+    EXPECT_EQ(r.out, "");
+  }
 }
 
 TEST_F(CliTune, RobustConfigLoadsNineScenarios) {
