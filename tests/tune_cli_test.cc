@@ -221,6 +221,35 @@ TEST_F(CliTune, BadFlagValuesExitTwo) {
   }
 }
 
+// GESO at the shipped gains leaves the bounds from the paper's start: its
+// max_steady_error is undefined, nan in the table and null in the JSON,
+// not the 0 of a perfect run.
+TEST_F(CliTune, UnstableVariantHasNoMaxSteadyError) {
+  const Result r = Run({"tune", "--config", kTunePaper, "--quiet", "--variants", "GESO", "--set",
+                        "sim.T=10", "--set", "tune.global.evaluations=0", "--set",
+                        "tune.local.evaluations=0", "--out", "t.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json v = json::parse(Slurp(Work("t.json")))["variants"][0];
+  EXPECT_FALSE(v["stable"].get<bool>());
+  for (const char* ch : {"x", "y", "psi"})
+    EXPECT_TRUE(v["channels"][ch]["max_steady_error"].is_null()) << v["channels"].dump();
+  std::istringstream lines(r.out);
+  bool found = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("GESO ", 0) != 0) continue;
+    found = true;
+    std::istringstream cells(line);
+    std::vector<std::string> c;
+    for (std::string w; cells >> w;) c.push_back(w);
+    ASSERT_EQ(c.size(), 11u) << line;  // variant, 3 gains, cost, default, 3 maxe, evals, status
+    EXPECT_EQ(c[6], "nan") << line;
+    EXPECT_EQ(c[7], "nan") << line;
+    EXPECT_EQ(c[8], "nan") << line;
+    EXPECT_EQ(c[10], "UNSTABLE") << line;
+  }
+  EXPECT_TRUE(found) << r.out;
+}
+
 TEST_F(CliTune, RobustConfigLoadsNineScenarios) {
   // Validation only: zero budgets evaluate the start point once.
   const Result r =
