@@ -124,6 +124,10 @@ std::function<std::optional<std::string>(std::string_view)> MisplacedKey(
   };
 }
 
+// The largest sim.T / sim.Ts (docs/config_reference.md): ~7 min of
+// simulation at ~4 µs a step, a 43 GB `simulate --out` log.
+constexpr double kMaxSimSteps = 1e8;
+
 class ConfigReader {
  public:
   ConfigReader(std::string source, fs::path base_dir, std::span<const PathAnchor> anchors)
@@ -158,6 +162,7 @@ class ConfigReader {
     if (params_file.present()) {
       const fs::path file = FilePath(params_file);
       try {
+        out_.input_files.push_back({"the vessel.params_file", file.string()});
         const json hull = ParseJsonStrict(ReadConfigFileText(file.string(), "hull"), file.string());
         const JsonReader h(file.string());
         const JsonNode root = h.Root(hull);
@@ -320,6 +325,7 @@ class ConfigReader {
       const JsonNode file_node = r_.Child(node, "file");
       if (!file_node.present()) r_.Fail(file_node.path, "a csv reference needs a \"file\"");
       const fs::path file = FilePath(file_node);
+      out_.input_files.push_back({"the reference.file", file.string()});
       o.table = ReadReferenceTable(file_node.path, file.string());
       out["file"] = file.string();
       return;
@@ -499,6 +505,7 @@ class ConfigReader {
                              (csv.present() ? "both are given" : "neither is given"));
     if (csv.present()) {
       const fs::path file = FilePath(csv);
+      out_.input_files.push_back({"the controller.input_csv", file.string()});
       o.schedule = ReadSchedule(csv.path, file.string());
       out["input_csv"] = file.string();
       return;
@@ -551,7 +558,17 @@ class ConfigReader {
     r_.CheckKeys(node, kSimKeys);
     SimOptions& s = out_.scenario.sim;
     s.T = r_.Number(r_.Child(node, "T"), s.T, Bound::kPositive);
-    s.Ts = r_.Number(r_.Child(node, "Ts"), s.Ts, Bound::kPositive);
+    const JsonNode Ts = r_.Child(node, "Ts");
+    s.Ts = r_.Number(Ts, s.Ts, Bound::kPositive);
+    // K = T / Ts periods are simulated (and logged) one by one: the bound
+    // keeps a run within minutes, a --out log within ~45 GB, and K far
+    // inside a long (std::lround of a larger ratio overflows).
+    if (!(s.T / s.Ts <= kMaxSimSteps))
+      r_.Fail(Ts.path, "T / Ts = " + JsonReader::ShowNumber(s.T) + " s / " +
+                           JsonReader::ShowNumber(s.Ts) +
+                           " s = " + JsonReader::ShowNumber(s.T / s.Ts) + " steps; at most " +
+                           JsonReader::ShowNumber(kMaxSimSteps) +
+                           " are supported (raise sim.Ts or lower sim.T)");
     s.substeps =
         static_cast<int>(r_.Integer(r_.Child(node, "substeps"), s.substeps, 1, kMaxSubsteps));
     s.error_bound =
@@ -633,7 +650,10 @@ std::string ReadConfigFileText(const std::string& path, std::string_view kind) {
 }
 
 LoadedConfig LoadConfigFile(const std::string& path, std::span<const std::string> overrides) {
-  return LoadConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(), overrides);
+  LoadedConfig c =
+      LoadConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(), overrides);
+  c.input_files.insert(c.input_files.begin(), {"the config file", path});
+  return c;
 }
 
 }  // namespace usvtune

@@ -19,6 +19,7 @@
 #include "core/scenario.h"
 #include "io/config_overrides.h"
 #include "io/json_path.h"
+#include "io/output_paths.h"
 
 namespace usvtune {
 
@@ -29,6 +30,9 @@ struct LoadedConfig {
   // in its canonical form (per-channel arrays, absolute input_csv path).
   // Reading it back gives the same Scenario.
   nlohmann::json resolved;
+  // Every file read: the config itself (LoadConfigFile) and the files it
+  // names, each with its JSON path, so that no output may replace one.
+  std::vector<NamedPath> input_files;
 };
 
 // The whole text of a JSON input file; `kind` names it in messages
