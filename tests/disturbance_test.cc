@@ -36,10 +36,9 @@ void ExpectVecNear(const Eigen::Vector3d& got, const Eigen::Vector3d& want, doub
 
 TEST(DisturbanceSum, EmptyIsZero) {
   const DisturbanceSum none;
-  EXPECT_TRUE(none.empty());
   EXPECT_EQ(none.Evaluate(3.0, 0.5, Eigen::Vector3d(1, 2, 3)), Eigen::Vector3d::Zero());
   const DisturbanceSum also_none(std::vector<DisturbanceTerm>{});
-  EXPECT_TRUE(also_none.empty());
+  EXPECT_EQ(also_none.Evaluate(3.0, 0.5, Eigen::Vector3d(1, 2, 3)), Eigen::Vector3d::Zero());
 }
 
 TEST(DisturbanceSum, PaperEquation36) {
@@ -49,7 +48,6 @@ TEST(DisturbanceSum, PaperEquation36) {
   sine.omega = {1.0, 1.0, 1.0};
   sine.phase = {0.0, -pi / 3.0, 0.0};
   const DisturbanceSum d({sine, BiasDisturbance{{0.0, 0.0, 3.0}}});
-  EXPECT_FALSE(d.empty());
   for (double t : {0.0, 0.3, 1.0, 2.5, 17.0, 99.99}) {
     const Eigen::Vector3d want(3.0 * std::sin(t), 3.0 * std::sin(t - pi / 3.0), std::sin(t) + 3.0);
     // The disturbance does not depend on the state: any ψ, ν.
