@@ -27,10 +27,10 @@ int main(int argc, char** argv) {
   app.footer(
       "Run `usvtune <command> --help` for a command's flags.\n"
       "Exit status: 0 success (an unstable run included), 1 output or internal error, "
-      "2 usage or config error (nothing written), 128 + N stopped by signal N (130 SIGINT, "
+      "2 usage or config error (nothing written), 3 identify: the fit failed or left parameters "
+      "undetermined (nothing written), 128 + N stopped by signal N (130 SIGINT, "
       "143 SIGTERM; no temporary left).");
 
-  // Later subcommands (tune, identify, bench) register here.
   std::vector<Subcommand> commands = {AddSimulateCommand(app), AddTuneCommand(app),
                                       AddIdentifyCommand(app), AddBenchCommand(app)};
 

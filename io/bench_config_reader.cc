@@ -9,6 +9,7 @@
 #include "io/closest_match.h"
 #include "io/config_overrides.h"
 #include "io/config_reader.h"
+#include "io/integer_limits.h"
 #include "io/json_reader.h"
 
 namespace usvtune {
@@ -64,8 +65,7 @@ class BenchReader {
     } else {
       out.gains = "shared";
     }
-    // At most 1024, as tune.threads (docs/config_reference.md).
-    out.threads = static_cast<int>(r_.Integer(r_.Child(root, "threads"), 0, 0, 1024));
+    out.threads = static_cast<int>(r_.Integer(r_.Child(root, "threads"), 0, 0, kMaxThreads));
 
     r_.Require(root, "base");
     const json base = ReadBase(r_.Child(root, "base"));

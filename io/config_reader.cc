@@ -14,6 +14,7 @@
 #include "io/closest_match.h"
 #include "io/config_overrides.h"
 #include "io/csv_table.h"
+#include "io/integer_limits.h"
 #include "io/json_reader.h"
 
 namespace usvtune {
@@ -88,10 +89,9 @@ constexpr std::array<std::string_view, 7> kExcitationKeys = {
     "type", "offset", "amplitude", "omega_min", "omega_max", "components", "seed"};
 constexpr std::array<std::string_view, 2> kExcitationTypes = {"multisine", "chirp"};
 
-// Upper bounds of the integer keys (docs/config_reference.md): far above
-// any useful value, low enough that the int they are stored in, and the
-// work they buy (steps, sinusoids per sample), stay bounded.
-constexpr long long kMaxSubsteps = 10000;
+// Upper bounds of the integer keys (docs/config_reference.md), beside the
+// shared ones of io/integer_limits.h: the work they buy (sinusoids per
+// sample, observer states) stays bounded.
 constexpr long long kMaxGesoOrder = 64;  // the state limit below is the real bound
 constexpr long long kMaxComponents = 100000;
 

@@ -7,6 +7,7 @@
 
 #include "io/config_overrides.h"
 #include "io/config_reader.h"
+#include "io/integer_limits.h"
 #include "io/json_reader.h"
 
 namespace usvtune {
@@ -14,6 +15,11 @@ namespace {
 
 using nlohmann::json;
 using nlohmann::ordered_json;
+
+// Integer bounds (docs/config_reference.md). A Savitzky-Golay fit of order
+// above ~10 follows the noise rather than smoothing it; 20 is generous.
+constexpr long long kMaxSolverIterations = 1000000;
+constexpr long long kMaxSmoothingOrder = 20;
 
 constexpr std::array<std::string_view, 15> kTopKeys = {"segment_length", "holdout",
                                                        "substeps",       "channels",
@@ -72,7 +78,8 @@ class IdentReader {
         r_.Number(r_.Child(root, "segment_length"), o.segment_length_s, Bound::kPositive);
     o.holdout_fraction =
         r_.Number(r_.Child(root, "holdout"), o.holdout_fraction, Bound::kNonNegative);
-    o.substeps = static_cast<int>(r_.Integer(r_.Child(root, "substeps"), o.substeps, 1));
+    o.substeps =
+        static_cast<int>(r_.Integer(r_.Child(root, "substeps"), o.substeps, 1, kMaxSubsteps));
     res["segment_length"] = o.segment_length_s;
     res["holdout"] = o.holdout_fraction;
     res["substeps"] = o.substeps;
@@ -137,9 +144,10 @@ class IdentReader {
     const JsonNode solver = r_.Child(root, "solver");
     r_.ExpectObject(solver);
     r_.CheckKeys(solver, kSolverKeys);
-    o.max_iterations =
-        static_cast<int>(r_.Integer(r_.Child(solver, "max_iterations"), o.max_iterations, 1));
-    o.threads = static_cast<int>(r_.Integer(r_.Child(solver, "threads"), o.threads, 1));
+    o.max_iterations = static_cast<int>(
+        r_.Integer(r_.Child(solver, "max_iterations"), o.max_iterations, 1, kMaxSolverIterations));
+    o.threads =
+        static_cast<int>(r_.Integer(r_.Child(solver, "threads"), o.threads, 1, kMaxThreads));
     o.function_tolerance =
         r_.Number(r_.Child(solver, "function_tolerance"), o.function_tolerance, Bound::kPositive);
     o.parameter_tolerance =
@@ -157,7 +165,8 @@ class IdentReader {
     r_.CheckKeys(sm, kSmoothingKeys);
     o.smoothing.window_s =
         r_.Number(r_.Child(sm, "window"), o.smoothing.window_s, Bound::kPositive);
-    o.smoothing.order = static_cast<int>(r_.Integer(r_.Child(sm, "order"), o.smoothing.order, 2));
+    o.smoothing.order = static_cast<int>(
+        r_.Integer(r_.Child(sm, "order"), o.smoothing.order, 2, kMaxSmoothingOrder));
     res["smoothing"] = {{"window", o.smoothing.window_s}, {"order", o.smoothing.order}};
 
     out_.log.sampling_tolerance = r_.Number(r_.Child(root, "sampling_tolerance"),

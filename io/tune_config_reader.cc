@@ -5,6 +5,7 @@
 
 #include "io/closest_match.h"
 #include "io/config_overrides.h"
+#include "io/integer_limits.h"
 #include "io/json_reader.h"
 #include "optimizers/nlopt_algorithms.h"
 
@@ -52,7 +53,6 @@ constexpr double kMaxCostWeight = 1e12;
 constexpr double kMaxPenalty = 1e30;
 // Integer bounds (docs/config_reference.md).
 constexpr long long kMaxEvaluations = 100000000;
-constexpr long long kMaxThreads = 1024;
 
 class TuneReader {
  public:
