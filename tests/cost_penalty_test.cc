@@ -159,7 +159,18 @@ TEST(Cost, ConstraintAndBadScenariosAreFinitePenalties) {
   EXPECT_GE(d.total, 2.0 * o.penalty);
   Scenario nan = Short(ObserverKind::kLeso);
   nan.controller.adrc.omega0[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(std::isfinite(EvaluateCost(nan, o).total));
+  const CostBreakdown n = EvaluateCost(nan, o);
+  EXPECT_EQ(n.status, CostStatus::kInvalid) << CostStatusName(n.status) << ": " << n.message;
+  EXPECT_FALSE(n.simulated);
+  EXPECT_TRUE(std::isfinite(n.total));
+  EXPECT_GE(n.total, 2.0 * o.penalty);
+  // The same under the bandwidth constraint, whose comparison NaN would
+  // slip through (NaN < need is false).
+  o.min_bandwidth_ratio = 1.0;
+  EXPECT_EQ(EvaluateCost(nan, o).status, CostStatus::kInvalid);
+  nan.controller.adrc.omega0[0] = 10.0;
+  nan.controller.adrc.omegac[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(EvaluateCost(nan, o).status, CostStatus::kInvalid);
 }
 
 TEST(Cost, OptionsValidation) {
