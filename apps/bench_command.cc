@@ -1,12 +1,15 @@
 #include "apps/bench_command.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -14,11 +17,13 @@
 #include <thread>
 
 #include "apps/exit_codes.h"
+#include "apps/stop_signals.h"
 #include "benchmarks/observer_bench.h"
 #include "io/atomic_file.h"
 #include "io/bench_config_reader.h"
 #include "io/bench_report_writer.h"
 #include "io/json_path.h"
+#include "io/output_paths.h"
 #include "io/tuned_gains_reader.h"
 
 #ifndef USVTUNE_PLOT_SCRIPT
@@ -32,8 +37,11 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 // Runs argv (no shell) and returns its exit status, or -1 when it could not
-// be started; `silent` sends its stdout and stderr to /dev/null.
+// be started; `silent` sends its stdout and stderr to /dev/null. A stop
+// request (StopSignals) terminates the child and returns -1 at once, so
+// that an interrupted bench does not wait for the figures.
 int RunProcess(const std::vector<std::string>& argv, bool silent) {
+  if (StopSignals::stop_requested()) return -1;
   const pid_t pid = ::fork();
   if (pid < 0) return -1;
   if (pid == 0) {
@@ -51,7 +59,24 @@ int RunProcess(const std::vector<std::string>& argv, bool silent) {
     ::_exit(127);
   }
   int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return -1;
+  // Polled rather than blocking: a signal that lands just before a
+  // blocking waitpid would not interrupt it.
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) return -1;
+    if (StopSignals::stop_requested()) {
+      ::kill(pid, SIGTERM);
+      for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (::waitpid(pid, &status, WNOHANG) == 0) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+      }
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -82,12 +107,92 @@ int Plot(const fs::path& dir) {
     return kExitOk;
   }
   const int status = RunProcess({*python, script, dir.string()}, false);
+  if (StopSignals::stop_requested()) return kExitFailure;
   if (status != 0) {
     std::cerr << "usvtune bench: error: the plot script " << script << " failed (exit status "
               << status << "); figures may be missing\n";
     return kExitFailure;
   }
   return kExitOk;
+}
+
+// DIR without a trailing separator, so that its name and its parent are
+// those of the directory itself ("out/" → "out").
+fs::path OutputDirectory(const std::string& out) {
+  fs::path dir = fs::path(out).lexically_normal();
+  if (dir.filename().empty() && dir.has_parent_path()) dir = dir.parent_path();
+  return dir;
+}
+
+// Why DIR cannot be replaced as a whole, or nullopt. Replacing deletes
+// what DIR held, so only a directory that a bench wrote (it has bench.json)
+// or an empty one is replaced; anything else, the working directory or one
+// of its parents included, is refused rather than deleted.
+std::optional<std::string> CheckReplaceable(const std::string& given, const fs::path& dir) {
+  std::error_code ec;
+  const std::string where = "--out " + given;
+  if (dir.empty() || dir == "." || dir == ".." || dir.filename() == "..")
+    return where + ": give a directory by its name (it is replaced as a whole)";
+  const fs::path cwd = fs::current_path(ec);
+  if (!ec && InsideDirectory(cwd.string(), dir.string()))
+    return where + " contains the working directory; it is replaced as a whole";
+  const fs::file_status st = fs::status(dir, ec);
+  if (!fs::exists(st)) return std::nullopt;
+  if (!fs::is_directory(st))
+    return where + " exists and is not a directory (expected a bench output directory)";
+  if (fs::exists(dir / "bench.json", ec) || fs::is_empty(dir, ec)) return std::nullopt;
+  return where +
+         " exists and is not a bench output directory (no bench.json); bench replaces DIR as a "
+         "whole, so give a new or empty directory or remove this one";
+}
+
+// The directory a run is built in, next to DIR (so on the same file
+// system, for the rename) and named after it.
+fs::path StagingDirectory(const fs::path& dir) {
+  return dir.parent_path() / (dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
+}
+
+// Removes the staging directory unless the run was swapped in.
+struct StagingGuard {
+  fs::path path;
+  ~StagingGuard() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove_all(path, ec);
+  }
+};
+
+// Puts `staging` in place of `dir`: one atomic exchange when DIR exists
+// (renameat2 RENAME_EXCHANGE), so DIR is at every instant the old complete
+// run or the new one; the old run then lies at `staging` for the guard to
+// remove. File systems without the exchange fall back to moving the old
+// DIR aside first. Throws OutputError.
+void SwapIntoPlace(const fs::path& staging, const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(dir, ec))) {
+    if (::rename(staging.c_str(), dir.c_str()) != 0)
+      throw OutputError(dir.string() +
+                        ": cannot move the new run into place: " + std::strerror(errno));
+    return;
+  }
+  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) == 0) return;
+  const fs::path aside =
+      dir.parent_path() / (dir.filename().string() + ".old-" + std::to_string(::getpid()));
+  if (::rename(dir.c_str(), aside.c_str()) != 0)
+    throw OutputError(dir.string() +
+                      ": cannot move the previous run aside: " + std::strerror(errno));
+  if (::rename(staging.c_str(), dir.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::rename(aside.c_str(), dir.c_str());
+    throw OutputError(dir.string() + ": cannot move the new run into place: " + why);
+  }
+  ::rename(aside.c_str(), staging.c_str());
+}
+
+// The exit of a bench stopped by a signal, before anything was swapped in.
+int Stopped(const std::string& out) {
+  std::cerr << "usvtune bench: interrupted by signal " << StopSignals::signal_number() << "; --out "
+            << out << " is left as it was\n";
+  return StopSignals::exit_code();
 }
 
 }  // namespace
@@ -141,10 +246,26 @@ int RunBench(const BenchFlags& flags) {
     std::cerr << "usvtune bench: error: " << e.what() << "\n";
     return kExitUsage;
   }
-  const fs::path dir(flags.out);
   const BenchConfig& c = *config;
+  const fs::path dir = OutputDirectory(flags.out);
+  {
+    std::vector<NamedPath> inputs = {{"the config file", flags.config}};
+    if (!flags.gains.empty()) inputs.push_back({"the --gains file", flags.gains});
+    inputs.insert(inputs.end(), c.inputs.begin(), c.inputs.end());
+    std::optional<std::string> why = FindInputInsideOutputDirectory({"--out", flags.out}, inputs);
+    if (!why) why = CheckReplaceable(flags.out, dir);
+    if (why) {
+      std::cerr << "usvtune bench: error: " << *why << "\n";
+      return kExitUsage;
+    }
+  }
+
+  // The run is built in a staging directory and swapped in at the end, so
+  // a stop (a signal, a write error) leaves DIR as it was.
+  const StopSignals signals(StopSignals::Mode::kGraceful);
   BenchOptions options;
   options.threads = flags.threads >= 0 ? flags.threads : c.threads;
+  options.stop = &StopSignals::stop_flag();
   BenchTiming timing;
   timing.threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
@@ -152,13 +273,19 @@ int RunBench(const BenchFlags& flags) {
   const std::size_t main_runs = last.first_run + last.variants.size();
   const std::span<const BenchRun> runs(c.runs);
 
+  StagingGuard staging;
   std::vector<BenchResult> results;
   try {
-    PrepareBenchDirectory(dir, c);
+    std::error_code ec;
+    if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
+    staging.path = StagingDirectory(dir);
+    fs::remove_all(staging.path, ec);  // a leftover of a killed run with our pid
+    PrepareBenchDirectory(staging.path, c);
     // Each log is written by the worker that ran it, while the other
     // worker simulates.
     const BenchLogCallback write_log = [&](std::size_t i, std::span<const StepSample> samples) {
-      AtomicFile f(BenchLogPath(dir, runs[i].scenario, runs[i].variant).string(),
+      if (StopSignals::stop_requested()) return;
+      AtomicFile f(BenchLogPath(staging.path, runs[i].scenario, runs[i].variant).string(),
                    AtomicFile::Durability::kNoSync);
       WriteBenchLogCsv(samples, f.stream());
       f.Commit();
@@ -166,11 +293,23 @@ int RunBench(const BenchFlags& flags) {
     const auto start = Clock::now();
     results = RunObserverBench(runs.first(main_runs), options, write_log);
     timing.matrix_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (StopSignals::stop_requested()) return Stopped(flags.out);
     const std::vector<BenchResult> studies =
         RunObserverBench(runs.subspan(main_runs), options, write_log);
     timing.total_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (StopSignals::stop_requested()) return Stopped(flags.out);
     results.insert(results.end(), studies.begin(), studies.end());
-    WriteBenchOutputs(dir, c, results, timing);
+    WriteBenchOutputs(staging.path, c, results, timing);
+  } catch (const OutputError& e) {
+    if (StopSignals::stop_requested()) return Stopped(flags.out);
+    std::cerr << "usvtune bench: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  if (StopSignals::stop_requested()) return Stopped(flags.out);
+  const int plotted = flags.no_plots ? kExitOk : Plot(staging.path);
+  if (StopSignals::stop_requested()) return Stopped(flags.out);
+  try {
+    SwapIntoPlace(staging.path, dir);
   } catch (const OutputError& e) {
     std::cerr << "usvtune bench: error: " << e.what() << "\n";
     return kExitFailure;
@@ -181,9 +320,9 @@ int RunBench(const BenchFlags& flags) {
                   timing.total_s);
     std::cout << "config: " << flags.config << " (" << c.runs.size() << " runs, " << times << ")\n"
               << FormatBenchSummary(c, results) << "wrote " << (dir / "report.md").string()
-              << ", results.csv, bench.json, logs/\n";
+              << ", results.csv, bench.json, logs/" << (flags.no_plots ? "" : ", figures/") << "\n";
   }
-  return flags.no_plots ? kExitOk : Plot(dir);
+  return plotted;
 }
 
 }  // namespace usvtune::cli

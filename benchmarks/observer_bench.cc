@@ -88,7 +88,8 @@ std::vector<BenchResult> RunObserverBench(std::span<const BenchRun> runs,
   std::mutex error_mutex;
   const auto worker = [&] {
     std::vector<StepSample> samples;
-    for (std::size_t i; !failed.load() && (i = next.fetch_add(1)) < runs.size();) {
+    const auto stopped = [&] { return options.stop && options.stop->load(); };
+    for (std::size_t i; !failed.load() && !stopped() && (i = next.fetch_add(1)) < runs.size();) {
       try {
         results[i] = RunBenchCase(runs[i], &samples);
         if (runs[i].log && on_log) on_log(i, samples);

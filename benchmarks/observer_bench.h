@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <span>
@@ -81,6 +82,10 @@ using BenchLogCallback = std::function<void(std::size_t run, std::span<const Ste
 
 struct BenchOptions {
   int threads = 0;  // worker threads; 0: std::thread::hardware_concurrency()
+  // Polled between runs: once set, no further run starts and the call
+  // returns when the running ones end, with the results of the runs not
+  // started left default (the caller discards them).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // The metrics of one run's samples (pure: the same samples, the same

@@ -137,6 +137,7 @@ class BenchReader {
     if (sweep.present()) ReadSweep(sweep, scenarios, variants, &out);
     const JsonNode disc = r_.Child(studies, "discretization");
     if (disc.present()) ReadDiscretization(disc, scenarios, variants, &out);
+    out.inputs = std::move(inputs_);
     return out;
   }
 
@@ -152,6 +153,7 @@ class BenchReader {
       } catch (const ConfigError& e) {
         r_.Fail(node.path, e.what());
       }
+      AddInput("the base config", fs::absolute(file).lexically_normal().string());
       json doc = ParseJsonStrict(text, file.string());
       if (!doc.is_object())
         throw ConfigError(file.string() + ": must be a JSON object (a scenario config)");
@@ -348,6 +350,23 @@ class BenchReader {
       study(ctl, sim);
     }
     const LoadedConfig cfg = ReadConfig(doc, label, base_dir_);
+    // ReadConfig resolves these paths as FilePath does; the hull file is
+    // not part of the resolved config, so it is resolved here the same way.
+    const json* hull =
+        doc.contains("vessel") && doc["vessel"].is_object() && doc["vessel"].contains("params_file")
+            ? &doc["vessel"]["params_file"]
+            : nullptr;
+    if (hull && hull->is_string()) {
+      const fs::path given(hull->get<std::string>());
+      AddInput("vessel.params_file", fs::absolute(given.is_absolute() ? given : base_dir_ / given)
+                                         .lexically_normal()
+                                         .string());
+    }
+    const json& r = cfg.resolved;
+    if (r.contains("controller") && r["controller"].contains("input_csv"))
+      AddInput("controller.input_csv", r["controller"]["input_csv"].get<std::string>());
+    if (r.contains("reference") && r["reference"].contains("file"))
+      AddInput("reference.file", r["reference"]["file"].get<std::string>());
     if (cfg.scenario.controller.type != ControllerOptions::Type::kAdrc)
       throw ConfigError(label +
                         ": controller.type: the bench compares observers; it needs \"adrc\"");
@@ -359,10 +378,17 @@ class BenchReader {
     return run;
   }
 
+  void AddInput(const std::string& role, const std::string& path) {
+    for (const NamedPath& p : inputs_)
+      if (p.path == path) return;
+    inputs_.push_back({role, path});
+  }
+
   JsonReader r_;
   std::string source_;
   fs::path base_dir_;
   const TunedGains* tuned_;
+  std::vector<NamedPath> inputs_;
 };
 
 }  // namespace

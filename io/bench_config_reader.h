@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "benchmarks/observer_bench.h"
+#include "io/output_paths.h"
 #include "io/tuned_gains_reader.h"
 
 namespace usvtune {
@@ -84,6 +85,10 @@ struct BenchConfig {
   std::string discretization_scenario;
   std::vector<DiscretizationPoint> discretization;
   std::vector<std::string> harmonic_scenarios, harmonic_variants;
+  // Every file the runs read besides the bench config itself (the base
+  // config, vessel.params_file, controller.input_csv, reference.file), each
+  // once, as absolute paths: what an output must not replace.
+  std::vector<NamedPath> inputs;
 };
 
 // The six observer labels, in Table 3 order.

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/eso_design.h"
 #include "io/atomic_file.h"
 #include "io/run_log_writer.h"
 
@@ -51,6 +52,35 @@ std::string Param(double x) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%g", x);
   return buf;
+}
+
+// A path or name as valid UTF-8: each invalid byte sequence becomes U+FFFD,
+// the replacement bench.json's serializer makes, so that the report and
+// the manifest show the same text (a file name need not be UTF-8).
+std::string Utf8(const std::string& s) {
+  using nlohmann::json;
+  return json::parse(json(s).dump(-1, ' ', false, json::error_handler_t::replace))
+      .get<std::string>();
+}
+
+// "10" when the three channels agree, else "10 / 10 / 5".
+std::string PerChannel(const std::array<double, 3>& v) {
+  if (v[0] == v[1] && v[1] == v[2]) return Param(v[0]);
+  return Param(v[0]) + " / " + Param(v[1]) + " / " + Param(v[2]);
+}
+
+std::string Frequencies(const std::vector<double>& w) {
+  std::string out;
+  for (double x : w) out += (out.empty() ? "" : ", ") + Param(x);
+  return out;
+}
+
+// ωd of a harmonic observer, per channel when they differ; "–" otherwise.
+std::string OmegadText(const AdrcOptions& a) {
+  if (!IsHarmonicVariant(a.observer)) return "–";
+  if (a.omegad[0] == a.omegad[1] && a.omegad[1] == a.omegad[2]) return Frequencies(a.omegad[0]);
+  return Frequencies(a.omegad[0]) + " / " + Frequencies(a.omegad[1]) + " / " +
+         Frequencies(a.omegad[2]);
 }
 
 std::string StatusText(const RunStatus& s) {
@@ -243,9 +273,9 @@ std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult>
                               const BenchTiming& timing) {
   std::ostringstream md;
   md << "# Observer benchmark\n\n"
-     << "Config: `" << c.source << "`; gains: "
+     << "Config: `" << Utf8(c.source) << "`; gains: "
      << (c.gains == "shared" ? "shared (each scenario's controller gains)"
-                             : "tuned, from `" + c.gains + "`")
+                             : "tuned, from `" + Utf8(c.gains) + "`")
      << ". " << c.runs.size() << " runs on " << timing.threads << " thread"
      << (timing.threads == 1 ? "" : "s") << ": the main matrix in " << Short(timing.matrix_s)
      << " s, everything in " << Short(timing.total_s) << " s.\n\n"
@@ -260,8 +290,17 @@ std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult>
        << "T = " << Param(first.config.sim.T) << " s, Ts = " << Param(s.Ts)
        << " s, steady window t ≥ " << Param(s.steady_start) << " s, noise "
        << NoiseText(s.noise_std) << ", observer form " << kFormNames[static_cast<int>(s.form)]
-       << ", ω0 = " << Param(a.omega0[0]) << ", ωc = " << Param(a.omegac[0])
        << (a.tau_max ? ", actuator limits on" : "") << ".\n\n";
+    // Each variant runs with its own gains (tuned per observer, or set by
+    // the variant), so they are listed per variant, not once.
+    md << "Gains per variant [rad/s] (x / y / ψ where the channels differ):\n\n"
+       << "| variant | ω0 | ωc | ωd |\n|---|---|---|---|\n";
+    for (std::size_t v = 0; v < s.variants.size(); ++v) {
+      const AdrcOptions& g = c.runs[s.first_run + v].config.controller.adrc;
+      md << "| " << RowName(s.variants[v]) << " | " << PerChannel(g.omega0) << " | "
+         << PerChannel(g.omegac) << " | " << OmegadText(g) << " |\n";
+    }
+    md << "\n";
     md << "Max |e| over the steady window (Table 3 layout):\n\n| |";
     for (const char* col : kErrorColumns) md << " " << col << " |";
     md << "\n|---|---|---|---|\n";
@@ -391,7 +430,10 @@ void WriteBenchOutputs(const fs::path& dir, const BenchConfig& c,
   WriteResultsCsv(dir / "results.csv", c, results);
   if (!c.omega0_sweep.empty()) WriteSweepCsv(dir / "omega0_sweep.csv", c, results);
   if (!c.discretization.empty()) WriteDiscretizationCsv(dir / "discretization.csv", c, results);
-  WriteFileAtomically((dir / "bench.json").string(), Manifest(c, results, timing).dump(2) + "\n");
+  WriteFileAtomically(
+      (dir / "bench.json").string(),
+      Manifest(c, results, timing).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+          "\n");
   WriteFileAtomically((dir / "report.md").string(), FormatBenchReport(c, results, timing));
 }
 
