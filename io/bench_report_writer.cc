@@ -231,7 +231,7 @@ nlohmann::ordered_json Manifest(const BenchConfig& c, std::span<const BenchResul
 std::string BenchLogHeader() {
   std::string h;
   for (std::string_view name : kRunLogHeader) h.append(name).append(",");
-  return h + "f_x,f_y,f_n";
+  return h + "f_x,f_y,f_n,phat_x,phat_y,phat_n,vhat_x,vhat_y,vhat_n";
 }
 
 void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out) {
@@ -239,15 +239,17 @@ void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out) {
   std::string line;
   for (const StepSample& s : samples) {
     line.clear();
-    for (double x : ToRunLogRow(s)) {
-      AppendNumber(x, &line);
-      line += ',';
+    const RunLogRow row = ToRunLogRow(s);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) line += ',';
+      AppendNumber(row[c], &line);
     }
-    AppendNumber(s.f[0], &line);
-    line += ',';
-    AppendNumber(s.f[1], &line);
-    line += ',';
-    AppendNumber(s.f[2], &line);
+    // f, then the observer's first two states p̂, v̂ (SPEC §6) per channel.
+    for (const Eigen::Vector3d* v : {&s.f, &s.p_hat, &s.v_hat})
+      for (int i = 0; i < 3; ++i) {
+        line += ',';
+        AppendNumber((*v)[i], &line);
+      }
     line += '\n';
     out << line;
   }

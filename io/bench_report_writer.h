@@ -4,7 +4,7 @@
 //   DIR/report.md                  one Table-3-style table per scenario, the metric
 //                                  details, the studies
 //   DIR/results.csv                scenario,variant,channel,metric,value (the main runs)
-//   DIR/logs/<scenario>/<variant>.csv   the simulate log columns, then f_x,f_y,f_n
+//   DIR/logs/<scenario>/<variant>.csv   the simulate log columns, then f_*, phat_*, vhat_*
 //   DIR/bench.json                 manifest: scenarios, variants, windows, studies
 //   DIR/omega0_sweep.csv           variant,omega0,channel,max_steady_error
 //   DIR/discretization.csv         form,Ts,variant,channel,max_steady_error
@@ -25,7 +25,9 @@
 
 namespace usvtune {
 
-// The run-log header (io/run_log_writer.h) followed by f_x, f_y, f_n.
+// The run-log header (io/run_log_writer.h) followed by f_x, f_y, f_n (the
+// true total disturbance) and phat_*, vhat_* (the observer's position and
+// velocity estimates, earth-frame channel units: m, m, rad; m/s, m/s, rad/s).
 std::string BenchLogHeader();
 void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out);
 

@@ -110,7 +110,7 @@ TEST_F(CliBench, WritesTheDirectoryAndAgreesWithSimulate) {
     std::string a, b;
     std::getline(bench_log, a);
     std::getline(sim_log, b);
-    EXPECT_EQ(a, b + ",f_x,f_y,f_n");
+    EXPECT_EQ(a, b + ",f_x,f_y,f_n,phat_x,phat_y,phat_n,vhat_x,vhat_y,vhat_n");
     long rows = 0;
     while (std::getline(sim_log, b)) {
       ASSERT_TRUE(std::getline(bench_log, a));
@@ -134,6 +134,34 @@ TEST_F(CliBench, WritesTheDirectoryAndAgreesWithSimulate) {
   EXPECT_NE(report.find("## Scenario `calm`"), std::string::npos);
   EXPECT_NE(report.find("| ADRC1 (LESO) |"), std::string::npos);
   EXPECT_NE(report.find("| ADRC3 (HESO) |"), std::string::npos);
+}
+
+// The last six log columns are the observer's p̂ and v̂ (the paper's
+// Figs. 9-10): close to the true pose and earth-frame velocity once the
+// observer has converged, and p̂ is the estimate whose error the noise
+// gain measures.
+TEST_F(CliBench, LogsCarryThePositionAndVelocityEstimates) {
+  ASSERT_EQ(RunLine("bench --config bench.json --out out --no-plots --quiet").status, 0);
+  const CsvTable log = CsvTable::ReadFile(Work("out/logs/calm/HESO.csv").string());
+  const auto col = [&](const std::string& name) { return log.Numeric(name); };
+  const std::vector<double> t = col("t"), x = col("x"), y = col("y"), psi = col("psi"),
+                            u = col("u"), v = col("v"), r = col("r");
+  const std::vector<double> px = col("phat_x"), py = col("phat_y"), pn = col("phat_n"),
+                            vx = col("vhat_x"), vy = col("vhat_y"), vn = col("vhat_n");
+  ASSERT_EQ(px.size(), t.size());
+  double max_p = 0.0, max_v = 0.0, moved = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < 2.0) continue;
+    const double c = std::cos(psi[k]), s = std::sin(psi[k]);
+    max_p =
+        std::max({max_p, std::abs(px[k] - x[k]), std::abs(py[k] - y[k]), std::abs(pn[k] - psi[k])});
+    max_v = std::max({max_v, std::abs(vx[k] - (c * u[k] - s * v[k])),
+                      std::abs(vy[k] - (s * u[k] + c * v[k])), std::abs(vn[k] - r[k])});
+    moved = std::max(moved, std::abs(vx[k]));
+  }
+  EXPECT_LT(max_p, 1e-3);
+  EXPECT_LT(max_v, 2e-2);
+  EXPECT_GT(moved, 0.3);  // the surge speed of the paper reference, 0.5 m/s
 }
 
 TEST_F(CliBench, ResultsDoNotDependOnTheThreadCount) {
