@@ -35,8 +35,13 @@ PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.execu
 
 LOG_COLUMNS = ("t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,"
                "tauw_n,fhat_x,fhat_y,fhat_n,f_x,f_y,f_n").split(",")
+# The observer's position and velocity estimates, after f: the bench writes
+# them; a log without them (an older bench) still plots, without states_.
+STATE_COLUMNS = "phat_x,phat_y,phat_n,vhat_x,vhat_y,vhat_n".split(",")
 CHANNELS = ("x", "y", "psi")
 FIGURES = ("xy", "positions", "errors", "inputs", "estimates", "table3")
+# Scenarios of the fixtures whose logs lack STATE_COLUMNS.
+WITHOUT_STATES = {"paper_noise"}
 
 # Max |e| over the steady window per variant [x m, y m, psi rad], the
 # levels of benchmarks/RESULTS.md (paper scenario, started on the reference).
@@ -50,11 +55,11 @@ M_PLANT = (21.8 * 1.2, 13.8 * 1.2, 0.78 * 1.2)  # paper preset, masses x1.2
 M_NOMINAL = (21.8, 13.8, 0.78)
 
 
-def write_log(path, cols):
+def write_log(path, cols, states=True):
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    data = np.column_stack([cols[c] for c in LOG_COLUMNS])
-    np.savetxt(path, data, delimiter=",", fmt="%.17g", header=",".join(LOG_COLUMNS),
-               comments="")
+    names = LOG_COLUMNS + (STATE_COLUMNS if states else [])
+    data = np.column_stack([cols[c] for c in names])
+    np.savetxt(path, data, delimiter=",", fmt="%.17g", header=",".join(names), comments="")
 
 
 def synth_run(variant, t, noisy, unstable, rng, k):
@@ -107,9 +112,23 @@ def synth_run(variant, t, noisy, unstable, rng, k):
     n = len(t)
     if unstable:
         n = int(np.argmax(np.abs(e[2]) > math.pi)) + 1
+    u, v, r = np.gradient(eta[0], t), np.gradient(eta[1], t), np.gradient(eta[2], t)
+    vel = (np.cos(eta[2]) * u - np.sin(eta[2]) * v, np.sin(eta[2]) * u + np.cos(eta[2]) * v, r)
+    # Estimation errors: a start transient, a periodic part at the steady
+    # error's level, noise under noise.
+    phat, vhat = [], []
+    for c in range(3):
+        pe = 0.3 * amp[c] * np.sin(t + 0.2 * k) + 0.5 * np.exp(-w0 * t) * (1 + k)
+        ve = 1.5 * amp[c] * np.cos(t + 0.2 * k) + 4.0 * w0 * t * np.exp(-w0 * t)
+        if noisy:
+            pe = pe + 0.3 * 0.01 * rng.standard_normal(len(t))
+            ve = ve + 0.05 * rng.standard_normal(len(t))
+        phat.append(eta[c] + pe)
+        vhat.append(vel[c] + ve)
     cols = {"t": t, "x": eta[0], "y": eta[1], "psi": eta[2],
-            "u": np.gradient(eta[0], t), "v": np.gradient(eta[1], t),
-            "r": np.gradient(eta[2], t), "xd": xd, "yd": yd, "psid": psid,
+            "u": u, "v": v, "r": r, "xd": xd, "yd": yd, "psid": psid,
+            "phat_x": phat[0], "phat_y": phat[1], "phat_n": phat[2],
+            "vhat_x": vhat[0], "vhat_y": vhat[1], "vhat_n": vhat[2],
             "tau_x": tau[0], "tau_y": tau[1], "tau_n": tau[2],
             "tauw_x": 3 * np.sin(t), "tauw_y": 3 * np.sin(t - math.pi / 3),
             "tauw_n": np.sin(t) + 3, "fhat_x": fhat[0], "fhat_y": fhat[1], "fhat_n": fhat[2],
@@ -158,7 +177,8 @@ def make_fixture(d, scenarios, rows=401, T=100.0, studies=True, seed=1):
             "observer_form": "current", "vessel": "paper", "future_key": {"a": 1}})
         for k, v in enumerate(variants):
             cols = synth_run(v, t, noisy, v in unstable, rng, k)
-            write_log(os.path.join(d, "logs", name, v + ".csv"), cols)
+            write_log(os.path.join(d, "logs", name, v + ".csv"), cols,
+                      states=name not in WITHOUT_STATES)
             m = run_metrics(cols, steady_start, Ts, noisy, v not in unstable)
             for ch in CHANNELS:
                 for metric, value in m[ch].items():
@@ -249,6 +269,7 @@ class PlotBenchTest(unittest.TestCase):
 
     def expected(self):
         names = [f"{fig}_{s[0]}.png" for s in SMALL for fig in FIGURES]
+        names += [f"states_{s[0]}.png" for s in SMALL if s[0] not in WITHOUT_STATES]
         return names + ["omega0_sweep.png", "discretization.png"]
 
     def test_every_figure_is_a_nonblank_png(self):
@@ -289,7 +310,7 @@ class PlotBenchTest(unittest.TestCase):
         # Without the study tables, only the per-scenario figures; the old
         # figures directory is replaced as a whole, leaving no temporaries.
         self.assertEqual(sorted(os.listdir(os.path.join(d, "figures"))),
-                         sorted(f"{fig}_paper.png" for fig in FIGURES))
+                         sorted([f"{fig}_paper.png" for fig in FIGURES] + ["states_paper.png"]))
         self.assertEqual([n for n in os.listdir(d) if n.startswith(".")], [])
         # Made through a private temporary, the directory still gets the
         # permissions of any directory the user creates.
@@ -432,6 +453,119 @@ class PlotBenchTest(unittest.TestCase):
             [("LESO", "NLESO"), ("GESO", "NGESO"), ("HESO", "NHESO")])
         self.assertEqual(plot_bench.observer_pairs(["NHESO", "LESO", "HESO[1,2]", "HESO"]),
                          [("LESO",), ("HESO[1,2]",), ("HESO", "NHESO")])
+
+
+class FigureContentTest(unittest.TestCase):
+    """What the figures draw, checked on the matplotlib objects."""
+
+    @classmethod
+    def setUpClass(cls):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(SCRIPT)))
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import plot_bench
+        cls.pb, cls.plt = plot_bench, plt
+        cls.root = tempfile.mkdtemp(prefix="plot_bench_content_")
+        make_fixture(cls.root, SMALL, rows=201)
+        cls.scenarios, cls.sweep, cls.disc = plot_bench.read_bench(cls.root)
+        names = [v for s in cls.scenarios for v in s["variants"]]
+        cls.styles = plot_bench.Styles(list(dict.fromkeys(names)))
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.root, ignore_errors=True)
+
+    def on_reference(self, s):
+        """s with every run moved onto its reference but for a 1 mm ripple,
+        as the bench's paper scenario (started on the reference)."""
+        import copy
+        s = copy.deepcopy(s)
+        for run in s["runs"].values():
+            log = run["log"]
+            log["x"] = log["xd"] - 1e-3 * np.sin(log["t"])
+            log["y"] = log["yd"] - 1e-3 * np.cos(log["t"])
+        return s
+
+    def test_overlapping_paths_get_the_distance_panel(self):
+        paper = self.scenarios[0]
+        self.assertFalse(self.pb.paths_overlap(paper))  # the 10 m offset start
+        self.assertFalse(self.pb.channel_overlaps(paper, "y"))
+        fig = self.pb.figure_xy(self.plt, paper, self.styles)
+        self.assertEqual(len(fig.axes), 1)
+        self.plt.close(fig)
+        onref = self.on_reference(paper)
+        self.assertTrue(self.pb.paths_overlap(onref))
+        fig = self.pb.figure_xy(self.plt, onref, self.styles)
+        self.assertEqual(len(fig.axes), 2)
+        # One distance trace per run, on a log axis, each run's own values.
+        dist = fig.axes[1]
+        self.assertEqual(dist.get_yscale(), "log")
+        self.assertEqual(len(dist.get_lines()) - 1, len(onref["runs"]))  # + the unstable x
+        self.plt.close(fig)
+
+    def test_overlapping_channels_are_drawn_as_differences(self):
+        onref = self.on_reference(self.scenarios[0])
+        fig = self.pb.figure_positions(self.plt, onref, self.styles)
+        ax_x, ax_y, _ = fig.axes
+        self.assertIn("x_d", ax_x.get_ylabel())
+        self.assertIn("y_d", ax_y.get_ylabel())
+        # The stable runs' curves are the 1 mm ripple, not x itself.
+        for line in ax_x.get_lines()[:2]:
+            self.assertLess(np.max(np.abs(line.get_ydata())), 2e-3)
+        self.plt.close(fig)
+        fig = self.pb.figure_positions(self.plt, self.scenarios[0], self.styles)
+        self.assertNotIn("y_d", fig.axes[1].get_ylabel())  # 10 m off: y as it is
+        self.plt.close(fig)
+
+    def test_states_figure_draws_the_estimation_errors(self):
+        paper = self.scenarios[0]
+        self.assertTrue(self.pb.has_state_estimates(paper))
+        self.assertFalse(self.pb.has_state_estimates(self.scenarios[1]))
+        fig = self.pb.figure_states(self.plt, paper, self.styles)
+        self.assertEqual(len(fig.axes), 6)
+        # Row x, left: p-hat - p of every run, as the fixture made it.
+        lines = fig.axes[0].get_lines()
+        leso = paper["runs"]["LESO"]["log"]
+        err = leso["phat_x"] - leso["x"]
+        drawn = [ln for ln in lines if ln.get_color() == self.styles.color["LESO"]]
+        self.assertTrue(drawn)
+        np.testing.assert_allclose(drawn[0].get_ydata(), err[:len(drawn[0].get_ydata())])
+        # Row psi, right: v-hat - r.
+        drawn = [ln for ln in fig.axes[5].get_lines()
+                 if ln.get_color() == self.styles.color["LESO"]]
+        np.testing.assert_allclose(drawn[0].get_ydata(), (leso["vhat_n"] - leso["r"])[
+            :len(drawn[0].get_ydata())])
+        self.plt.close(fig)
+
+    def test_discretization_form_is_a_marker_and_dashes_mean_n_variants(self):
+        disc = [dict(r) for r in self.disc]
+        disc += [dict(r, variant="NHESO") for r in self.disc if r["variant"] == "HESO"]
+        fig = self.pb.figure_discretization(self.plt, disc, self.styles)
+        for ax in fig.axes[:3]:
+            for line in ax.get_lines():
+                if line.get_linestyle() == "None":
+                    continue  # the x of an undefined value
+                dashed = line.get_linestyle() == "--"
+                n_variant = line.get_color() == self.styles.color["NHESO"]
+                self.assertEqual(dashed, n_variant)
+            markers = {ln.get_marker() for ln in ax.get_lines() if ln.get_linestyle() != "None"}
+            self.assertEqual(markers, {"o", "^"})  # current, predictive
+        self.plt.close(fig)
+
+    def test_true_f_is_drawn_over_noisy_estimates(self):
+        for s in self.scenarios:
+            fig = self.pb.figure_estimates(self.plt, s, self.styles)
+            ax = fig.axes[0]
+            true_f = [ln for ln in ax.get_lines() if ln.get_color() == "black"]
+            est = [ln for ln in ax.get_lines() if ln.get_color() != "black"]
+            self.assertEqual(len(true_f), 1)
+            top = max(ln.get_zorder() for ln in est)
+            if s["noisy"]:
+                self.assertGreater(true_f[0].get_zorder(), top, s["name"])
+            else:
+                self.assertLess(true_f[0].get_zorder(), top, s["name"])
+            self.plt.close(fig)
 
 
 def main(argv):

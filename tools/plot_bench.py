@@ -7,12 +7,18 @@ Reads DIR/bench.json, DIR/results.csv, DIR/logs/<scenario>/<variant>.csv and,
 when present, DIR/omega0_sweep.csv and DIR/discretization.csv (the layout is
 in docs/cli_reference.md, "Bench figures"). Writes DIR/figures/*.png:
 
-    xy_<s>.png         XY trajectory against the reference (paper Fig. 3)
-    positions_<s>.png  x, y, psi against time (Fig. 4)
+    xy_<s>.png         XY trajectory against the reference (paper Fig. 3); when
+                       the paths overlap at that scale, beside it each run's
+                       distance from the reference against time
+    positions_<s>.png  x, y, psi against time (Fig. 4); a channel whose runs
+                       overlap at that scale shows eta - r instead
     errors_<s>.png     tracking errors per channel, every variant (Figs. 5-7)
     inputs_<s>.png     control inputs tau_x, tau_y, tau_n (Fig. 8)
     estimates_<s>.png  f-hat against the true f, each observer beside its
-                       noise-reducing form (Figs. 9-11)
+                       noise-reducing form (Fig. 11)
+    states_<s>.png     the position and velocity estimates p-hat, v-hat as
+                       errors against the true p, v (Figs. 9-10; when the
+                       logs carry phat_*, vhat_*)
     table3_<s>.png     the Table 3 metric per variant and channel
     omega0_sweep.png   the omega0 sweep (when omega0_sweep.csv is present)
     discretization.png current vs predictive forms over Ts (when
@@ -51,6 +57,12 @@ F_COL = {"x": "f_x", "y": "f_y", "psi": "f_n"}
 FHAT_COL = {"x": "fhat_x", "y": "fhat_y", "psi": "fhat_n"}
 F_UNIT = {"x": r"m/s$^2$", "y": r"m/s$^2$", "psi": r"rad/s$^2$"}
 REF_COL = {"x": "xd", "y": "yd", "psi": "psid"}
+PHAT_COL = {"x": "phat_x", "y": "phat_y", "psi": "phat_n"}
+VHAT_COL = {"x": "vhat_x", "y": "vhat_y", "psi": "vhat_n"}
+VEL_UNIT = {"x": "m/s", "y": "m/s", "psi": "rad/s"}
+# Traces that stay within this fraction of their channel's range of the
+# reference are one line at that scale: the figures then draw eta - r.
+OVERLAP = 0.01
 
 LOG_COLUMNS = ("t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,"
                "tauw_n,fhat_x,fhat_y,fhat_n,f_x,f_y,f_n").split(",")
@@ -67,6 +79,9 @@ CUSTOM_COLORS = ("#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#000080",
                  "#808000", "#800000", "#008080")
 REFERENCE_STYLE = dict(color="black", linestyle=":", linewidth=1.6)
 TRUE_F_STYLE = dict(color="black", linestyle="-", linewidth=2.2, zorder=1)
+# Under noise the estimates are bands that would hide a true f beneath
+# them: it goes on top, thin.
+TRUE_F_ON_TOP_STYLE = dict(color="black", linestyle="-", linewidth=1.1, zorder=6)
 STEADY_SHADE = dict(color="0.90", zorder=0, linewidth=0)
 
 DPI = 150
@@ -485,10 +500,45 @@ def start_window(s):
     return min(max([10.0] + [1.25 * f for f in fails]), s["steady_start"], t_end_of(s))
 
 
-def figure_xy(plt, s, styles):
-    """Paper Fig. 3: north x up, east y to the right, equal scale."""
+def channel_overlaps(s, ch):
+    """True when every stable run stays within OVERLAP of the channel's
+    range from the reference: its trace and the reference are one line."""
     import numpy as np
     first = longest_log(s["runs"].values())
+    stable = [r["log"] for r in s["runs"].values() if r["stable"]]
+    if not stable:
+        return False
+    vals = [first[REF_COL[ch]]] + [log[ch] for log in stable]
+    vals = [v[np.isfinite(v)] for v in vals]
+    span = max(float(np.concatenate(vals).max() - np.concatenate(vals).min()), 1e-12)
+    dev = max(float(np.nanmax(np.abs(log[ch] - log[REF_COL[ch]]))) for log in stable)
+    return dev < OVERLAP * span
+
+
+def planar_distance(log):
+    import numpy as np
+    return np.hypot(log["x"] - log["xd"], log["y"] - log["yd"])
+
+
+def paths_overlap(s):
+    """True when every stable path stays within OVERLAP of the path's extent
+    from the reference: the XY figure alone would show one line."""
+    import numpy as np
+    first = longest_log(s["runs"].values())
+    stable = [r["log"] for r in s["runs"].values() if r["stable"]]
+    if not stable:
+        return False
+    extent = max(float(np.ptp(first["xd"])), float(np.ptp(first["yd"])), 1e-12)
+    return max(float(np.nanmax(planar_distance(log))) for log in stable) < OVERLAP * extent
+
+
+def figure_xy(plt, s, styles):
+    """Paper Fig. 3: north x up, east y to the right, equal scale. When the
+    paths overlap at that scale, a second panel shows each run's distance
+    from the reference against time (log scale), which tells them apart."""
+    import numpy as np
+    first = longest_log(s["runs"].values())
+    overlap = paths_overlap(s)
     # Extent of the reference and the stable runs: a diverged run is clipped.
     runs = [r["log"] for r in s["runs"].values() if r["stable"]] or [first]
     east = np.concatenate([first["yd"]] + [r["y"] for r in runs])
@@ -501,8 +551,9 @@ def figure_xy(plt, s, styles):
     ax_h = 6.0
     ax_w = min(max(ax_h * (e_hi - e_lo) / (n_hi - n_lo), 4.5), 11.0)
     fig_w, fig_h = ax_w + 1.6, ax_h + 1.7
-    fig = new_figure(plt, max(fig_w, 7.0), fig_h, f'XY trajectory, scenario "{s["name"]}"')
-    fig_w = max(fig_w, 7.0)
+    side_w = 5.5 if overlap else 0.0
+    fig_w = max(fig_w, 7.0) + side_w
+    fig = new_figure(plt, fig_w, fig_h, f'XY trajectory, scenario "{s["name"]}"')
     ax = fig.add_axes([1.1 / fig_w, 0.7 / fig_h, ax_w / fig_w, ax_h / fig_h])
     handles, labels = [], []
     (h,) = ax.plot(*path_points(first["yd"], first["xd"]), **REFERENCE_STYLE, zorder=4)
@@ -526,6 +577,28 @@ def figure_xy(plt, s, styles):
     # Inside the axes: the equal scale leaves room beside a path, and a
     # narrow figure has no width for a legend row.
     ax.legend(handles, labels, loc="best", fontsize=8, framealpha=0.9)
+    if overlap:
+        az = fig.add_axes([(fig_w - side_w + 0.9) / fig_w, 0.7 / fig_h,
+                           (side_w - 1.2) / fig_w, ax_h / fig_h])
+        floor = math.inf
+        for v, run in s["runs"].items():
+            log, st = run["log"], styles.line(v)
+            tt, env = bucket_max(log["t"], planar_distance(log), 400)
+            az.plot(tt, env, **st)
+            pos = env[(env > 0) & np.isfinite(env)]
+            if run["stable"] and len(pos):
+                floor = min(floor, float(np.median(pos)))
+            if not run["stable"]:
+                mark_failure(az, tt, env, st)
+        log_axis(az, "y")
+        if math.isfinite(floor):
+            az.set_ylim(bottom=floor / 10)
+        time_axis(az, t_end_of(s))
+        az.set_xlabel("t [s]")
+        az.set_ylabel(r"$\sqrt{(x - x_d)^2 + (y - y_d)^2}$ [m]")
+        az.grid(True, which="both", alpha=0.3)
+        az.set_title("the paths overlap at the left's scale:\n"
+                     "distance from the reference (max per slice)", fontsize=9)
     return fig
 
 
@@ -539,19 +612,24 @@ def figure_positions(plt, s, styles):
     for ax, ch in zip(axes, CHANNELS):
         shade = shade_steady(ax, s, t_end)
         first = longest_log(s["runs"].values())
-        lim = run_limits(s, lambda r: r["log"][ch])
+        # Runs that sit on the reference at this scale are drawn as η − r,
+        # the reference then the zero line.
+        diff = channel_overlaps(s, ch)
+
+        def value(log):
+            return log[ch] - log[REF_COL[ch]] if diff else log[ch]
+        lim = run_limits(s, lambda r: value(r["log"]))
         for v, run in s["runs"].items():
             log, st = run["log"], styles.line(v)
-            (h,) = ax.plot(*minmax_downsample(log["t"], log[ch]), **st)
+            (h,) = ax.plot(*minmax_downsample(log["t"], value(log)), **st)
             if not run["stable"]:
-                mark_failure(ax, log["t"], log[ch], st, lim)
+                mark_failure(ax, log["t"], value(log), st, lim)
             if ch == "x":
                 handles.append(h)
                 labels.append(variant_label(v, run))
-        (h,) = ax.plot(*minmax_downsample(first["t"], first[REF_COL[ch]]), **REFERENCE_STYLE,
-                       zorder=4)
+        ref = 0 * first["t"] if diff else first[REF_COL[ch]]
+        (h,) = ax.plot(*minmax_downsample(first["t"], ref), **REFERENCE_STYLE, zorder=4)
         if lim:
-            ref = first[REF_COL[ch]]
             ax.set_ylim(min(lim[0], float(ref.min())), max(lim[1], float(ref.max())))
         if ch == "x":
             handles.append(h)
@@ -559,7 +637,12 @@ def figure_positions(plt, s, styles):
             if shade is not None:
                 handles.append(shade)
                 labels.append(f"steady window (t ≥ {s['steady_start']:g} s)")
-        ax.set_ylabel(f"${CH_LABEL[ch]}$ [{POS_UNIT[ch]}]")
+        name = CH_LABEL[ch]
+        ax.set_ylabel(f"${name} - {name}_d$ [{POS_UNIT[ch]}]" if diff
+                      else f"${name}$ [{POS_UNIT[ch]}]")
+        if diff:
+            ax.set_title(f"${name}$ overlaps its reference at full scale: "
+                         f"${name} - {name}_d$ shown", fontsize=9)
         ax.grid(True, alpha=0.3)
         time_axis(ax, t_end)
     axes[-1].set_xlabel("t [s]")
@@ -714,11 +797,12 @@ def observer_pairs(variants):
 
 
 def figure_estimates(plt, s, styles):
-    """Paper Figs. 9-11: f-hat against the true total disturbance f.
+    """Paper Fig. 11: f-hat against the true total disturbance f.
 
-    The true f is drawn first and wide, each estimate over it: under noise
-    each curve is a band, and the N-form's narrower band then shows on top
-    of its base variant's.
+    Without noise the true f is drawn first and wide, each estimate over
+    it. Under noise each estimate is a band, the N-form's narrower band on
+    top of its base variant's, and the true f goes on top of both, thin, so
+    that the bands do not hide it.
     """
     import numpy as np
     cols = observer_pairs(s["variants"])
@@ -743,7 +827,7 @@ def figure_estimates(plt, s, styles):
                 shade_steady(ax, s, t_end)
             ref_log = longest_log(runs)
             (h,) = ax.plot(*minmax_downsample(ref_log["t"], ref_log[F_COL[ch]]),
-                           **TRUE_F_STYLE)
+                           **(TRUE_F_ON_TOP_STYLE if s["noisy"] else TRUE_F_STYLE))
             handles["f"], labels["f"] = h, "true f"
             fitted = []
             for v, run in zip(group, runs):
@@ -773,6 +857,75 @@ def figure_estimates(plt, s, styles):
                          "the start transient may be clipped", ha="center", fontsize=9)
     order = [v for group in cols for v in group] + ["f"]
     bottom_legend(fig, [handles[k] for k in order], [labels[k] for k in order])
+    return fig
+
+
+def has_state_estimates(s):
+    return all(all(c in r["log"] for c in list(PHAT_COL.values()) + list(VHAT_COL.values()))
+               for r in s["runs"].values())
+
+
+def true_velocity(log, ch):
+    """The earth-frame velocity of channel ch, what v-hat estimates:
+    (x, y)' = R(psi) (u, v), psi' = r."""
+    import numpy as np
+    if ch == "psi":
+        return log["r"]
+    c, sn = np.cos(log["psi"]), np.sin(log["psi"])
+    return c * log["u"] - sn * log["v"] if ch == "x" else sn * log["u"] + c * log["v"]
+
+
+def figure_states(plt, s, styles):
+    """Paper Figs. 9-10: the position and velocity estimates p-hat, v-hat.
+
+    Drawn as errors p-hat - p and v-hat - v: an estimate and its true value
+    are one line at their own scale (the defect of drawing them as they
+    are), while the errors tell the variants apart. y-axes are fitted to
+    the steady window.
+    """
+    import numpy as np
+    fig = new_figure(plt, 13, 9.0, "Observer state estimates against the true states, "
+                                   f'scenario "{s["name"]}"' +
+                     (" (measurement noise)" if s["noisy"] else ""))
+    axes = fig.subplots(3, 2, sharex=True)
+    fig.subplots_adjust(left=0.08, right=0.98, top=0.90, bottom=0.13, hspace=0.15,
+                        wspace=0.22)
+    t_end, t0 = t_end_of(s), s["steady_start"]
+    handles, labels = [], []
+    for i, ch in enumerate(CHANNELS):
+        for j, (col, truth, unit, what) in enumerate((
+                (PHAT_COL[ch], lambda log: log[ch], POS_UNIT[ch], "p"),
+                (VHAT_COL[ch], lambda log: true_velocity(log, ch), VEL_UNIT[ch], "v"))):
+            ax = axes[i, j]
+            shade_steady(ax, s, t_end)
+            steady = []
+            for v, run in draw_order(s, lambda log: log[col] - truth(log)):
+                log, st = run["log"], dict(styles.line(v), zorder=2)
+                err = log[col] - truth(log)
+                (h,) = ax.plot(*minmax_downsample(log["t"], err, 800), **st)
+                if not run["stable"]:
+                    mark_failure(ax, log["t"], err, st)
+                if i == 0 and j == 0:
+                    handles.append((s["variants"].index(v), h, variant_label(v, run)))
+                w = log["t"] >= t0
+                if run["stable"] and np.count_nonzero(w) > 1:
+                    steady.append(err[w])
+            lim = robust_limits(steady, 0.0, 100.0)
+            if lim:
+                ax.set_ylim(*lim)
+            time_axis(ax, t_end)
+            ax.grid(True, alpha=0.3)
+            name = CH_LABEL[ch]
+            ax.set_ylabel(f"$\\hat {what}_{{{name}}} - {what}_{{{name}}}$ [{unit}]")
+            if i == 0:
+                ax.set_title("position estimate error" if j == 0 else
+                             "velocity estimate error (earth frame)", fontsize=10)
+            if i == 2:
+                ax.set_xlabel("t [s]")
+    handles.sort(key=lambda e: e[0])
+    fig.text(0.5, 0.935, f"y-axes fitted to the steady window (t ≥ {t0:g} s, shaded); "
+                         "the start transient may be clipped", ha="center", fontsize=9)
+    bottom_legend(fig, [e[1] for e in handles], [e[2] for e in handles])
     return fig
 
 
@@ -912,11 +1065,12 @@ def figure_discretization(plt, disc, styles):
     fig.subplots_adjust(left=0.06, right=0.98, top=0.87, bottom=0.27, wspace=0.25)
     variants = list(dict.fromkeys(r["variant"] for r in disc))
     forms = list(dict.fromkeys(r["form"] for r in disc))
+    # The form is the marker; the line style keeps its meaning of every
+    # figure (dashed: an N-variant), the colour the variant.
     form_style = {}
     for k, form in enumerate(forms):
-        form_style[form] = [dict(linestyle="-", marker="o"), dict(linestyle="--", marker="s"),
-                            dict(linestyle=":", marker="^"),
-                            dict(linestyle="-.", marker="D")][k % 4]
+        form_style[form] = [dict(marker="o"), dict(marker="^", markersize=7),
+                            dict(marker="D"), dict(marker="v", markersize=7)][k % 4]
     for ax, ch in zip(axes, CHANNELS):
         rows = [r for r in disc if r["channel"] == ch]
         good = [r["max_steady_error"] for r in rows
@@ -929,8 +1083,9 @@ def figure_discretization(plt, disc, styles):
                 if not pts:
                     continue
                 e = [p[1] if math.isfinite(p[1]) and p[1] > 0 else math.nan for p in pts]
-                ax.plot([p[0] for p in pts], e, color=styles.color[v], linewidth=1.3,
-                        markersize=5, **form_style[form])
+                st = styles.line(v)
+                ax.plot([p[0] for p in pts], e, color=st["color"], linestyle=st["linestyle"],
+                        linewidth=1.3, **dict(dict(markersize=5), **form_style[form]))
                 bad = [p[0] for p in pts if not (math.isfinite(p[1]) and p[1] > 0)]
                 if bad:
                     ax.plot(bad, [lo * 1.5] * len(bad), marker="x", linestyle="none",
@@ -944,13 +1099,15 @@ def figure_discretization(plt, disc, styles):
         ax.set_ylabel(f"max $|e_{{{CH_LABEL[ch]}}}|$ [{POS_UNIT[ch]}]")
         ax.set_title(f"$e_{{{CH_LABEL[ch]}}}$", fontsize=11)
         ax.grid(True, which="both", alpha=0.3)
-    handles = [Line2D([], [], color=styles.color[v], linewidth=2.5) for v in variants]
-    handles += [Line2D([], [], color="0.3", **form_style[f]) for f in forms]
+    handles = [Line2D([], [], color=styles.color[v], linewidth=2.5,
+                      linestyle=styles.line(v)["linestyle"]) for v in variants]
+    handles += [Line2D([], [], color="0.3", linestyle="none", **form_style[f]) for f in forms]
     labels = variants + [f'form "{f}"' for f in forms]
     bottom_legend(fig, handles, labels)
     fig.legends[-1].set_bbox_to_anchor((0.5, 0.05))
-    fig.text(0.5, 0.02, "colour: variant; line style and marker: observer form; "
-                        "x at the bottom: unstable or undefined", ha="center", fontsize=9)
+    fig.text(0.5, 0.02, "colour: variant (dashed: N-variant, as in every figure); marker: "
+                        "observer form; x at the bottom: unstable or undefined",
+             ha="center", fontsize=9)
     return fig
 
 
@@ -973,6 +1130,8 @@ def draw_all(scenarios, sweep, disc, out_dir, processes):
                          ("errors", figure_errors), ("inputs", figure_inputs),
                          ("estimates", figure_estimates), ("table3", figure_table3)):
             jobs.append((f"{stem}_{s['name']}.png", fn, s))
+        if has_state_estimates(s):
+            jobs.append((f"states_{s['name']}.png", figure_states, s))
     if sweep:
         jobs.append(("omega0_sweep.png", figure_sweep, sweep))
     if disc:
