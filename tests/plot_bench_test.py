@@ -524,18 +524,23 @@ class FigureContentTest(unittest.TestCase):
         self.assertFalse(self.pb.has_state_estimates(self.scenarios[1]))
         fig = self.pb.figure_states(self.plt, paper, self.styles)
         self.assertEqual(len(fig.axes), 6)
-        # Row x, left: p-hat - p of every run, as the fixture made it.
-        lines = fig.axes[0].get_lines()
         leso = paper["runs"]["LESO"]["log"]
-        err = leso["phat_x"] - leso["x"]
-        drawn = [ln for ln in lines if ln.get_color() == self.styles.color["LESO"]]
-        self.assertTrue(drawn)
-        np.testing.assert_allclose(drawn[0].get_ydata(), err[:len(drawn[0].get_ydata())])
-        # Row psi, right: v-hat - r.
-        drawn = [ln for ln in fig.axes[5].get_lines()
-                 if ln.get_color() == self.styles.color["LESO"]]
-        np.testing.assert_allclose(drawn[0].get_ydata(), (leso["vhat_n"] - leso["r"])[
-            :len(drawn[0].get_ydata())])
+
+        def drawn(ax):
+            lines = [ln for ln in ax.get_lines() if ln.get_color() == self.styles.color["LESO"]]
+            self.assertEqual(len(lines), 1)
+            self.assertEqual(ax.get_yscale(), "log")
+            return lines[0]
+        # Row x, left: |p-hat - p| of every run, as the fixture made it.
+        _, env = self.pb.bucket_max(leso["t"], leso["phat_x"] - leso["x"], 400)
+        np.testing.assert_allclose(drawn(fig.axes[0]).get_ydata(), env)
+        # Row psi, right: |v-hat - r|; row y, right: against the earth-frame
+        # velocity sin(psi) u + cos(psi) v.
+        _, env = self.pb.bucket_max(leso["t"], leso["vhat_n"] - leso["r"], 400)
+        np.testing.assert_allclose(drawn(fig.axes[5]).get_ydata(), env)
+        vy = np.sin(leso["psi"]) * leso["u"] + np.cos(leso["psi"]) * leso["v"]
+        _, env = self.pb.bucket_max(leso["t"], leso["vhat_y"] - vy, 400)
+        np.testing.assert_allclose(drawn(fig.axes[3]).get_ydata(), env)
         self.plt.close(fig)
 
     def test_discretization_form_is_a_marker_and_dashes_mean_n_variants(self):

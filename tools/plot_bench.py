@@ -878,10 +878,11 @@ def true_velocity(log, ch):
 def figure_states(plt, s, styles):
     """Paper Figs. 9-10: the position and velocity estimates p-hat, v-hat.
 
-    Drawn as errors p-hat - p and v-hat - v: an estimate and its true value
-    are one line at their own scale (the defect of drawing them as they
-    are), while the errors tell the variants apart. y-axes are fitted to
-    the steady window.
+    Drawn as the size of their errors, |p-hat - p| and |v-hat - v| (max per
+    slice, log scale): an estimate and its true value are one line at their
+    own scale, while the errors of the variants differ by decades. An
+    envelope, not the signal: under noise the signal is a band whose
+    drawing costs many times more and hides the variants beneath it.
     """
     import numpy as np
     fig = new_figure(plt, 13, 9.0, "Observer state estimates against the true states, "
@@ -890,42 +891,41 @@ def figure_states(plt, s, styles):
     axes = fig.subplots(3, 2, sharex=True)
     fig.subplots_adjust(left=0.08, right=0.98, top=0.90, bottom=0.13, hspace=0.15,
                         wspace=0.22)
-    t_end, t0 = t_end_of(s), s["steady_start"]
-    handles, labels = [], []
+    t_end = t_end_of(s)
+    handles = []
     for i, ch in enumerate(CHANNELS):
         for j, (col, truth, unit, what) in enumerate((
                 (PHAT_COL[ch], lambda log: log[ch], POS_UNIT[ch], "p"),
                 (VHAT_COL[ch], lambda log: true_velocity(log, ch), VEL_UNIT[ch], "v"))):
             ax = axes[i, j]
             shade_steady(ax, s, t_end)
-            steady = []
-            for v, run in draw_order(s, lambda log: log[col] - truth(log)):
-                log, st = run["log"], dict(styles.line(v), zorder=2)
-                err = log[col] - truth(log)
-                (h,) = ax.plot(*minmax_downsample(log["t"], err, 800), **st)
+            floor = math.inf
+            for v, run in s["runs"].items():
+                log, st = run["log"], styles.line(v)
+                tt, env = bucket_max(log["t"], log[col] - truth(log), 400)
+                (h,) = ax.plot(tt, env, **st)
                 if not run["stable"]:
-                    mark_failure(ax, log["t"], err, st)
+                    mark_failure(ax, tt, env, st)
                 if i == 0 and j == 0:
-                    handles.append((s["variants"].index(v), h, variant_label(v, run)))
-                w = log["t"] >= t0
-                if run["stable"] and np.count_nonzero(w) > 1:
-                    steady.append(err[w])
-            lim = robust_limits(steady, 0.0, 100.0)
-            if lim:
-                ax.set_ylim(*lim)
+                    handles.append((h, variant_label(v, run)))
+                pos = env[(tt >= s["steady_start"]) & (env > 0) & np.isfinite(env)]
+                if run["stable"] and len(pos):
+                    floor = min(floor, float(np.median(pos)))
+            log_axis(ax, "y")
+            if math.isfinite(floor):
+                ax.set_ylim(bottom=floor / 10)
             time_axis(ax, t_end)
-            ax.grid(True, alpha=0.3)
+            ax.grid(True, which="both", alpha=0.3)
             name = CH_LABEL[ch]
-            ax.set_ylabel(f"$\\hat {what}_{{{name}}} - {what}_{{{name}}}$ [{unit}]")
+            ax.set_ylabel(f"$|\\hat {what}_{{{name}}} - {what}_{{{name}}}|$ [{unit}]")
             if i == 0:
                 ax.set_title("position estimate error" if j == 0 else
                              "velocity estimate error (earth frame)", fontsize=10)
             if i == 2:
                 ax.set_xlabel("t [s]")
-    handles.sort(key=lambda e: e[0])
-    fig.text(0.5, 0.935, f"y-axes fitted to the steady window (t ≥ {t0:g} s, shaded); "
-                         "the start transient may be clipped", ha="center", fontsize=9)
-    bottom_legend(fig, [e[1] for e in handles], [e[2] for e in handles])
+    fig.text(0.5, 0.935, "max of the error's size per slice, log scale; steady window "
+                         f"(t ≥ {s['steady_start']:g} s) shaded", ha="center", fontsize=9)
+    bottom_legend(fig, [e[0] for e in handles], [e[1] for e in handles])
     return fig
 
 
