@@ -106,7 +106,9 @@ int Plot(const fs::path& dir) {
                  "(Debian: python3-matplotlib); figures skipped, everything else is written\n";
     return kExitOk;
   }
-  const int status = RunProcess({*python, script, dir.string()}, false);
+  // --quiet: the script would list the figures under the staging
+  // directory's name, which is gone once the run is swapped in.
+  const int status = RunProcess({*python, script, "--quiet", dir.string()}, false);
   if (StopSignals::stop_requested()) return kExitFailure;
   if (status != 0) {
     std::cerr << "usvtune bench: error: the plot script " << script << " failed (exit status "

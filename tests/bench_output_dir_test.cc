@@ -166,6 +166,21 @@ TEST_F(BenchOutputDir, ASignalDuringThePlotStopsTheChildAndKeepsTheOldDirectory)
   EXPECT_FALSE(fs::exists(Work("out.tmp-" + std::to_string(pid))));
 }
 
+// The figures are drawn into the staging directory and swapped in with the
+// rest; the script's list of files (under the staging name) is not shown.
+TEST_F(BenchOutputDir, FiguresArePartOfTheSwappedRunAndQuietMeansQuiet) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no /usr/bin/python3 with matplotlib";
+  const Result r = RunLine("bench -c one.json -o out -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+  for (const char* f : {"xy_calm.png", "states_calm.png", "table3_calm.png"})
+    EXPECT_TRUE(fs::is_regular_file(Work("out/figures") / f)) << f;
+  EXPECT_EQ(WorkFiles(),
+            (std::vector<std::string>{"one.json", "out", "scenario.json", "two.json"}));
+}
+
 TEST_F(BenchOutputDir, AnInputInsideTheOutputDirectoryExits2BeforeAnyWork) {
   ASSERT_EQ(RunLine("bench -c one.json -o out --no-plots -q").status, 0);
   const std::string manifest = Slurp(Work("out/bench.json"));
