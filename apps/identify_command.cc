@@ -79,7 +79,8 @@ Subcommand AddIdentifyCommand(CLI::App& parent) {
   auto flags = std::make_shared<IdentifyFlags>();
   CLI::App* cmd = parent.add_subcommand(
       "identify",
-      "Identify the hull parameters m11 … Nrr (SPEC §9) from logged data: multiple-shooting "
+      "Identify the hull parameters m11 … Nrr (equations.md §13) from logged data: "
+      "multiple-shooting "
       "output error in Ceres, std, 95% intervals and correlations, hold-out validation.");
   cmd->add_option("-l,--log", flags->logs,
                   "Log CSV with t,tau_x,tau_y,tau_n and x,y,psi and/or u,v,r (a `simulate --out` "

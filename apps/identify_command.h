@@ -1,4 +1,4 @@
-// `usvtune identify`: hull parameters from logged data (SPEC §9). Reads the
+// `usvtune identify`: hull parameters from logged data (equations.md §13). Reads the
 // log CSVs (io/identification_log_reader.h) and the ident.json config
 // (io/ident_config_reader.h), runs the multiple-shooting Ceres fit of
 // optimizers/hull_identifier.h on all logs jointly, prints a parameter

@@ -38,7 +38,7 @@ Subcommand AddSimulateCommand(CLI::App& parent) {
   auto flags = std::make_shared<SimulateFlags>();
   CLI::App* cmd = parent.add_subcommand(
       "simulate",
-      "Run one simulation of a config: the closed loop of SPEC §6 (or an open-loop input), "
+      "Run one simulation of a config: the closed loop of equations.md §9 (or an open-loop input), "
       "once, with the metrics of the run summary.");
   cmd->add_option("-c,--config", flags->config,
                   "JSON scenario config (docs/config_reference.md), e.g. configs/paper.json")

@@ -220,8 +220,9 @@ Subcommand AddTuneCommand(CLI::App& parent) {
   auto flags = std::make_shared<TuneFlags>();
   CLI::App* cmd = parent.add_subcommand(
       "tune",
-      "Tune omega0, omegac (and omegad) of each observer variant: the SPEC §7 cost over the "
-      "config's scenario set, a global NLopt search, then a local polish (SPEC §8).");
+      "Tune omega0, omegac (and omegad) of each observer variant: the equations.md §11 cost over "
+      "the "
+      "config's scenario set, a global NLopt search, then a local polish (equations.md §12).");
   cmd->add_option("-c,--config", flags->config,
                   "JSON tune config: a scenario config plus a \"tune\" section "
                   "(docs/config_reference.md), e.g. configs/tune_paper.json")
@@ -265,11 +266,6 @@ int RunTune(const TuneFlags& flags) {
     config = LoadTuneConfigFile(flags.config, flags.sets);
     if (!flags.variants.empty()) {
       config->variants = ParseVariantList(flags.variants);
-      for (std::size_t i = 0; i < config->variants.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-          if (config->variants[j] == config->variants[i])
-            throw ConfigError(std::string("--variants: \"") + ObserverName(config->variants[i]) +
-                              "\" is listed twice in \"" + flags.variants + "\"");
     }
     std::string why;
     if (!config->cost.IsValid(&why) || !config->robust.IsValid(&why) ||

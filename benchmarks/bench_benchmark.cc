@@ -2,8 +2,8 @@
 // files: the main matrix (6 variants × 5 scenarios plus the harmonic
 // study's HESO[1+2] on two of them, samples recorded and reduced to the
 // bench metrics) on 1 and 2 threads, the same with every log formatted as
-// CSV in memory, and the studies (ω0 sweep, discretization). Target
-// (issue 5): the whole matrix under 3 s on this machine's two cores.
+// CSV in memory, and the studies (ω0 sweep, discretization). Target: the
+// whole matrix under 3 s on two cores, so that a bench is interactive.
 #include <benchmark/benchmark.h>
 
 #include <sstream>

@@ -1,4 +1,4 @@
-// The observer benchmark engine behind `usvtune bench` (issue 5): a list of
+// The observer benchmark engine behind `usvtune bench`: a list of
 // closed-loop runs (variants × scenarios, and the studies' extra runs),
 // simulated on std::thread workers, each reduced to the per-channel
 // benchmark metrics:
@@ -8,7 +8,7 @@
 //   peak_tau_1s                                core/observer_metrics.h
 //
 // f̂ − f uses the simulator's true total disturbance f = η̈ − b0 U
-// (StepSample::f, SPEC §5–§6); the noise gain uses the position estimate p̂
+// (StepSample::f, equations.md §6–§8); the noise gain uses the position estimate p̂
 // against the true position and the scenario's noise σ.
 //
 // Results come back in the order of the runs whatever the thread count:

@@ -1,9 +1,9 @@
 // Cost evaluations per second (optimizers/cost.h, robust_cost.h): one
 // configs/tune_paper.json-like scenario (T = 100 s, 10,000 steps), and a
 // 9-scenario robust set like configs/tune_robust.json (T = 50 s, JONSWAP
-// waves, noise, masses 0.8–1.3) with 1 and 2 threads. Issue 3's target:
-// 2,000 evaluations of one variant on tune_paper in under 6 s, i.e.
-// ≥ 333 evaluations/s.
+// waves, noise, masses 0.8–1.3) with 1 and 2 threads. Target: 2,000
+// evaluations of one variant on tune_paper in under 6 s (≥ 333
+// evaluations/s), so that a tune of all six variants takes about a minute.
 #include <benchmark/benchmark.h>
 
 #include "core/paper_scenario.h"

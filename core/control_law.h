@@ -1,4 +1,4 @@
-// Bandwidth-parameterized ADRC law, eqs. (31)–(32) with (21), SPEC §5:
+// Bandwidth-parameterized ADRC law, eqs. (31)–(32) with (21), equations.md §6:
 //
 //   u0 = r̈ + Kp (r − p̂) + Kd (ṙ − v̂),   Kp = ωc²,  Kd = 2 ωc
 //   U  = (u0 − f̂) / b0

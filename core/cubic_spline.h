@@ -1,5 +1,5 @@
 // An interpolating cubic spline through (t_i, y_i), y ∈ R³, with its first
-// and second derivatives: the tabulated reference of SPEC §4 ("a CSV of
+// and second derivatives: the tabulated reference of equations.md §5 ("a CSV of
 // (t, x_d, y_d, ψ_d) with derivatives from a smooth spline").
 //
 // Not-a-knot end conditions (the third derivative is continuous at t_1 and

@@ -1,5 +1,5 @@
 // Environmental disturbance τ_w(t, η, ν): a sum of body-frame generalized
-// forces (SPEC §2). Each term is a plain spec; DisturbanceSum compiles a list
+// forces (equations.md §3). Each term is a plain spec; DisturbanceSum compiles a list
 // of them once into a form whose evaluation allocates nothing and makes no
 // virtual call (it runs at every RK4 stage).
 #pragma once

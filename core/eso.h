@@ -5,7 +5,7 @@
 //                          ẑ_k = z̄_k + L_c (y_k − C z̄_k)
 //   predictive:           ẑ_{k+1} = A_d ẑ_k + B_d U_k + L_p (y_k − C ẑ_k)
 //
-// SPEC §6, with y the measured pose (or its trapezoid integral y_I for the
+// equations.md §8, with y the measured pose (or its trapezoid integral y_I for the
 // N-variants). The channels' states are the columns of one N × 3 matrix Z.
 // When the channels share one model (the usual case: same ωd everywhere,
 // only ω0 differs, and ω0 enters only L), the time update is the single
@@ -42,7 +42,7 @@ class EsoBank {
     Z_.setZero();
   }
 
-  // ẑ_0 = [y_0, 0, …] (N-variants: [0, y_0, 0, …]); no correction (SPEC §6).
+  // ẑ_0 = [y_0, 0, …] (N-variants: [0, y_0, 0, …]); no correction (equations.md §8).
   void Reset(const Eigen::Vector3d& y0) {
     Z_.setZero();
     Z_.row(ip_) = y0.transpose();

@@ -1,5 +1,5 @@
 // Map the earth-frame virtual inputs U (one per channel) to body-frame
-// forces, SPEC §5:
+// forces, equations.md §6:
 //   rotated  (default): τ = M̂ J(ψ_meas)ᵀ U   (exact input gain at any heading)
 //   diagonal (eqs. (12)–(13), small yaw): τ = M̂ U
 // then saturate |τ_i| ≤ τ_max,i and return the virtual input of the force

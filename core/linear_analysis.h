@@ -1,9 +1,9 @@
-// Linearized discrete closed loop of one ADRC channel (SPEC §7 pre-check).
+// Linearized discrete closed loop of one ADRC channel (equations.md §11 pre-check).
 //
 // Plant: the double integrator ÿ = κ b0 U, sampled with the input held
 // (κ = b/b̂ is the input-gain mismatch, e.g. m̂/m = 1/1.2 for the paper's
 // ×1.2 masses), measured as y = p or, for the N-variants, as the trapezoid
-// integral y_I. Observer: the discrete ESO of SPEC §6 in its form. Law:
+// integral y_I. Observer: the discrete ESO of equations.md §8 in its form. Law:
 // U = (−Kp p̂ − Kd v̂ − f̂) / b0 (reference zero: stability does not depend
 // on it). The loop is stable iff the spectral radius of the returned
 // transition matrix is < 1.

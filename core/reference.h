@@ -1,5 +1,5 @@
 // Reference trajectories r(t), ṙ(t), r̈(t) for the channels x, y, ψ
-// (SPEC §4): paper, circle and line with analytic derivatives, and a table
+// (equations.md §5): paper, circle and line with analytic derivatives, and a table
 // (from a CSV) through a cubic spline.
 #pragma once
 
@@ -40,7 +40,7 @@ class Reference {
     ReferenceSample s;
     switch (o_.type) {
       case ReferenceOptions::Type::kPaper: {
-        // Eq. (35) as SPEC §4 reads it: x_d = 0.5 t, y_d = 10 cos(0.01 t),
+        // Eq. (35) as equations.md §5 reads it: x_d = 0.5 t, y_d = 10 cos(0.01 t),
         // ψ_d = 10 sin(0.01), a constant.
         const double c = std::cos(0.01 * t), sn = std::sin(0.01 * t);
         s.r = {0.5 * t, 10.0 * c, kPaperHeading};

@@ -1,4 +1,4 @@
-// Classic fourth-order Runge–Kutta step (SPEC §1 "Integration").
+// Classic fourth-order Runge–Kutta step (docs/equations.md (9.1)).
 #pragma once
 
 namespace usvtune {

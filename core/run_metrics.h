@@ -1,7 +1,7 @@
 // Per-channel summary metrics of a run (the `simulate --summary` figures):
 // RMS error, the paper's "periodic tracking error" max |e| over a steady
 // window, IAE and control effort. e = r − η per channel (x, y, ψ).
-// Integrals follow SPEC §7: ∫ g dt ≈ Ts Σ_{k=0}^{K−1} g_k.
+// Integrals follow equations.md §11: ∫ g dt ≈ Ts Σ_{k=0}^{K−1} g_k.
 //
 // A run that left the bounds (status.stable false) stopped before the end
 // of its steady window, so its max_steady_error is undefined: NaN, not the

@@ -24,7 +24,7 @@ struct SimOptions {
   double T = 100.0;  // horizon [s]; a whole number of periods Ts
   double Ts = 0.01;  // controller period [s]
   int substeps = 1;  // RK4 plant steps per period
-  // Stability bounds (SPEC §7): a run stops at the first sample whose
+  // Stability bounds (equations.md §11): a run stops at the first sample whose
   // tracking error or body velocity leaves them, or turns non-finite.
   Eigen::Vector3d error_bound{20.0, 20.0, std::numbers::pi};  // [m, m, rad]
   double velocity_bound = 100.0;                              // |u|,|v|,|r| limit

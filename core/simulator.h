@@ -1,5 +1,5 @@
 // The closed-loop (or open-loop) simulation of one Scenario, in the step
-// order of SPEC §6. Per controller period k (t_k = k Ts):
+// order of equations.md §9. Per controller period k (t_k = k Ts):
 //
 //   1. y_k = η(t_k) + N_k   (N-variants: y_I,k = y_I,k−1 + Ts (y_k + y_k−1)/2)
 //   2. current form: ẑ_k = z̄_k + L_c (y_k − C z̄_k); at k = 0, ẑ_0 = [y_0, 0, …]
@@ -33,7 +33,7 @@ namespace usvtune {
 
 using State6 = Eigen::Matrix<double, 6, 1>;
 
-// What one logged row holds (SPEC §6): η(t_k), ν(t_k), the reference at
+// What one logged row holds (equations.md §9): η(t_k), ν(t_k), the reference at
 // t_k, τ_k, and the estimates ẑ_k that U_k used.
 struct StepSample {
   long k = 0;
@@ -49,7 +49,7 @@ struct StepSample {
   // τ_w(t_k, x_k): computed only for sinks that declare kWantsDisturbance
   // (or kWantsTrueDisturbance).
   Eigen::Vector3d tau_w = Eigen::Vector3d::Zero();
-  // The true total disturbance of each channel, f = η̈ − b0 U (SPEC §5:
+  // The true total disturbance of each channel, f = η̈ − b0 U (equations.md §6:
   // ÿ_i = f_i + b0 U_i), what f̂ estimates, in its earth-frame channel units
   // [m/s², m/s², rad/s²]: η̈ from the plant's own derivatives at (t_k, x_k)
   // under τ_k + τ_w(t_k, x_k) (the right limit at t_k: τ_k is held from t_k
@@ -192,7 +192,7 @@ class Simulator {
   RunStatus RunAdrc(Sink& sink) const;
   template <typename Sink>
   RunStatus RunOpenLoop(Sink& sink) const;
-  // Bounds and finiteness (SPEC §7); kNone when the sample is fine.
+  // Bounds and finiteness (equations.md §11); kNone when the sample is fine.
   RunFailure Check(const StepSample& s) const;
 
   Scenario s_;
@@ -258,7 +258,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     smp.y = smp.x.template head<3>();
     if (noisy)
       for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
-    if (integral && k > 0) y_int += 0.5 * Ts * (smp.y + y_prev);  // trapezoid, SPEC §6
+    if (integral && k > 0) y_int += 0.5 * Ts * (smp.y + y_prev);  // trapezoid, equations.md §8
     const Eigen::Vector3d& y_obs = integral ? y_int : smp.y;
     // 2. Measurement update.
     if (k == 0) {

@@ -1,10 +1,10 @@
-// 3-DOF surface-vessel model (SPEC §1, Fossen):
+// 3-DOF surface-vessel model (equations.md §2, Fossen):
 //
 //   η̇ = J(ψ) ν
 //   M ν̇ + C(ν) ν + D(ν) ν = τ + τ_w
 //
 // with M = diag(m11, m22, m33), the skew-symmetric Coriolis term
-//   C(ν) ν = [−m22 v r, m11 u r, (m22 − m11) u v]   (SPEC §1 fix of eq. (7))
+//   C(ν) ν = [−m22 v r, m11 u r, (m22 − m11) u v]   (equations.md §2 fix of eq. (7))
 // and the linear plus |·|·-quadratic damping
 //   D(ν) ν = [Xu u + Xuu |u| u, Yv v + Yvv |v| v, Nr r + Nrr |r| r].
 //
@@ -26,7 +26,7 @@ using Vec3 = Eigen::Matrix<T, 3, 1>;
 template <typename T>
 using Vec6 = Eigen::Matrix<T, 6, 1>;
 
-// The nine positive hull coefficients (SPEC §1, §9 θ ordering).
+// The nine positive hull coefficients (equations.md §2; the θ ordering of §13).
 template <typename T>
 struct HullParamsT {
   T m11, m22, m33;  // rigid-body plus added mass [kg], [kg], [kg m²]
@@ -44,7 +44,7 @@ struct HullParamsT {
 using HullParams = HullParamsT<double>;
 static_assert(sizeof(HullParams) == 9 * sizeof(double));
 
-// Presets of SPEC §1. `paper` is the paper's Table 2; `cybership2` is the
+// Presets of equations.md §2. `paper` is the paper's Table 2; `cybership2` is the
 // diagonal part of CyberShip II (Skjetne, Smogeli, Fossen 2004).
 HullParams PaperHull();
 HullParams Cybership2Hull();
@@ -62,7 +62,7 @@ Vec3<T> RotateBodyToEarth(const T& psi, const Vec3<T>& nu_b) {
   return RotateBodyToEarth(T(cos(psi)), T(sin(psi)), nu_b);
 }
 
-// Sum of Coriolis and damping forces, C(ν)ν + D(ν)ν (SPEC §1).
+// Sum of Coriolis and damping forces, C(ν)ν + D(ν)ν (equations.md §2).
 template <typename T>
 Vec3<T> CoriolisPlusDamping(const HullParamsT<T>& p, const Vec3<T>& nu_b) {
   using std::abs;
@@ -102,7 +102,7 @@ Vec6<T> VesselDerivative(const HullParamsT<T>& p, const Vec6<T>& x, const Vec3<T
 
 // Earth-frame acceleration η̈ = J(ψ) ν̇ + J̇(ψ) ν, with ν̇ from eq. (9) and
 // J̇ = r ∂J/∂ψ (eq. (5) differentiated): what the ADRC channels ÿ_i = f_i +
-// b0 U_i see (SPEC §5). `tau_b` is the sum of control and environmental forces.
+// b0 U_i see (equations.md §6). `tau_b` is the sum of control and environmental forces.
 template <typename T>
 Vec3<T> EarthAcceleration(const HullParamsT<T>& p, const T& cos_psi, const T& sin_psi,
                           const Vec3<T>& nu_b, const Vec3<T>& tau_b) {

@@ -1,5 +1,5 @@
 // Wave force as a seeded sum of sinusoids drawn from a JONSWAP spectrum
-// (SPEC §2 "waves"): the disturbance that is not a single sinusoid.
+// (equations.md §3, JONSWAP waves): the disturbance that is not a single sinusoid.
 //
 //   S(ω) = α ω⁻⁵ exp(−1.25 (ω_p/ω)⁴) γ^{exp(−(ω−ω_p)²/(2σ²ω_p²))}
 //   ζ(t) = Σ_j √(2 S(ω_j) Δω) cos(ω_j t + φ_j)
@@ -22,7 +22,7 @@ struct WaveOptions {
   std::uint64_t seed = 1;
 };
 
-// JONSWAP spectral density with α = 1 (SPEC §2); multiply by α.
+// JONSWAP spectral density with α = 1 (equations.md §3); multiply by α.
 double JonswapShape(double omega, double omega_p, double gamma);
 
 // The sampled wave train: frequencies, amplitudes and phases fixed at

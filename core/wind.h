@@ -1,4 +1,4 @@
-// Wind force on the hull, Fossen (2011) as in the paper's eq. (10), SPEC §2.
+// Wind force on the hull, Fossen (2011) as in the paper's eq. (10), equations.md §3.
 //
 //   u_rw = u − V_w cos(β_w − ψ),  v_rw = v − V_w sin(β_w − ψ)
 //   V_rw² = u_rw² + v_rw²,  γ = −atan2(v_rw, u_rw)

@@ -244,7 +244,7 @@ void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out) {
       if (c) line += ',';
       AppendNumber(row[c], &line);
     }
-    // f, then the observer's first two states p̂, v̂ (SPEC §6) per channel.
+    // f, then the observer's first two states p̂, v̂ (equations.md §8) per channel.
     for (const Eigen::Vector3d* v : {&s.f, &s.p_hat, &s.v_hat})
       for (int i = 0; i < 3; ++i) {
         line += ',';
@@ -392,7 +392,8 @@ std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult>
     }
     md << "## Discretization: current vs predictive observer (scenario `"
        << c.discretization_scenario << "`)\n\n"
-       << "Max |e| over the steady window, e_x / e_y / e_ψ, per observer form (SPEC §6) and "
+       << "Max |e| over the steady window, e_x / e_y / e_ψ, per observer form (equations.md §8) "
+          "and "
           "period Ts [s]. `discretization.csv` holds the full numbers.\n\n| variant |";
     for (const auto& [form, ts] : cols)
       md << " " << kFormNames[static_cast<int>(form)] << ", Ts = " << Param(ts) << " |";

@@ -185,7 +185,7 @@ class ConfigReader {
       nominal[i] = r_.Number(r_.Child(params, HullParams::kNames[i]), nominal[i], Bound::kPositive);
 
     // The plant is the nominal vessel with its true parameters scaled
-    // (SPEC §1 "Model uncertainty"); a single number scales the masses, as
+    // (equations.md §2.6, model uncertainty); a single number scales the masses, as
     // the paper's "m = m + 0.2 m" does.
     std::array<double, HullParams::kSize> factor;
     factor.fill(1.0);

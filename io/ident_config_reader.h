@@ -3,7 +3,7 @@
 // ranges; messages "<file>: <path>: <value> <rule>"). Every key is optional:
 //
 //   {
-//     "segment_length": 5,          multiple-shooting segment [s] (SPEC §9)
+//     "segment_length": 5,          multiple-shooting segment [s] (equations.md §13)
 //     "holdout": 0.2,               fraction of each log kept for validation
 //     "substeps": 1,                RK4 steps per sample interval
 //     "channels": ["x", …],         channels to fit (default: all in the log)

@@ -1,4 +1,4 @@
-// Reads an identification log CSV (SPEC §9 input) on top of io/csv_table.h:
+// Reads an identification log CSV (equations.md §13 input) on top of io/csv_table.h:
 // `t,tau_x,tau_y,tau_n` required, plus any of the channel columns
 // x, y, psi, u, v, r (each may be read from another column name, e.g.
 // x_meas), with at least all three positions or all three velocities.

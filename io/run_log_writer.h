@@ -1,13 +1,13 @@
-// The `simulate --out` CSV: one row per StepSample (SPEC §6 "A logged row
-// at t_k holds η(t_k), ν(t_k), the reference at t_k, τ_k, τ_w(t_k) and the
-// estimates ẑ_k"), with the columns
+// The `simulate --out` CSV: one row per StepSample, the logged row of
+// equations.md §9.3 (η(t_k), ν(t_k), the reference at t_k, τ_k, τ_w(t_k) and
+// the estimates ẑ_k), with the columns
 //
 //   t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,tauw_n,fhat_x,fhat_y,fhat_n,
 //   x_meas,y_meas,psi_meas
 //
 // η earth frame [m, m, rad], ν body frame [m/s, m/s, rad/s], τ and τ_w body
 // frame [N, N, N m], f̂ earth-frame channel units [m/s², m/s², rad/s²].
-// The last three are the measured pose y_k = η(t_k) + N_k (SPEC §3), what a
+// The last three are the measured pose y_k = η(t_k) + N_k (equations.md §4), what a
 // sensor would have logged: an identification experiment reads them.
 // Numbers are printed with 17 significant digits, so they read back to the
 // same double.

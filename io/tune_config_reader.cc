@@ -1,6 +1,7 @@
 #include "io/tune_config_reader.h"
 
 #include <array>
+#include <optional>
 #include <sstream>
 
 #include "io/closest_match.h"
@@ -40,7 +41,7 @@ std::vector<std::string_view> Names(std::span<const NamedAlgorithm> list) {
 json Vec(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
 // The largest cost weight (w_e, w_u, w_du, Q_i, R_i). J sums K weighted
-// squares (SPEC §7), so a weight near DBL_MAX overflows on the first
+// squares (equations.md §11), so a weight near DBL_MAX overflows on the first
 // nonzero sample and a stable run reads as "non-finite" at t = 0. With
 // each weight <= 1e12, the product w_e Q_i stays below 1e24 and J
 // overflows only when the unweighted sums pass ~1e284, which no run kept
@@ -53,6 +54,14 @@ constexpr double kMaxCostWeight = 1e12;
 constexpr double kMaxPenalty = 1e30;
 // Integer bounds (docs/config_reference.md).
 constexpr long long kMaxEvaluations = 100000000;
+
+// The index of `kind` in `list`, if there: a variant tuned twice would only
+// cost time and make the results ambiguous.
+std::optional<std::size_t> FindDuplicate(const std::vector<ObserverKind>& list, ObserverKind kind) {
+  for (std::size_t i = 0; i < list.size(); ++i)
+    if (list[i] == kind) return i;
+  return std::nullopt;
+}
 
 class TuneReader {
  public:
@@ -213,9 +222,14 @@ class TuneReader {
     r_.ExpectArray(node, "an array of observer names");
     if (!node.present()) return;
     out->variants.clear();
-    for (std::size_t i = 0; i < node.value->size(); ++i)
-      out->variants.push_back(static_cast<ObserverKind>(
-          r_.Choice(JsonNode{&(*node.value)[i], node.path.Index(i)}, kObservers, 0)));
+    for (std::size_t i = 0; i < node.value->size(); ++i) {
+      const JsonNode element{&(*node.value)[i], node.path.Index(i)};
+      const auto kind = static_cast<ObserverKind>(r_.Choice(element, kObservers, 0));
+      if (const auto dup = FindDuplicate(out->variants, kind))
+        r_.Fail(element.path, "\"" + std::string(ObserverName(kind)) +
+                                  "\" is listed twice (also [" + std::to_string(*dup) + "])");
+      out->variants.push_back(kind);
+    }
     if (out->variants.empty()) r_.Fail(node.path, "[] must name at least one observer");
   }
 
@@ -238,7 +252,10 @@ std::vector<ObserverKind> ParseVariantList(const std::string& list) {
     bool found = false;
     for (std::size_t i = 0; i < kObservers.size(); ++i)
       if (kObservers[i] == item) {
-        out.push_back(static_cast<ObserverKind>(i));
+        const auto kind = static_cast<ObserverKind>(i);
+        if (FindDuplicate(out, kind))
+          throw ConfigError("--variants: \"" + item + "\" is listed twice in \"" + list + "\"");
+        out.push_back(kind);
         found = true;
       }
     if (!found) {

@@ -23,7 +23,7 @@ set_target_properties(usvtune_optimizers PROPERTIES EXPORT_NAME optimizers)  # u
 install(TARGETS usvtune_optimizers EXPORT usvtuneTargets)
 install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/optimizers FILES_MATCHING PATTERN "*.h")
 
-# Hull identification (SPEC §9): multiple-shooting output error in Ceres,
+# Hull identification (equations.md §13): multiple-shooting output error in Ceres,
 # on the same templated vessel model the simulator integrates.
 add_library(usvtune_identification
   equation_error.cc

@@ -1,4 +1,4 @@
-// The tuning cost of one scenario run (SPEC §7):
+// The tuning cost of one scenario run (equations.md §11):
 //
 //   J = w_e · E + w_u · effort + w_du · rate + penalty
 //   E      = Ts Σ_{k<K} Σ_i Q_i e_i²        (ISE)
@@ -80,7 +80,7 @@ class CostAccumulator {
   CostAccumulator(const CostOptions& options, double Ts, long K, const Eigen::Vector3d& scale);
 
   void operator()(const StepSample& s) {
-    if (s.k >= K_) return;  // integrals over k = 0 … K−1 (SPEC §7)
+    if (s.k >= K_) return;  // integrals over k = 0 … K−1 (equations.md §11)
     const double t = s.t;
     for (int i = 0; i < 3; ++i) {
       const double e = s.ref.r[i] - s.x[i];

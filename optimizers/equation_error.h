@@ -1,6 +1,6 @@
-// The initializer of SPEC §9: equation-error linear least squares. With
+// The initializer of equations.md §13: equation-error linear least squares. With
 // ν and ν̇ from Savitzky–Golay smoothed derivatives of the log, the model
-// M ν̇ + C(ν)ν + D(ν)ν = τ + b (SPEC §1) is linear in θ and b:
+// M ν̇ + C(ν)ν + D(ν)ν = τ + b (equations.md §2) is linear in θ and b:
 //
 //   X: m11 u̇ − m22 v r + Xu u + Xuu |u|u       = τx + bx
 //   Y: m22 v̇ + m11 u r + Yv v + Yvv |v|v       = τy + by

@@ -1,4 +1,4 @@
-// The decision vector of the search (SPEC §8): log10 ω0, log10 ωc and, for
+// The decision vector of the search (equations.md §12): log10 ω0, log10 ωc and, for
 // HESO/NHESO, log10 ωd, either one set shared by the three channels or one
 // set per channel (x, y, ψ in that order). Searching in log scale makes a
 // factor of two the same step at ω0 = 2 and at ω0 = 50.

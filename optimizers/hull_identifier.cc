@@ -224,7 +224,7 @@ class ShootingProblem {
     }
   }
 
-  // σ per channel → measurement and continuity weights (SPEC §9: continuity
+  // σ per channel → measurement and continuity weights (equations.md §13: continuity
   // as if its σ were `continuity_std_ratio` of the channel's). A state
   // component without a measured channel borrows the smallest σ of its
   // group (positions or velocities), or else of the other group.

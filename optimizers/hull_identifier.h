@@ -1,4 +1,4 @@
-// Hull identification (SPEC §9): θ = [m11, m22, m33, Xu, Yv, Nr, Xuu, Yvv,
+// Hull identification (equations.md §13): θ = [m11, m22, m33, Xu, Yv, Nr, Xuu, Yvv,
 // Nrr] (and optionally a constant force bias b per DOF) from one or more
 // logs of (t, τ, some of x, y, ψ, u, v, r), by output error with multiple
 // shooting in Ceres:
@@ -47,7 +47,7 @@ struct HullIdentifierOptions {
   // Given noise std per channel [m, m, rad, m/s, m/s, rad/s]; the others
   // are estimated from the residuals of a first fit.
   std::array<std::optional<double>, kIdentChannels> noise_std;
-  double continuity_std_ratio = 0.1;  // σ_cont / σ (SPEC §9 default: a tenth)
+  double continuity_std_ratio = 0.1;  // σ_cont / σ (equations.md §13 default: a tenth)
   IdentLoss loss = IdentLoss::kNone;
   double loss_scale = 3.0;   // δ of the robust loss [σ]
   int max_iterations = 100;  // per fit

@@ -1,4 +1,4 @@
-// The in-memory identification log of SPEC §9: one experiment's sampled
+// The in-memory identification log of equations.md §13: one experiment's sampled
 // time, applied body-frame force and whichever of the six channels
 // [x, y, ψ, u, v, r] were measured. Several experiments with one θ are a
 // vector of these. No file format here: io/identification_log_reader.h
@@ -15,7 +15,7 @@ namespace usvtune {
 
 using Vec6d = Eigen::Matrix<double, 6, 1>;
 
-// Channel order of the state x = [η; ν] (SPEC §1).
+// Channel order of the state x = [η; ν] (equations.md §2).
 inline constexpr int kIdentChannels = 6;
 inline constexpr std::array<std::string_view, kIdentChannels> kIdentChannelNames = {"x", "y", "psi",
                                                                                     "u", "v", "r"};

@@ -1,4 +1,4 @@
-// NLopt algorithms by name (SPEC §8): the global ones for the first phase,
+// NLopt algorithms by name (equations.md §12): the global ones for the first phase,
 // the derivative-free local ones for the polish. Names are NLopt's without
 // the NLOPT_ prefix (GN_DIRECT_L, LN_BOBYQA, …).
 #pragma once

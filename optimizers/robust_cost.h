@@ -1,4 +1,4 @@
-// Robust cost over a scenario set (SPEC §7): the scenarios (plant
+// Robust cost over a scenario set (equations.md §11): the scenarios (plant
 // scalings, disturbance and noise seeds) are evaluated independently, in
 // parallel on `threads` std::threads, each into its own slot; the
 // aggregate is then taken in scenario order. So the result is

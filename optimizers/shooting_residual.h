@@ -1,4 +1,4 @@
-// One multiple-shooting segment of the SPEC §9 output-error fit, as a
+// One multiple-shooting segment of the equations.md §13 output-error fit, as a
 // templated Ceres cost functor (autodiff with fixed-size Jets).
 //
 // The segment covers samples i0 … i1 of a log. From its free initial state

@@ -1,4 +1,4 @@
-// Global-then-local search over a box (SPEC §8): a global NLopt algorithm
+// Global-then-local search over a box (equations.md §12): a global NLopt algorithm
 // for its budget of evaluations, then a local derivative-free polish from
 // the best point found. The tuner sees only a cost function of the
 // decision vector, never a scenario or a file.

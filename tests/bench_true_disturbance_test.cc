@@ -1,5 +1,5 @@
 // The simulator's true total disturbance f = η̈ − b0 U (StepSample::f,
-// SPEC §5–§6), which the bench compares f̂ with:
+// equations.md §6–§8), which the bench compares f̂ with:
 //   - it is η̈ under the held input: the forward difference of η̇ = J(ψ) ν
 //     over one period, minus b0 U_k, agrees with f_k to the forward
 //     difference's own error ½ Ts |d f/dt|;

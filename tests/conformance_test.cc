@@ -1,5 +1,5 @@
 // The simulator reproduces ../shared/vectors, a trajectory computed by two
-// independent implementations of SPEC (they agree to 3e-10), to 1e-9 of
+// independent implementations of the equations (docs/equations.md; they agree to 3e-10), to 1e-9 of
 // each column's largest magnitude.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The tuning cost (SPEC §7, optimizers/cost.h): its terms against the run
+// The tuning cost (equations.md §11, optimizers/cost.h): its terms against the run
 // metrics computed independently, the stability penalty's ordering, the
 // linear pre-rejection, and the robust aggregate's thread-count
 // independence. Short horizons (T = 10 s) keep it fast under sanitizers.

@@ -1,4 +1,4 @@
-// Environmental disturbances (SPEC §2; core/disturbance.h, waves.h, wind.h):
+// Environmental disturbances (equations.md §3; core/disturbance.h, waves.h, wind.h):
 // the sum of terms against hand computation (eq. (36) among them), the
 // seeded JONSWAP wave train (determinism, bins, normalization, variance) and
 // the wind force in hand-computed head, beam, tail and quartering cases.
@@ -149,7 +149,7 @@ TEST(DisturbanceSum, StagePhasorsMatchDirectSinusoids) {
 }
 
 // ---------------------------------------------------------------------------
-// Waves. The JONSWAP shape is re-implemented here from SPEC §2, so that the
+// Waves. The JONSWAP shape is re-implemented here from equations.md §3, so that the
 // core's is tested against it rather than against itself.
 
 double Jonswap(double w, double wp, double gamma) {
@@ -303,7 +303,7 @@ TEST(Waves, ForceDirectionFactors) {
 }
 
 // ---------------------------------------------------------------------------
-// Wind, SPEC §2 defaults: ρ_a = 1.226, c_x = 0.5, c_y = 0.7, c_n = 0.1,
+// Wind, equations.md §3 defaults: ρ_a = 1.226, c_x = 0.5, c_y = 0.7, c_n = 0.1,
 // L = 1.255 m, A_F = 0.03 m², A_L = 0.1 m². β_w is the direction the wind
 // blows towards. With V_w = 5 m/s, q = ½ ρ_a V² = 15.325 Pa.
 

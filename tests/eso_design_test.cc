@@ -1,4 +1,4 @@
-// Observer design (SPEC §6, core/eso_design.h), stamped over every variant:
+// Observer design (equations.md §8, core/eso_design.h), stamped over every variant:
 //   continuous: det(sI − (A − LC)) = (s + ω0)ⁿ, and L equals the closed forms;
 //   discrete, both forms: det(zI − ErrorDynamics) = (z − β)ⁿ, β = e^{−ω0 Ts};
 //   L agrees with the same design repeated in long double; L_p = A_d L_c;
@@ -46,7 +46,7 @@ ObserverSpec Spec(ObserverKind kind, int geso_order = 3, std::vector<double> ome
   return s;
 }
 
-// The six variants of SPEC §6, then extra polynomial orders and a
+// The six variants of equations.md §8, then extra polynomial orders and a
 // two-frequency harmonic model.
 std::vector<Variant> AllVariants() {
   return {
@@ -108,7 +108,7 @@ TEST_P(ContinuousDesign, GainAgreesWithLongDouble) {
     SCOPED_TRACE("ω0=" + Num(omega0));
     const VecX<double> L = ContinuousEsoGain<double>(variant.spec, omega0);
     const VecX<long double> Ll = ContinuousEsoGain<long double>(variant.spec, omega0);
-    constexpr long double kTol = 1e-12L;  // SPEC §6: Ackermann gives ≈ 1e-12 relative
+    constexpr long double kTol = 1e-12L;  // equations.md §8: Ackermann gives ≈ 1e-12 relative
     for (int i = 0; i < L.size(); ++i) EXPECT_TRUE(RelNear(L[i], Ll[i], kTol)) << "l" << i;
   }
 }
@@ -118,7 +118,7 @@ INSTANTIATE_TEST_SUITE_P(AllVariants, ContinuousDesign, ::testing::ValuesIn(AllV
                            return info.param.name;
                          });
 
-// Gains of the SPEC §6 closed forms, in gain order (state 0 first).
+// Gains of the equations.md §8 closed forms, in gain order (state 0 first).
 std::vector<long double> ClosedFormGain(const ObserverSpec& spec, long double w0, long double wd) {
   const int n = StateCount(spec);
   std::vector<long double> l;
@@ -152,12 +152,12 @@ TEST(ContinuousClosedForm, PolynomialFamilyIsBinomial) {
         const std::vector<long double> want = ClosedFormGain(spec, w0, 0.0L);
         ASSERT_EQ(L.size(), static_cast<long>(want.size()));
         for (int i = 0; i < L.size(); ++i)
-          EXPECT_TRUE(RelNear(L[i], want[i], 1e-12L))  // SPEC §6: 1e-12 relative
+          EXPECT_TRUE(RelNear(L[i], want[i], 1e-12L))  // equations.md §8: 1e-12 relative
               << ObserverName(kind) << " m=" << m << " ω0=" << w0 << " l" << i;
       }
     }
   }
-  // Spot values of SPEC §6 (LESO 3ω0, 3ω0², ω0³; GESO 5ω0 … ω0⁵) at ω0 = 10.
+  // Spot values of equations.md §8 (LESO 3ω0, 3ω0², ω0³; GESO 5ω0 … ω0⁵) at ω0 = 10.
   const VecX<double> leso = ContinuousEsoGain<double>(Spec(ObserverKind::kLeso), 10.0);
   EXPECT_TRUE(RelNear(leso[0], 30.0, 1e-12L));
   EXPECT_TRUE(RelNear(leso[1], 300.0, 1e-12L));
@@ -189,7 +189,7 @@ TEST(ContinuousClosedForm, HarmonicVariantsMatchSpecFormulas) {
 }
 
 TEST(ContinuousClosedForm, BinomialGainsDoNotPlaceHesoPoles) {
-  // Negative control for the polynomial check, and SPEC §6's fix: eq. (21)'s
+  // Negative control for the polynomial check, and equations.md §19's fix: eq. (21)'s
   // binomial gains l_i = C(5, i) ω0^i ignore the −ωd² term of HESO, so
   // det(sI − (A − LC)) is not (s + ω0)⁵. The difference in the s¹ and s⁰
   // coefficients is ωd²·(10ω0³ … ) — relative O(ωd²/ω0²) = 1e-2 at ω0 = 10.
@@ -289,7 +289,7 @@ TEST_P(DiscreteDesign, GainAgreesWithLongDoubleDesign) {
   ForEachDesign(spec, [&](const DesignPoint& p) {
     const DiscreteEso<long double> dl =
         DesignDiscreteEso<long double>(spec, p.omega0, p.Ts, p.form);
-    // SPEC §6: test L against an independent computation to 1e-9 relative
+    // equations.md §8: test L against an independent computation to 1e-9 relative
     // (measured ≤ 8e-14).
     constexpr long double kTol = 1e-9L;
     for (int i = 0; i < p.n; ++i) {
@@ -314,7 +314,7 @@ TEST_P(DiscreteDesign, PredictiveGainIsAdTimesCurrentGain) {
     if (p.form != ObserverForm::kPredictive) return;
     const DiscreteEso<long double> cur =
         DesignDiscreteEso<long double>(spec, p.omega0, p.Ts, ObserverForm::kCurrent);
-    const VecX<long double> lp = cur.Ad * cur.L;  // L_p = A_d L_c (SPEC §6)
+    const VecX<long double> lp = cur.Ad * cur.L;  // L_p = A_d L_c (equations.md §8)
     constexpr long double kTol = 1e-9L;           // same budget as the gain itself
     for (int i = 0; i < p.n; ++i) EXPECT_TRUE(RelNear(p.d.L[i], lp[i], kTol)) << "l" << i;
   });

@@ -1,4 +1,4 @@
-// SPEC §6: "At the same ω0, an N-variant's estimates carry less measurement
+// equations.md §7: "At the same ω0, an N-variant's estimates carry less measurement
 // noise than its plain variant's." The observer alone (core/eso.h) at
 // ω0 = 10 rad/s, Ts = 0.01 s, fed y = p + N, N seeded Gaussian with
 // σ = 0.01 m (usvtune::Rng), on a signal of the class both variants model.

@@ -1,6 +1,6 @@
 // The running observer alone (core/eso.h EsoBank, designed by
 // core/eso_design.h) on one channel ÿ = f + b0 U with U held per sample,
-// SPEC §6 "Expected behaviour":
+// equations.md §7 "Expected behaviour":
 //  - a plain variant's estimation error goes to zero on the class it models
 //    (LESO: constant f; GESO m: degree ≤ m − 1; HESO: sinusoid at ωd plus a
 //    bias), because A_d integrates the model exactly;
@@ -427,11 +427,11 @@ TEST(IntegralVariantsFarFromOrigin, StaircaseIntegralIsBiased) {
 }
 
 TEST(IntegralVariantsFarFromOrigin, DiscretizedContinuousObserverIsBiasedByMetres) {
-  // SPEC §6 (fix): the continuous N-observer ż = (A − LC) z + B U + L y_I,
+  // equations.md §19 (fix): the continuous N-observer ż = (A − LC) z + B U + L y_I,
   // discretized with y_I held over each period, is biased in proportion to
   // the slope of y_I, which is y itself ≈ 1000 m here. The designed discrete
   // observer above is unbiased to 1e-6 m; this one must be off by > 0.1 m
-  // (SPEC quotes tens of metres).
+  // (docs/equations.md §19 C8 quotes tens of metres).
   const FarSignal s = Far(kTs);
   for (const ObserverSpec& spec :
        {Spec(ObserverKind::kNleso, 3), Spec(ObserverKind::kNheso, 3, {1.0})}) {

@@ -1,5 +1,5 @@
 // Seeded identification logs made in-process (no files): an open-loop
-// multisine experiment on a hull through the core simulator (SPEC §6 open
+// multisine experiment on a hull through the core simulator (equations.md §8 open
 // loop, τ held over each period), then Gaussian noise on the chosen
 // channels. Shared by the identification tests and benchmark, so it uses
 // no GoogleTest.
@@ -31,7 +31,7 @@ struct ExperimentSpec {
   std::array<bool, kIdentChannels> measured{true, true, true, true, true, true};
 };
 
-// The SPEC §9 test noise: σ = 0.01 m, 0.001 rad, 0.005 m/s, 0.001 rad/s.
+// The equations.md §13 test noise: σ = 0.01 m, 0.001 rad, 0.005 m/s, 0.001 rad/s.
 inline std::array<double, kIdentChannels> IssueNoise() {
   return {0.01, 0.01, 0.001, 0.005, 0.005, 0.001};
 }

@@ -1,4 +1,4 @@
-// Hull identification (SPEC §9, optimizers/hull_identifier.h) on seeded logs
+// Hull identification (equations.md §13, optimizers/hull_identifier.h) on seeded logs
 // made by the core simulator's open-loop mode (tests/identification_log_maker.h):
 // exact recovery from noise-free data, accuracy and interval coverage with
 // the noise, calibration over seeded draws, the segment Jacobian
@@ -97,7 +97,7 @@ TEST(HullIdentification, NinetyFivePercentIntervalsAreCalibrated) {
   //    at 99.9 %. Measured: 0.82, per parameter 0.42 (m11), 0.48 (m22),
   //    0.8 … 1.03 for the others: the intervals are conservative, mostly on
   //    the masses, since the continuity residuals are weighted as if they
-  //    were measurements with σ/10 (SPEC §9) while their true defect is
+  //    were measurements with σ/10 (equations.md §13) while their true defect is
   //    noise-free. The bounds allow that (pooled ≥ 0.6: at most 1.7 times
   //    too wide on average, per parameter ≥ 0.3) but not an interval that
   //    is too narrow (pooled ≤ 1.3, per parameter ≤ 2: 11 degrees of

@@ -173,6 +173,16 @@ TEST(JsonDepth, DuplicateKeysAreStillNamedByTheirFullPath) {
             "d.json: a[1].b: duplicate key \"b\"");
 }
 
+// ---- a variant is tuned once ----------------------------------------------------
+
+TEST(DuplicateVariants, AreErrorsInTheConfigAndOnTheCommandLine) {
+  EXPECT_EQ(TuneErrorOf({R"(tune.variants=["LESO","HESO","LESO"])"}),
+            "tune.json: tune.variants[2]: \"LESO\" is listed twice (also [0])");
+  EXPECT_EQ(ErrorFrom([] { ParseVariantList("HESO,NHESO,HESO"); }),
+            "--variants: \"HESO\" is listed twice in \"HESO,NHESO,HESO\"");
+  EXPECT_EQ(ParseVariantList("HESO,NHESO").size(), 2u);
+}
+
 // ---- null is "not given" only for an object member ----------------------------
 
 TEST(NullElements, AreErrorsNamingTheElement) {

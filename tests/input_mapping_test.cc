@@ -1,4 +1,4 @@
-// Virtual input → body force (SPEC §5, core/input_mapping.h):
+// Virtual input → body force (equations.md §6, core/input_mapping.h):
 //   rotated: τ = M̂ J(ψ)ᵀ U, and back U = J(ψ) M̂⁻¹ τ;
 //   diagonal: τ = M̂ U;
 //   saturation clips τ per axis, and u_applied is the virtual input of the

@@ -7,7 +7,7 @@
 
 The fixture follows the bench directory layout (docs/cli_reference.md,
 "Bench figures") with plausible signals for the paper scenario: the
-reference of SPEC section 4 (x_d = 0.5 t, y_d = 10 cos 0.01 t), the 10 m
+reference of docs/equations.md §5 (x_d = 0.5 t, y_d = 10 cos 0.01 t), the 10 m
 initial sway offset decaying at omega_c = 2, small periodic steady errors
 at the levels of benchmarks/RESULTS.md, noisy estimates around the
 eq. (36) disturbance, one run that goes unstable, and both study tables.

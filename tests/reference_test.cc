@@ -1,4 +1,4 @@
-// Reference trajectories (SPEC §4, core/reference.h): the analytic ṙ and r̈
+// Reference trajectories (equations.md §5, core/reference.h): the analytic ṙ and r̈
 // against central finite differences of r, with the truncation and rounding
 // bounds of the difference formulas, and the geometry of each path.
 //
@@ -64,7 +64,7 @@ TEST(Reference, PaperDerivatives) {
 
 TEST(Reference, PaperValuesAndConstantHeading) {
   const Reference ref;                         // default options: paper
-  const double psi_d = 10.0 * std::sin(0.01);  // SPEC §4: ≈ 0.1 rad, constant
+  const double psi_d = 10.0 * std::sin(0.01);  // equations.md §5: ≈ 0.1 rad, constant
   EXPECT_DOUBLE_EQ(Reference::kPaperHeading, psi_d);
   EXPECT_NEAR(psi_d, 0.0999983, 1e-7);
   for (double t : kTimes) {

@@ -131,7 +131,7 @@ TEST(Rk4, FullVesselAgainstFineReference) {
 TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
   // Simulator::StepPlant avoids sin/cos in the RK4 stages (phasors for the
   // sinusoids, a Taylor rotation for the stage headings, values carried
-  // between steps). It must still be SPEC §1's RK4 on [η, ν] with τ held and
+  // between steps). It must still be equations.md §2's RK4 on [η, ν] with τ held and
   // τ_w evaluated at every stage time and state: here against Rk4Step on
   // VesselDerivative and the plain DisturbanceSum evaluation.
   Scenario s;

@@ -87,7 +87,7 @@ MatX<long double> ToLongDouble(const MatX<S>& m) {
 // other two channels see zeros). y_k are the samples of the measured
 // position, u_k the held virtual inputs. For the N-variants the driver
 // integrates y itself with `integrator`:
-//   kTrapezoid (SPEC §6): y_I,0 = 0, y_I,k = y_I,k−1 + Ts (y_k + y_k−1)/2
+//   kTrapezoid (equations.md §8): y_I,0 = 0, y_I,k = y_I,k−1 + Ts (y_k + y_k−1)/2
 //   kLeftRiemann (a deliberately wrong "staircase"): y_I,k = y_I,k−1 + Ts y_k−1
 enum class Integrator { kTrapezoid, kLeftRiemann };
 

@@ -1,4 +1,4 @@
-// The search (optimizers/tuner.h, SPEC §8): it finds a known minimum, is
+// The search (optimizers/tuner.h, equations.md §12): it finds a known minimum, is
 // reproducible by seed, stops cleanly and keeps its best point; and on the
 // paper scenario (short horizon, small budget) it lowers the cost of every
 // variant from the shipped gains.

@@ -1,4 +1,4 @@
-// Properties of the 3-DOF vessel model (SPEC §1, core/vessel_model.h):
+// Properties of the 3-DOF vessel model (equations.md §2, core/vessel_model.h):
 // the equations written out by hand, energy conservation without damping,
 // the skew-symmetry νᵀ C(ν) ν = 0, the steady surge speed, and the scalar
 // templating (long double, and autodiff against finite differences).
@@ -36,7 +36,7 @@ Vec6<double> FreeStep(const HullParams& p, const Vec6<double>& x, double h) {
 }
 
 TEST(VesselModel, DerivativeMatchesSpecEquationsByHand) {
-  // SPEC §1 written out: η̇ = J(ψ) ν, M ν̇ = τ − C(ν)ν − D(ν)ν with
+  // equations.md §2 written out: η̇ = J(ψ) ν, M ν̇ = τ − C(ν)ν − D(ν)ν with
   // C(ν)ν = [−m22 v r, m11 u r, (m22 − m11) u v], D(ν)ν with |·|· terms.
   const HullParams p = PaperHull();
   const double psi = 0.7, u = -0.4, v = 0.3, r = -0.25;
