@@ -9,6 +9,21 @@ add_executable(usvtune
   stop_signals.cc)
 target_link_libraries(usvtune PRIVATE usvtune::io CLI11::CLI11)
 target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
-target_compile_definitions(usvtune PRIVATE USVTUNE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_bench.py")
+# tools/plot_bench.py is installed beside the binary's tree, in
+# share/usvtune/, and found relative to the running executable, so an
+# installed usvtune needs no source tree. The build tree gets the same
+# layout (build/share/usvtune/plot_bench.py for build/apps/usvtune).
+file(RELATIVE_PATH USVTUNE_PLOT_SCRIPT_RELATIVE /${CMAKE_INSTALL_BINDIR}
+     /${CMAKE_INSTALL_DATADIR}/usvtune/plot_bench.py)
+cmake_path(ABSOLUTE_PATH USVTUNE_PLOT_SCRIPT_RELATIVE BASE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+           NORMALIZE OUTPUT_VARIABLE usvtune_plot_copy)
+add_custom_command(OUTPUT ${usvtune_plot_copy}
+  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${usvtune_plot_copy}
+  DEPENDS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py)
+add_custom_target(usvtune_plot_script ALL DEPENDS ${usvtune_plot_copy})
+add_dependencies(usvtune usvtune_plot_script)
+target_compile_definitions(usvtune PRIVATE
+  USVTUNE_PLOT_SCRIPT_RELATIVE="${USVTUNE_PLOT_SCRIPT_RELATIVE}")
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usvtune)
 usvtune_warnings(usvtune)
 install(TARGETS usvtune EXPORT usvtuneTargets)

@@ -26,8 +26,8 @@
 #include "io/output_paths.h"
 #include "io/tuned_gains_reader.h"
 
-#ifndef USVTUNE_PLOT_SCRIPT
-#define USVTUNE_PLOT_SCRIPT "tools/plot_bench.py"
+#ifndef USVTUNE_PLOT_SCRIPT_RELATIVE
+#define USVTUNE_PLOT_SCRIPT_RELATIVE "../share/usvtune/plot_bench.py"
 #endif
 
 namespace usvtune::cli {
@@ -89,11 +89,20 @@ std::optional<std::string> FindPlottingPython() {
   return std::nullopt;
 }
 
+// $USVTUNE_PLOT_SCRIPT, else the script installed with this executable
+// (share/usvtune/ beside its bin/; the build tree has the same layout).
+std::string PlotScript() {
+  if (const char* env = std::getenv("USVTUNE_PLOT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return USVTUNE_PLOT_SCRIPT_RELATIVE;
+  return (exe.parent_path() / USVTUNE_PLOT_SCRIPT_RELATIVE).lexically_normal().string();
+}
+
 // Exit status for the plotting step: 0 when drawn or unavailable (said once
 // on stderr), 1 when the script ran and failed.
 int Plot(const fs::path& dir) {
-  const char* env = std::getenv("USVTUNE_PLOT_SCRIPT");
-  const std::string script = env && *env ? env : USVTUNE_PLOT_SCRIPT;
+  const std::string script = PlotScript();
   std::error_code ec;
   if (!fs::is_regular_file(script, ec)) {
     std::cerr << "usvtune bench: plotting unavailable: no plot script at " << script

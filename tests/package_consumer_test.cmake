@@ -15,3 +15,7 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/package_consumer -B ${consumer}
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
 run(${CMAKE_COMMAND} --build ${consumer})
 run(${consumer}/consumer)
+# The bench's plot script is installed where the installed binary looks.
+if(NOT EXISTS ${prefix}/share/usvtune/plot_bench.py OR NOT EXISTS ${prefix}/bin/usvtune)
+  message(FATAL_ERROR "package_consumer: bin/usvtune or share/usvtune/plot_bench.py not installed")
+endif()
