@@ -16,6 +16,7 @@
 #include <optional>
 #include <thread>
 
+#include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
 #include "apps/stop_signals.h"
 #include "benchmarks/observer_bench.h"
@@ -163,6 +164,26 @@ fs::path StagingDirectory(const fs::path& dir) {
   return dir.parent_path() / (dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
 }
 
+// Removes the DIR.tmp-PID siblings of `dir` whose process is gone: what a
+// bench killed outright (a second signal, SIGKILL) left behind. A live
+// PID's directory is another bench's work in progress and stays.
+void RemoveAbandonedStaging(const fs::path& dir) {
+  const std::string prefix = dir.filename().string() + ".tmp-";
+  const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+  std::error_code ec;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid == ::getpid() || (::kill(pid, 0) != 0 && errno == ESRCH)) {
+      std::error_code rm;
+      fs::remove_all(it->path(), rm);
+    }
+  }
+}
+
 // Removes the staging directory unless the run was swapped in.
 struct StagingGuard {
   fs::path path;
@@ -201,8 +222,8 @@ void SwapIntoPlace(const fs::path& staging, const fs::path& dir) {
 
 // The exit of a bench stopped by a signal, before anything was swapped in.
 int Stopped(const std::string& out) {
-  std::cerr << "usvtune bench: interrupted by signal " << StopSignals::signal_number() << "; --out "
-            << out << " is left as it was\n";
+  std::cerr << "usvtune bench: interrupted by " << StopSignals::signal_name() << "; --out " << out
+            << " is left as it was\n";
   return StopSignals::exit_code();
 }
 
@@ -218,15 +239,18 @@ Subcommand AddBenchCommand(CLI::App& parent) {
                   "JSON bench config (docs/config_reference.md \"bench\"), e.g. "
                   "configs/bench_paper.json")
       ->required()
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("--gains", flags->gains,
                   "Use the tuned gains of this `usvtune tune --out` file for every variant "
                   "instead of the config's shared gains")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("-o,--out", flags->out,
                   "Output directory: report.md, results.csv, logs/<scenario>/<variant>.csv, "
                   "bench.json, the study CSVs, figures/ (default: bench_out)")
-      ->type_name("DIR");
+      ->type_name("DIR")
+      ->check(NonEmptyPath());
   cmd->add_option("--set", flags->sets,
                   "Override one value of the bench document before validation; repeatable "
                   "(--set base.sim.T=20 --set scenarios.0.set=[\"sim.Ts=0.005\"])")
@@ -236,14 +260,16 @@ Subcommand AddBenchCommand(CLI::App& parent) {
   cmd->add_option("--threads", flags->threads,
                   "Worker threads (default: the config's \"threads\"; 0: all cores)")
       ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(ThreadCount());
   cmd->add_flag("--no-plots", flags->no_plots, "Do not run the plot script");
   cmd->add_flag("-q,--quiet", flags->quiet, "Nothing on stdout");
   cmd->footer(
       "A config error (the bench config, a scenario, a variant, the gains file) exits with "
       "status 2 and writes nothing. Unstable runs are results: marked in report.md, stable = 0 "
       "in results.csv. Without Python and matplotlib the figures are skipped with one message "
-      "on stderr (exit 0); a failing plot script exits 1.");
+      "on stderr (exit 0); a failing plot script exits 1. The run is built in DIR.tmp-PID and "
+      "swapped in whole, so DIR holds the old complete run or the new one; SIGINT, SIGTERM, "
+      "SIGHUP or SIGQUIT remove the staging directory and exit with 128 + the signal number.");
   return {cmd, [flags] { return RunBench(*flags); }};
 }
 
@@ -290,7 +316,7 @@ int RunBench(const BenchFlags& flags) {
     std::error_code ec;
     if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
     staging.path = StagingDirectory(dir);
-    fs::remove_all(staging.path, ec);  // a leftover of a killed run with our pid
+    RemoveAbandonedStaging(dir);  // our own pid's too: a killed run's, reused
     PrepareBenchDirectory(staging.path, c);
     // Each log is written by the worker that ran it, while the other
     // worker simulates.

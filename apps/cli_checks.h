@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <string>
 
+#include "io/integer_limits.h"
+
 namespace usvtune::cli {
 
 // An empty path would read as "option not given" and be ignored.
@@ -39,11 +41,9 @@ inline CLI::Validator NonNegativeSeconds() {
       "", "NonNegativeSeconds");
 }
 
-// The most worker threads a command accepts; more is a typo, not a machine.
-inline constexpr std::int64_t kMaxThreads = 4096;
-
-// A thread count: a whole number in [0, kMaxThreads], parsed in 64 bits so
-// that 4294967297 is not read as 1.
+// A thread count: a whole number in [0, kMaxThreads] (the bound the
+// configs' "threads" keys have too), parsed in 64 bits so that 4294967297
+// is not read as 1.
 inline CLI::Validator ThreadCount() {
   return CLI::Validator(
       [](std::string& v) -> std::string {

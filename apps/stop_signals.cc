@@ -16,8 +16,11 @@ std::atomic<bool> g_graceful{false};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 
 extern "C" void OnStopSignal(int sig) {
-  const bool first = !g_stop.exchange(true);
-  if (first) g_signal.store(sig);
+  // The number before the flag: whoever sees stop_requested() then reads
+  // the right exit_code(), even when the handler runs on another thread.
+  int none = 0;
+  const bool first = g_signal.compare_exchange_strong(none, sig);
+  if (first) g_stop.store(true);
   if (first && g_graceful.load()) return;
   RemoveLiveTemporaries();
   ::_exit(128 + g_signal.load());
@@ -42,5 +45,20 @@ StopSignals::~StopSignals() {
 const std::atomic<bool>& StopSignals::stop_flag() { return g_stop; }
 
 int StopSignals::signal_number() { return g_signal.load(); }
+
+const char* StopSignals::signal_name() {
+  switch (signal_number()) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    case SIGQUIT:
+      return "SIGQUIT";
+    default:
+      return "a signal";
+  }
+}
 
 }  // namespace usvtune::cli

@@ -34,6 +34,8 @@ class StopSignals {
   // The signal received (0 if none) and 128 + it.
   static int signal_number();
   static int exit_code() { return 128 + signal_number(); }
+  // "SIGINT", "SIGTERM", "SIGHUP", "SIGQUIT", or "a signal", for messages.
+  static const char* signal_name();
 
  private:
   struct sigaction old_[4] = {};

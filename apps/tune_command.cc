@@ -92,21 +92,6 @@ struct VariantResult {
   TuneSummary summary;
 };
 
-const char* SignalName(int sig) {
-  switch (sig) {
-    case SIGINT:
-      return "SIGINT";
-    case SIGTERM:
-      return "SIGTERM";
-    case SIGHUP:
-      return "SIGHUP";
-    case SIGQUIT:
-      return "SIGQUIT";
-    default:
-      return "a signal";
-  }
-}
-
 // A run that could not be summarized: no metric is defined.
 RunSummary UndefinedMetrics() {
   RunSummary m;
@@ -227,7 +212,8 @@ Subcommand AddTuneCommand(CLI::App& parent) {
                   "JSON tune config: a scenario config plus a \"tune\" section "
                   "(docs/config_reference.md), e.g. configs/tune_paper.json")
       ->required()
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("--variants", flags->variants,
                   "Comma-separated observers to tune (default: the config's tune.variants, "
                   "else all six): LESO,GESO,HESO,NLESO,NGESO,NHESO")
@@ -381,7 +367,7 @@ int RunTune(const TuneFlags& flags) {
   if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
   if (interrupted) {
-    std::cerr << "usvtune tune: interrupted by " << SignalName(StopSignals::signal_number()) << "; "
+    std::cerr << "usvtune tune: interrupted by " << StopSignals::signal_name() << "; "
               << (out_file ? "wrote the best gains so far to " + flags.out
                            : std::string("the best gains so far are in the table above (no "
                                          "--out: nothing written)"))

@@ -1,6 +1,6 @@
 // Hull identification speed (equations.md §13, optimizers/hull_identifier.h): the
-// issue's case, 12,000 noisy samples (120 s at 100 Hz, all six channels,
-// the noise, σ estimated: two fits) — target under 2 s — and the
+// reference case, 12,000 noisy samples (120 s at 100 Hz, all six channels,
+// realistic sensor noise, σ estimated: two fits) — target under 2 s — and the
 // growth with the log length (20, 60, 120, 600 s). Plus the larger version
 // of the interval-calibration test: the 95 % coverage over many seeded
 // draws. Logs are made before timing starts.

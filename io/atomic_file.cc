@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,23 +15,36 @@ namespace {
 
 std::string Errno() { return std::strerror(errno); }
 
-// The temporaries a signal handler must remove: each slot points at the
-// c_str() of a live AtomicFile's temp_ (stable until its destructor clears
-// the slot). Atomic pointers, so that the handler never sees a torn value.
-std::atomic<const char*> g_live_temps[kMaxLiveTemporaries];
+// The temporaries a signal handler must remove. Each slot owns a copy of
+// the name, so that a handler running while another thread destroys its
+// AtomicFile never reads freed memory; `state` says whether the copy is
+// complete (the handler reads only kLive slots). A slot freed and claimed
+// again during the handler's read could still hand it a mixed name: that
+// names no file, and unlink() of it does nothing.
+enum SlotState : int { kFree = 0, kWriting = 1, kLive = 2 };
+struct TempSlot {
+  std::atomic<int> state{kFree};
+  char name[PATH_MAX];
+};
+TempSlot g_live_temps[kMaxLiveTemporaries];
 
-void Register(const std::string& temp) {
-  for (auto& slot : g_live_temps) {
-    const char* expected = nullptr;
-    if (slot.compare_exchange_strong(expected, temp.c_str())) return;
+// The slot index, or -1 when the table is full or the name too long (the
+// file is then still removed by the destructor, only not by a signal).
+int Register(const std::string& temp) {
+  if (temp.size() >= PATH_MAX) return -1;
+  for (int i = 0; i < kMaxLiveTemporaries; ++i) {
+    int expected = kFree;
+    if (g_live_temps[i].state.compare_exchange_strong(expected, kWriting)) {
+      std::memcpy(g_live_temps[i].name, temp.c_str(), temp.size() + 1);
+      g_live_temps[i].state.store(kLive, std::memory_order_release);
+      return i;
+    }
   }
+  return -1;
 }
 
-void Unregister(const std::string& temp) {
-  for (auto& slot : g_live_temps) {
-    const char* expected = temp.c_str();
-    if (slot.compare_exchange_strong(expected, nullptr)) return;
-  }
+void Unregister(int slot) {
+  if (slot >= 0) g_live_temps[slot].state.store(kFree, std::memory_order_release);
 }
 
 }  // namespace
@@ -52,7 +66,7 @@ AtomicFile::AtomicFile(std::string path, Durability durability)
     if (fd >= 0) {
       ::close(fd);
       temp_ = temp.string();
-      Register(temp_);
+      slot_ = Register(temp_);
       break;
     }
     if (errno != EEXIST || attempt > 100)
@@ -63,7 +77,7 @@ AtomicFile::AtomicFile(std::string path, Durability durability)
   }
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) {
-    Unregister(temp_);
+    Unregister(slot_);
     std::remove(temp_.c_str());
     throw OutputError(path_ + ": cannot open " + temp_ + " for writing");
   }
@@ -75,7 +89,7 @@ AtomicFile::~AtomicFile() {
     std::remove(temp_.c_str());
   }
   // After the removal: a signal in between finds the name gone (ENOENT).
-  Unregister(temp_);
+  Unregister(slot_);
 }
 
 void AtomicFile::Commit() {
@@ -105,8 +119,8 @@ void AtomicFile::Commit() {
 }
 
 void RemoveLiveTemporaries() noexcept {
-  for (auto& slot : g_live_temps)
-    if (const char* temp = slot.load()) ::unlink(temp);
+  for (TempSlot& slot : g_live_temps)
+    if (slot.state.load(std::memory_order_acquire) == kLive) ::unlink(slot.name);
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {

@@ -45,6 +45,7 @@ class AtomicFile {
   std::ofstream out_;
   bool committed_ = false;
   Durability durability_;
+  int slot_ = -1;  // in the table RemoveLiveTemporaries() reads; -1 if none
 };
 
 // Removes every temporary of a live, uncommitted AtomicFile in this process.

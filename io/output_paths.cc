@@ -33,7 +33,7 @@ bool InsideDirectory(const std::string& path, const std::string& dir) {
   const fs::path p = Normalized(path), d = Normalized(dir);
   auto pi = p.begin();
   for (auto di = d.begin(); di != d.end(); ++di, ++pi) {
-    if (di->empty()) continue;  // a trailing separator
+    if (di->empty()) break;  // a trailing separator ends the directory (and p may have ended)
     if (pi == p.end() || *pi != *di) return false;
   }
   return true;

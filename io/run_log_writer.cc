@@ -33,26 +33,4 @@ std::size_t FormatRunLogRow(const RunLogRow& row, char (&buf)[kRunLogRowChars]) 
   return static_cast<std::size_t>(p - buf);
 }
 
-void WriteRunLogCsv(const std::vector<RunLogRow>& rows, std::ostream& out) {
-  std::string line;
-  for (std::size_t i = 0; i < kRunLogHeader.size(); ++i) {
-    if (i) line += ',';
-    line += kRunLogHeader[i];
-  }
-  out << line << '\n';
-  // %.17g by to_chars: no locale, no allocation per number.
-  char buf[32];
-  for (const RunLogRow& row : rows) {
-    line.clear();
-    for (int i = 0; i < kRunLogColumns; ++i) {
-      if (i) line += ',';
-      const auto res =
-          std::to_chars(buf, buf + sizeof(buf), row[i], std::chars_format::general, 17);
-      line.append(buf, res.ptr);
-    }
-    line += '\n';
-    out << line;
-  }
-}
-
 }  // namespace usvtune

@@ -33,7 +33,8 @@ using RunLogRow = std::array<double, kRunLogColumns>;
 
 RunLogRow ToRunLogRow(const StepSample& s);
 
-// A Simulator sink that keeps every row. It asks for τ_w
+// A Simulator sink that keeps every row in memory, for callers that want
+// the log as values (tests, bindings). It asks for τ_w
 // (kWantsDisturbance), which the simulator otherwise skips.
 class RunLogRecorder {
  public:
@@ -51,8 +52,6 @@ class RunLogRecorder {
   std::vector<RunLogRow> rows_;
 };
 
-void WriteRunLogCsv(const std::vector<RunLogRow>& rows, std::ostream& out);
-
 // The header line, "t,x,…,psi_meas\n".
 void WriteRunLogHeader(std::ostream& out);
 
@@ -65,8 +64,7 @@ inline constexpr std::size_t kRunLogRowChars = kRunLogColumns * 25 + 1;
 std::size_t FormatRunLogRow(const RunLogRow& row, char (&buf)[kRunLogRowChars]);
 
 // A Simulator sink that writes each row to `out` as it is produced, so a
-// long run's log never sits in memory (WriteRunLogCsv's bytes, row for
-// row). The row is formatted into a member buffer and handed to the
+// long run's log never sits in memory. The row is formatted into a member buffer and handed to the
 // stream's buffer: the step loop allocates nothing. Write the header first.
 class RunLogStreamSink {
  public:

@@ -41,8 +41,10 @@ struct LogPlan {
 };
 
 constexpr std::size_t kUnreachable = std::numeric_limits<std::size_t>::max();
-// Beyond this a sample count is no log's (2^62 samples), and the double
-// arithmetic below is still exact in the integer part that matters.
+// Beyond this a sample count is no log's (2^62 samples), and the
+// conversions below cannot overflow a size_t. Above 2^53 a double no longer
+// holds every integer, so counts that large are approximate; no real log
+// comes near them.
 constexpr double kMaxCount = 4.611686018427388e18;
 
 // Samples per segment, round(L / Ts) ≥ 1; kUnreachable when it overflows.

@@ -105,6 +105,21 @@ TEST_F(BenchOutputDir, ARerunLeavesNothingOfTheOldRun) {
             (std::vector<std::string>{"one.json", "out", "scenario.json", "two.json"}));
 }
 
+TEST_F(BenchOutputDir, AStagingDirectoryOfAKilledBenchIsRemovedByTheNextRun) {
+  // 999999999 is above any pid_max (at most 2^22): that process is gone.
+  fs::create_directories(Work("out.tmp-999999999/logs/calm"));
+  WriteWork("out.tmp-999999999/logs/calm/LESO.csv", "t\n0\n");
+  // A live process's staging directory (ours: the test's) is another
+  // bench at work and stays.
+  const std::string live = "out.tmp-" + std::to_string(::getpid());
+  fs::create_directories(Work(live));
+  WriteWork(live + "/keep.txt", "busy\n");
+  const Result r = RunLine("bench -c one.json -o out --no-plots -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(WorkFiles(),
+            (std::vector<std::string>{"one.json", "out", live, "scenario.json", "two.json"}));
+}
+
 TEST_F(BenchOutputDir, ATrailingSlashAndANewParentAreFine) {
   const Result r = RunLine("bench -c one.json -o new/parent/out/ --no-plots -q");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -128,7 +143,7 @@ TEST_F(BenchOutputDir, ASignalDuringTheRunsLeavesTheOldDirectoryAndNoStaging) {
     ::kill(pid, sig);
     const Result r = Wait(pid);
     EXPECT_EQ(r.status, 128 + sig) << r.err;
-    EXPECT_NE(r.err.find("interrupted by signal"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("interrupted by SIG"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(staging));
     EXPECT_EQ(WorkFiles(), (std::vector<std::string>{"long.json", "one.json", "out",
                                                      "scenario.json", "two.json"}));

@@ -14,10 +14,10 @@ std::string Check(const CLI::Validator& v, std::string value) { return v(value);
 
 TEST(CliChecks, ThreadCountIsRangeCheckedIn64Bits) {
   const CLI::Validator v = ThreadCount();
-  for (const char* ok : {"0", "1", "8", "4096"}) EXPECT_EQ(Check(v, ok), "") << ok;
+  for (const char* ok : {"0", "1", "8", "1024"}) EXPECT_EQ(Check(v, ok), "") << ok;
   // 4294967297 = 2^32 + 1 would read as 1 through a 32-bit cast.
   for (const char* bad :
-       {"4294967297", "4294967296", "99999999999999999999", "4097", "-1", "abc", "2.5", "", "8 "}) {
+       {"4294967297", "4294967296", "99999999999999999999", "1025", "-1", "abc", "2.5", "", "8 "}) {
     const std::string msg = Check(v, bad);
     EXPECT_NE(msg, "") << bad;
     EXPECT_NE(msg.find(std::string("\"") + bad + "\""), std::string::npos) << msg;

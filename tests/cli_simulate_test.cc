@@ -256,13 +256,15 @@ TEST_F(CliSimulate, TooManyStepsIsAConfigError) {
 // 128 + the signal, no temporary, no output.
 TEST_F(CliSimulate, SignalsRemoveTheTemporaryAndExit128PlusSignal) {
   for (const int sig : {SIGTERM, SIGINT}) {
-    const pid_t pid = Spawn({"simulate", "--config", kPaperJson, "--set", "sim.T=100000", "-o",
+    const pid_t pid = Spawn({"simulate", "--config", kPaperJson, "--set", "sim.T=20000", "-o",
                              "run.csv", "-s", "s.json", "-q"});
     ASSERT_GT(pid, 0);
     // Rows have reached the file: the run is inside its step loop.
     const bool streaming = WaitUntil([&] {
-      for (const std::string& t : Temporaries(dir_ / "work"))
-        if (t.rfind(".run.csv.tmp-", 0) == 0 && fs::file_size(Work(t)) > 0) return true;
+      for (const std::string& t : Temporaries(dir_ / "work")) {
+        std::error_code ec;  // the temporary may vanish between the listing and the stat
+        if (t.rfind(".run.csv.tmp-", 0) == 0 && fs::file_size(Work(t), ec) > 0 && !ec) return true;
+      }
       return false;
     });
     EXPECT_TRUE(streaming);

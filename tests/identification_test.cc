@@ -1,7 +1,7 @@
 // Hull identification (equations.md §13, optimizers/hull_identifier.h) on seeded logs
 // made by the core simulator's open-loop mode (tests/identification_log_maker.h):
 // exact recovery from noise-free data, accuracy and interval coverage with
-// the noise, calibration over seeded draws, the segment Jacobian
+// a realistic sensor noise, calibration over seeded draws, the segment Jacobian
 // against central differences, fixed parameters, and the joint fit of two
 // logs that each excite only some DOFs.
 #include <ceres/ceres.h>
@@ -40,7 +40,7 @@ TEST(HullIdentification, NoiseFreeLogRecoversEveryParameterToRounding) {
   // Gauss–Newton converges quadratically on a zero-residual problem: what
   // is left is ε times the conditioning of the θ block. Measured: at most
   // 3e-12 (Yv); 1e-9 allows a condition number of ~1e7, and is 5e6 times
-  // inside the 0.5 %.
+  // well inside 0.5 %.
   const HullParams truth = Cybership2Hull();
   const IdentificationLog log = MakeExperimentLog(ExperimentSpec{});
   const HullIdentificationResult r = IdentifyHull({log}, HullIdentifierOptions{});
@@ -58,7 +58,7 @@ TEST(HullIdentification, NoiseFreeLogRecoversEveryParameterToRounding) {
 }
 
 TEST(HullIdentification, NoisyLogMassesAndLinearDampingWithinFivePercent) {
-  // The noise on all six channels, 120 s at 10 Hz; σ is estimated.
+  // Realistic sensor noise on all six channels, 120 s at 10 Hz; σ is estimated.
   const HullParams truth = Cybership2Hull();
   ExperimentSpec spec;
   spec.T = 120.0;
@@ -271,7 +271,7 @@ TEST(HullIdentification, JointFitOfTwoPartialLogsBeatsEitherAlone) {
 
 TEST(HullIdentification, PoorlyExcitedParametersAreFlagged) {
   // Surge barely driven (RMS 0.1 N, no offset: |u| ≲ 0.1 m/s), so Xuu |u| u
-  // is a few hundredths of a newton against the noise. Measured
+  // is a few hundredths of a newton against a realistic sensor noise. Measured
   // relative stds at this seed: Xuu 0.15, Xu 0.046, Yv 0.052, every other
   // coefficient below 0.01. With the threshold at 0.1 the warning must
   // flag Xuu and only Xuu: it discriminates, it does not fire on all.

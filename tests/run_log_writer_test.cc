@@ -1,11 +1,13 @@
 // The streamed `simulate --out` log (RunLogStreamSink) is byte for byte the
-// log the recorder and WriteRunLogCsv wrote, for a stable closed loop, an
+// recorded rows printed with printf's %.17g (the log's documented format,
+// which reads back to the same double), for a stable closed loop, an
 // unstable one and an open-loop run, and for the widest numbers %.17g
 // prints.
 #include "io/run_log_writer.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -16,12 +18,27 @@
 namespace usvtune {
 namespace {
 
+// One row as printf prints it: the oracle, independent of std::to_chars.
+std::string PrintfRow(const RunLogRow& row) {
+  std::string line;
+  char buf[40];
+  for (int i = 0; i < kRunLogColumns; ++i) {
+    if (i) line += ',';
+    std::snprintf(buf, sizeof(buf), "%.17g", row[i]);
+    line += buf;
+  }
+  return line + '\n';
+}
+
 std::string Recorded(const Scenario& s) {
   RunLogRecorder log(s.sim.steps());
   Simulator(s).Run(log);
-  std::ostringstream out;
-  WriteRunLogCsv(log.rows(), out);
-  return out.str();
+  std::string out;
+  for (std::size_t i = 0; i < kRunLogHeader.size(); ++i)
+    out.append(i ? "," : "").append(kRunLogHeader[i]);
+  out += '\n';
+  for (const RunLogRow& row : log.rows()) out += PrintfRow(row);
+  return out;
 }
 
 std::string Streamed(const Scenario& s, long* rows) {
@@ -67,10 +84,7 @@ TEST(RunLogStreamSink, WidestNumbersFitAndMatch) {
   char buf[kRunLogRowChars];
   const std::size_t n = FormatRunLogRow(row, buf);
   ASSERT_LE(n, kRunLogRowChars);
-  std::ostringstream old;
-  WriteRunLogCsv({row}, old);
-  const std::string expected = old.str().substr(old.str().find('\n') + 1);
-  EXPECT_EQ(std::string(buf, n), expected);
+  EXPECT_EQ(std::string(buf, n), PrintfRow(row));
   // Every column at the widest %.17g form.
   row.fill(-1.2345678901234567e-308);
   const std::size_t widest = FormatRunLogRow(row, buf);
