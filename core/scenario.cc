@@ -39,6 +39,10 @@ bool SimOptions::IsValid(std::string* error) const {
   if (!(Ts > 0.0) || !std::isfinite(Ts)) return Fail(error, "sim.Ts: " + Str(Ts) + " must be > 0");
   if (!(T > 0.0) || !std::isfinite(T)) return Fail(error, "sim.T: " + Str(T) + " must be > 0");
   const double k = T / Ts;
+  if (!(k <= kMaxSteps))
+    return Fail(error, "sim.Ts: T / Ts = " + Str(T) + " s / " + Str(Ts) + " s = " + Str(k) +
+                           " steps; at most " + Str(kMaxSteps) +
+                           " are supported (raise sim.Ts or lower sim.T)");
   if (std::abs(k - std::round(k)) > 1e-9 * k)
     return Fail(error,
                 "sim.T: " + Str(T) + " must be a whole number of periods sim.Ts = " + Str(Ts));

@@ -30,6 +30,12 @@ struct SimOptions {
   double velocity_bound = 100.0;                              // |u|,|v|,|r| limit
   Eigen::Matrix<double, 6, 1> initial_state = Eigen::Matrix<double, 6, 1>::Zero();  // [η; ν]
 
+  // The most periods a run may have. K periods are simulated (and logged)
+  // one by one: the bound keeps a run within minutes, a `simulate --out`
+  // log within ~45 GB, and K far inside a long (std::lround of a larger
+  // ratio overflows).
+  static constexpr double kMaxSteps = 1e8;
+
   // Number of periods K = T / Ts; rows are logged at k = 0 … K.
   long steps() const;
   bool IsValid(std::string* error) const;

@@ -124,10 +124,6 @@ std::function<std::optional<std::string>(std::string_view)> MisplacedKey(
   };
 }
 
-// The largest sim.T / sim.Ts (docs/config_reference.md): ~7 min of
-// simulation at ~4 µs a step, a 43 GB `simulate --out` log.
-constexpr double kMaxSimSteps = 1e8;
-
 class ConfigReader {
  public:
   ConfigReader(std::string source, fs::path base_dir, std::span<const PathAnchor> anchors)
@@ -558,17 +554,9 @@ class ConfigReader {
     r_.CheckKeys(node, kSimKeys);
     SimOptions& s = out_.scenario.sim;
     s.T = r_.Number(r_.Child(node, "T"), s.T, Bound::kPositive);
-    const JsonNode Ts = r_.Child(node, "Ts");
-    s.Ts = r_.Number(Ts, s.Ts, Bound::kPositive);
-    // K = T / Ts periods are simulated (and logged) one by one: the bound
-    // keeps a run within minutes, a --out log within ~45 GB, and K far
-    // inside a long (std::lround of a larger ratio overflows).
-    if (!(s.T / s.Ts <= kMaxSimSteps))
-      r_.Fail(Ts.path, "T / Ts = " + JsonReader::ShowNumber(s.T) + " s / " +
-                           JsonReader::ShowNumber(s.Ts) +
-                           " s = " + JsonReader::ShowNumber(s.T / s.Ts) + " steps; at most " +
-                           JsonReader::ShowNumber(kMaxSimSteps) +
-                           " are supported (raise sim.Ts or lower sim.T)");
+    // T / Ts is bounded by SimOptions::IsValid (kMaxSteps), checked with
+    // the whole scenario.
+    s.Ts = r_.Number(r_.Child(node, "Ts"), s.Ts, Bound::kPositive);
     s.substeps =
         static_cast<int>(r_.Integer(r_.Child(node, "substeps"), s.substeps, 1, kMaxSubsteps));
     s.error_bound =
