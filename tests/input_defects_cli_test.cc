@@ -54,6 +54,15 @@ class CliInputDefects : public testing::CliTest {
   }
 };
 
+TEST_F(CliInputDefects, BenchFlagsUseTheSharedChecks) {
+  const std::string bench = kConfigs + "bench_paper.json";
+  for (const char* threads : {"abc", "4294967297", "-1"})
+    ExpectRejected({"bench", "-c", bench, "-o", "out", "--no-plots", "--threads", threads},
+                   "must be a whole number of threads in [0, 1024]");
+  ExpectRejected({"bench", "-c", bench, "-o", "out", "--no-plots", "--gains", ""}, "empty path");
+  ExpectRejected({"bench", "-c", bench, "-o", "", "--no-plots"}, "empty path");
+}
+
 TEST_F(CliInputDefects, IntegerThatWouldWrapIsRejected) {
   ExpectRejected(Simulate(kPaper, {"--set", "sim.substeps=4294967297"}),
                  "sim.substeps: 4294967297 must be an integer in [1, 10000]");
