@@ -5,6 +5,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 
 #include "io/closest_match.h"
 #include "io/config_overrides.h"
@@ -43,15 +44,49 @@ struct VariantDef {
 struct ScenarioDef {
   std::string name;
   json document;  // base ⊕ config ⊕ set
+  // Where each file name in `document` was written (ReadConfig's anchors):
+  // the base file's folder, the bench file's, or the working directory.
+  std::vector<PathAnchor> anchors;
   std::vector<VariantDef> variants;
 };
+
+// The scenario keys that name files (config_reader resolves them), as
+// section and key.
+constexpr std::pair<std::string_view, std::string_view> kFileKeys[] = {
+    {"vessel", "params_file"}, {"controller", "input_csv"}, {"reference", "file"}};
+
+JsonPath KeyPath(std::string_view section, std::string_view key) {
+  return JsonPath().Key(section).Key(key);
+}
+
+// Whether merging `patch` over a scenario config replaces section.key.
+bool Writes(const json& patch, std::string_view section, std::string_view key) {
+  if (!patch.is_object()) return false;
+  const auto s = patch.find(section);
+  return s != patch.end() && (!s->is_object() || s->contains(key));
+}
+
+// The folder a relative file name at `key` resolves against.
+fs::path AnchorOf(std::span<const PathAnchor> anchors, const JsonPath& key, fs::path fallback) {
+  for (const PathAnchor& a : anchors)
+    if (key.Within(a.path)) fallback = a.dir;
+  return fallback;
+}
 
 std::string Quoted(std::string_view s) { return std::string("\"").append(s).append("\""); }
 
 class BenchReader {
  public:
-  BenchReader(std::string source, fs::path base_dir, const TunedGains* tuned)
-      : r_(source), source_(std::move(source)), base_dir_(std::move(base_dir)), tuned_(tuned) {}
+  // `command_line` anchors the paths that --set wrote into the bench
+  // document at the working directory; every other file name resolves
+  // against the folder of the file it is written in.
+  BenchReader(std::string source, fs::path base_dir, std::vector<PathAnchor> command_line,
+              const TunedGains* tuned)
+      : r_(source),
+        source_(std::move(source)),
+        base_dir_(std::move(base_dir)),
+        command_line_(std::move(command_line)),
+        tuned_(tuned) {}
 
   BenchConfig Read(const json& document) {
     const JsonNode root = r_.Root(document);
@@ -105,6 +140,7 @@ class BenchReader {
             r_.Fail(a.path, e.what());
           }
         }
+      def.anchors = ScenarioAnchors(config, set);
       const JsonNode own = r_.Child(s, "variants");
       def.variants = own.present() ? ReadVariants(own) : variants;
       scenarios.push_back(std::move(def));
@@ -143,11 +179,34 @@ class BenchReader {
   }
 
  private:
+  // For each file key: the folder of the file that last wrote it, in merge
+  // order: the base (its own file, or the bench file when inline), the
+  // scenario's config and set (the bench file), and --set (the working
+  // directory) at any of those places.
+  std::vector<PathAnchor> ScenarioAnchors(const JsonNode& config, const JsonNode& set) const {
+    std::vector<PathAnchor> out;
+    for (const auto& [section, key] : kFileKeys) {
+      const JsonPath k = KeyPath(section, key);
+      fs::path dir = base_file_dir_.empty() ? base_dir_ : base_file_dir_;
+      dir = AnchorOf(command_line_, JsonPath().Key("base").Key(section).Key(key), dir);
+      if (config.present() && Writes(*config.value, section, key))
+        dir = AnchorOf(command_line_, config.path.Key(section).Key(key), base_dir_);
+      if (set.present())
+        for (std::size_t j = 0; j < set.value->size(); ++j)
+          if (k.Within(ParseOverride((*set.value)[j].get<std::string>()).target))
+            dir = AnchorOf(command_line_, set.path.Index(j), base_dir_);
+      out.push_back({k, dir});
+    }
+    return out;
+  }
+
   json ReadBase(const JsonNode& node) {
     if (node.value->is_string()) {
       const fs::path given(node.value->get<std::string>());
       if (given.empty()) r_.Fail(node.path, "empty path");
-      const fs::path file = given.is_absolute() ? given : base_dir_ / given;
+      const fs::path file =
+          given.is_absolute() ? given : AnchorOf(command_line_, node.path, base_dir_) / given;
+      base_file_dir_ = fs::absolute(file).lexically_normal().parent_path();
       std::string text;
       try {
         text = ReadConfigFileText(file.string());
@@ -350,7 +409,11 @@ class BenchReader {
       if (!sim.is_object()) sim = json::object();
       study(ctl, sim);
     }
-    const LoadedConfig cfg = ReadConfig(doc, label, base_dir_);
+    std::vector<PathAnchor> anchors = s.anchors;
+    // The variant's controller is written in the bench file.
+    if (Writes(json{{"controller", v.controller}}, "controller", "input_csv"))
+      anchors.push_back({KeyPath("controller", "input_csv"), base_dir_});
+    const LoadedConfig cfg = ReadConfig(doc, label, base_dir_, anchors);
     // ReadConfig resolves these paths as FilePath does; the hull file is
     // not part of the resolved config, so it is resolved here the same way.
     const json* hull =
@@ -359,9 +422,9 @@ class BenchReader {
             : nullptr;
     if (hull && hull->is_string()) {
       const fs::path given(hull->get<std::string>());
-      AddInput("vessel.params_file", fs::absolute(given.is_absolute() ? given : base_dir_ / given)
-                                         .lexically_normal()
-                                         .string());
+      const fs::path dir = AnchorOf(anchors, KeyPath("vessel", "params_file"), base_dir_);
+      AddInput("vessel.params_file",
+               fs::absolute(given.is_absolute() ? given : dir / given).lexically_normal().string());
     }
     const json& r = cfg.resolved;
     if (r.contains("controller") && r["controller"].contains("input_csv"))
@@ -388,6 +451,8 @@ class BenchReader {
   JsonReader r_;
   std::string source_;
   fs::path base_dir_;
+  std::vector<PathAnchor> command_line_;
+  fs::path base_file_dir_;  // the base config's folder, when it is a file
   const TunedGains* tuned_;
   std::vector<NamedPath> inputs_;
 };
@@ -403,7 +468,7 @@ BenchConfig LoadBenchConfigText(std::string_view text, const std::string& source
   for (const std::string& a : overrides) parsed.push_back(ParseOverride(a));
   json document = ParseJsonStrict(text, source);
   for (const ConfigOverride& o : parsed) ApplyOverride(o, &document);
-  return BenchReader(source, base_dir, tuned).Read(document);
+  return BenchReader(source, base_dir, CommandLineAnchors(parsed), tuned).Read(document);
 }
 
 BenchConfig LoadBenchConfigFile(const std::string& path, std::span<const std::string> overrides,

@@ -4,9 +4,12 @@
 #include "io/bench_config_reader.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -126,6 +129,43 @@ TEST(BenchConfigReader, ErrorsNameTheFileAndThePlace) {
                        "studies": {"discretization": {"scenario": "a", "Ts": [0.03]}})"),
             "b.json: scenario \"a\", variant \"LESO\" (discretization at current, Ts = 0.03): "
             "sim.T: 2 must be a whole number of periods sim.Ts = 0.03");
+}
+
+// A file name resolves against the folder of the file it is written in,
+// and against the working directory when --set wrote it.
+TEST(BenchConfigReader, FileNamesResolveWhereTheyWereWritten) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("usvtune-bench-anchors-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "sub");
+  const std::string hull = R"({"params": {"m11": 25}})";
+  std::ofstream(dir / "sub" / "hull.json") << hull;
+  std::ofstream(dir / "hull2.json") << hull;
+  std::ofstream(dir / "sub" / "base.json")
+      << R"({"vessel": {"preset": "paper", "params_file": "hull.json"}, "sim": {"T": 2}})";
+  std::ofstream(dir / "bench.json") << R"({"base": "sub/base.json", "variants": ["LESO"],
+      "scenarios": [{"name": "a"}, {"name": "b", "set": ["vessel.params_file=hull2.json"]}]})";
+  auto has = [](const BenchConfig& c, const fs::path& file) {
+    return std::any_of(c.inputs.begin(), c.inputs.end(),
+                       [&](const auto& in) { return in.path == file.string(); });
+  };
+  // The base's hull beside the base; the scenario set's beside the bench file.
+  const BenchConfig c = LoadBenchConfigFile((dir / "bench.json").string(), {}, nullptr);
+  EXPECT_TRUE(has(c, dir / "sub" / "hull.json"));
+  EXPECT_TRUE(has(c, dir / "hull2.json"));
+  EXPECT_EQ(c.runs[0].config.nominal.m11, 25.0);
+
+  // --set base=… was typed in the shell: relative to the working directory.
+  const fs::path old_cwd = fs::current_path();
+  fs::current_path(dir / "sub");
+  const BenchConfig d =
+      LoadBenchConfigFile((dir / "bench.json").string(), {{"base=base.json"}}, nullptr);
+  fs::current_path(old_cwd);
+  EXPECT_TRUE(has(d, dir / "sub" / "base.json"));
+  EXPECT_THROW(
+      LoadBenchConfigFile((dir / "bench.json").string(), {{"base=sub2/base.json"}}, nullptr),
+      ConfigError);
+  fs::remove_all(dir);
 }
 
 TEST(BenchConfigReader, ShippedBenchPaperConfig) {
