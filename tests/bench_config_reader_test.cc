@@ -158,13 +158,13 @@ TEST(BenchConfigReader, FileNamesResolveWhereTheyWereWritten) {
   // --set base=… was typed in the shell: relative to the working directory.
   const fs::path old_cwd = fs::current_path();
   fs::current_path(dir / "sub");
-  const BenchConfig d =
-      LoadBenchConfigFile((dir / "bench.json").string(), {{"base=base.json"}}, nullptr);
+  const BenchConfig d = LoadBenchConfigFile((dir / "bench.json").string(),
+                                            std::vector<std::string>{"base=base.json"}, nullptr);
   fs::current_path(old_cwd);
   EXPECT_TRUE(has(d, dir / "sub" / "base.json"));
-  EXPECT_THROW(
-      LoadBenchConfigFile((dir / "bench.json").string(), {{"base=sub2/base.json"}}, nullptr),
-      ConfigError);
+  EXPECT_THROW(LoadBenchConfigFile((dir / "bench.json").string(),
+                                   std::vector<std::string>{"base=sub2/base.json"}, nullptr),
+               ConfigError);
   fs::remove_all(dir);
 }
 
