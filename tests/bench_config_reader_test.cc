@@ -162,8 +162,10 @@ TEST(BenchConfigReader, FileNamesResolveWhereTheyWereWritten) {
                                             std::vector<std::string>{"base=base.json"}, nullptr);
   fs::current_path(old_cwd);
   EXPECT_TRUE(has(d, dir / "sub" / "base.json"));
+  // From elsewhere the same text names no file, although it would relative
+  // to the bench file.
   EXPECT_THROW(LoadBenchConfigFile((dir / "bench.json").string(),
-                                   std::vector<std::string>{"base=sub2/base.json"}, nullptr),
+                                   std::vector<std::string>{"base=sub/base.json"}, nullptr),
                ConfigError);
   fs::remove_all(dir);
 }
