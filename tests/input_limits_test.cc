@@ -120,13 +120,18 @@ TEST(IntegerLimits, ValuesBeyondTheDestinationAreRejectedNotWrapped) {
                        "tune.threads: 4294967297 must be an integer in [0, 1024]"));
   EXPECT_TRUE(Contains(BenchErrorOf({"threads=4294967297"}),
                        "b.json: threads: 4294967297 must be an integer in [0, 1024]"));
-  // A reader that gives no maximum still cannot wrap: the int range is
-  // the default bound.
   EXPECT_EQ(IdentErrorOf({"solver.max_iterations=4294967297"}),
-            "i.json: solver.max_iterations: 4294967297 is too large: must be an integer in [1, "
-            "2147483647]");
+            "i.json: solver.max_iterations: 4294967297 must be an integer in [1, 1000000]");
   EXPECT_TRUE(Contains(IdentErrorOf({"solver.threads=9223372036854775808"}),
-                       "solver.threads: 9223372036854775808 is too large"));
+                       "solver.threads: 9223372036854775808 must be an integer in [1, 1024]"));
+  // A caller that gives no maximum still cannot wrap: the int range is
+  // the default bound.
+  const JsonReader r("x.json");
+  const nlohmann::json big = 4294967297LL;
+  EXPECT_EQ(ErrorFrom([&] {
+              r.Integer(JsonNode{&big, JsonPath().Key("n")}, 1, 1);
+            }),
+            "x.json: n: 4294967297 is too large: must be an integer in [1, 2147483647]");
   // In range: kept exactly.
   EXPECT_EQ(
       LoadConfigText("{}", "test.json", ".", Sets{"sim.substeps=10000"}).scenario.sim.substeps,
