@@ -16,6 +16,14 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 
 if(USVTUNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Under ASan, Eigen stops trusting malloc's 16-byte alignment and
+  # allocates with its own offset scheme, while Debian's prebuilt Ceres (no
+  # ASan) uses plain malloc. Both define the same inline Eigen templates, the
+  # linker keeps one copy, and a matrix allocated one way is freed the other
+  # (an ASan bad-free inside ceres::Covariance). glibc's and ASan's malloc
+  # both return 16-byte-aligned blocks on x86-64, so tell our code what
+  # Ceres's already assumes.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

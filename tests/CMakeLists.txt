@@ -41,7 +41,9 @@ endif()
 # part of the exported targets, so a sanitized build hands them over.
 set(USVTUNE_CONSUMER_FLAGS "")
 if(USVTUNE_SANITIZE)
-  set(USVTUNE_CONSUMER_FLAGS "-fsanitize=address,undefined -fno-sanitize-recover=undefined")
+  # EIGEN_MALLOC_ALREADY_ALIGNED as in the top-level CMakeLists.txt.
+  set(USVTUNE_CONSUMER_FLAGS
+      "-fsanitize=address,undefined -fno-sanitize-recover=undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1")
 endif()
 add_test(NAME package_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
