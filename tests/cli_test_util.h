@@ -91,6 +91,15 @@ class CliTest : public ::testing::Test {
   CliResult Run(const std::vector<std::string>& args) const { return Wait(Spawn(args)); }
   // "simulate --config a.json --quiet": arguments separated by single
   // spaces, none containing a space.
+  // `seconds` of the shipped open-loop experiment
+  // (configs/experiment_cybership2.json, 20 Hz) as work/<name>: a good
+  // identification log.
+  void MakeExperimentLog(const std::string& name, int seconds = 30) const {
+    const CliResult r = RunLine("simulate --config " + std::string(USVTUNE_SOURCE_DIR) +
+                                "/configs/experiment_cybership2.json --quiet --set sim.T=" +
+                                std::to_string(seconds) + " --out " + name);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
   CliResult RunLine(const std::string& line) const {
     std::vector<std::string> args;
     std::istringstream in(line);

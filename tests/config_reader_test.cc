@@ -21,6 +21,7 @@
 #include "io/csv_table.h"
 #include "io/json_reader.h"
 #include "io/run_log_writer.h"
+#include "tests/test_util.h"
 
 #if __has_include("core/paper_scenario.h")
 #include "core/paper_scenario.h"
@@ -37,26 +38,7 @@ const std::string kPaperJson = std::string(USVTUNE_SOURCE_DIR) + "/configs/paper
 
 // ---- helpers ---------------------------------------------------------------
 
-// A fresh directory for files a test writes; removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "usvtune_config_XXXXXX").string();
-    path_ = ::mkdtemp(tmpl.data()) ? fs::path(tmpl) : fs::path();
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path Write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name) << text;
-    return path_ / name;
-  }
-
- private:
-  fs::path path_;
-};
+using testing::TempDir;
 
 LoadedConfig Load(const std::string& text, const std::vector<std::string>& sets = {},
                   const fs::path& base = ".") {

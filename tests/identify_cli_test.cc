@@ -30,12 +30,6 @@ const std::string kConfigs = std::string(USVTUNE_SOURCE_DIR) + "/configs/";
 
 class CliIdentify : public testing::CliTest {
  protected:
-  // A good small log: 30 s of the shipped experiment at 20 Hz.
-  void MakeLog(const std::string& name) {
-    const Result r = RunLine("simulate --config " + kConfigs +
-                             "experiment_cybership2.json --set sim.T=30 --quiet --out " + name);
-    ASSERT_EQ(r.status, 0) << r.err;
-  }
   // A log CSV from rows of "t,x,y,psi,tau_x,tau_y,tau_n" text.
   void WriteLog(const std::string& name, const std::vector<std::string>& rows,
                 const std::string& header = "t,x,y,psi,tau_x,tau_y,tau_n") {
@@ -120,7 +114,7 @@ TEST_F(CliIdentify, BadParamsFileIsAConfigError) {
 }
 
 TEST_F(CliIdentify, TwoLogsAreFittedJointly) {
-  MakeLog("a.csv");
+  MakeExperimentLog("a.csv");
   const Result b = RunLine("simulate --config " + kConfigs +
                            "experiment_cybership2.json --set sim.T=30 --set noise.seed=8 "
                            "--set controller.excitation.seed=3 --quiet --out b.csv");
@@ -173,7 +167,7 @@ TEST_F(CliIdentify, TooFewSamplesForTheSegmentLength) {
 }
 
 TEST_F(CliIdentify, ConfigAndUsageErrors) {
-  MakeLog("exp.csv");
+  MakeExperimentLog("exp.csv");
   WriteWork("bad.json", R"({"segment_lenght": 5})");
   ExpectRejected("exp.csv", {"bad.json", "unknown key \"segment_lenght\"", "segment_length"},
                  " --config bad.json");
@@ -193,7 +187,7 @@ TEST_F(CliIdentify, ConfigAndUsageErrors) {
 // or never for 1e308 or a 2^32 + 1 s segment): now closed form, rejected at
 // once by the log reader with the key and value in the message.
 TEST_F(CliIdentify, HugeSegmentLengthOrNanosecondTimeIsRejectedAtOnce) {
-  MakeLog("exp.csv");
+  MakeExperimentLog("exp.csv");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"1e9",
        "segment_length = 1e+09 s segment plus holdout = 0.2 (20 %) needs at least "
@@ -222,7 +216,7 @@ TEST_F(CliIdentify, HugeSegmentLengthOrNanosecondTimeIsRejectedAtOnce) {
 TEST_F(CliIdentify, TinyHoldoutKeepsOneSample) {
   // 1e-20 and 1e-300 are in [0, 0.9]: the hold-out is one sample, not an
   // endless search for a log long enough.
-  MakeLog("exp.csv");
+  MakeExperimentLog("exp.csv");
   for (const std::string h : {"1e-20", "1e-300"}) {
     const Result r = RunLine("identify --log exp.csv --config " + kConfigs +
                              "ident_cybership2.json --set holdout=" + h + " --out hull.json -q");
@@ -276,7 +270,7 @@ std::string WithCell(std::string text, int row, const std::string& value) {
 TEST_F(CliIdentify, AbsurdLogCellIsRejectedOrFailsTheFit) {
   // One 1e308 in x_meas used to give exit 0, solver status failure and a
   // hull.json usable as params_file. Its square overflows: a bad log.
-  MakeLog("exp.csv");
+  MakeExperimentLog("exp.csv");
   const std::string good = Slurp(Work("exp.csv"));
   WriteWork("exp.csv", WithCell(good, 9, "1e308"));
   const std::string run =

@@ -22,21 +22,11 @@ using Result = testing::CliResult;
 
 const std::string kConfigs = std::string(USVTUNE_SOURCE_DIR) + "/configs/";
 
-class CliIdentifyOutputs : public testing::CliTest {
- protected:
-  // `seconds` of the shipped experiment at 20 Hz as work/<name>.
-  void MakeLog(const std::string& name, int seconds = 30) {
-    const Result r =
-        RunLine("simulate --config " + kConfigs +
-                "experiment_cybership2.json --quiet --set sim.T=" + std::to_string(seconds) +
-                " --out " + name);
-    ASSERT_EQ(r.status, 0) << r.err;
-  }
-};
+class CliIdentifyOutputs : public testing::CliTest {};
 
 TEST_F(CliIdentifyOutputs, OutputOverAnInputExitsTwoAndKeepsTheInput) {
-  MakeLog("exp.csv");
-  MakeLog("b.csv");
+  MakeExperimentLog("exp.csv");
+  MakeExperimentLog("b.csv");
   fs::copy_file(kConfigs + "ident_cybership2.json", Work("ident.json"));
   fs::create_symlink("exp.csv", Work("link.csv"));
   const std::string log = Slurp(Work("exp.csv")), config = Slurp(Work("ident.json"));
@@ -61,7 +51,7 @@ TEST_F(CliIdentifyOutputs, OutputOverAnInputExitsTwoAndKeepsTheInput) {
 }
 
 TEST_F(CliIdentifyOutputs, EmptyOutOrConfigPathIsAUsageError) {
-  MakeLog("exp.csv");
+  MakeExperimentLog("exp.csv");
   for (const char* flag : {"--out", "--config"}) {
     const Result r = Run({"identify", "--log", "exp.csv", flag, ""});
     EXPECT_EQ(r.status, 2) << flag;
@@ -74,7 +64,7 @@ TEST_F(CliIdentifyOutputs, EmptyOutOrConfigPathIsAUsageError) {
 // before the fit (it would fail at the write, after it). Without --out the
 // same log identifies.
 TEST_F(CliIdentifyOutputs, NonUtf8LogPathIsRejectedBeforeTheFit) {
-  MakeLog("\xFF.csv");
+  MakeExperimentLog("\xFF.csv");
   const Result r = Run({"identify", "--log", "\xFF.csv", "--out", "hull.json"});
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("the log file \"\\xFF.csv\" is not valid UTF-8"), std::string::npos)
@@ -87,7 +77,7 @@ TEST_F(CliIdentifyOutputs, NonUtf8LogPathIsRejectedBeforeTheFit) {
 // A fit of a long log forced to its iteration limit, stopped by a signal
 // once its hull.json temporary exists (the fit has begun).
 TEST_F(CliIdentifyOutputs, SignalsRemoveTheTemporaryAndExit128PlusSignal) {
-  MakeLog("exp.csv", 1000);
+  MakeExperimentLog("exp.csv", 1000);
   for (const int sig : {SIGTERM, SIGINT}) {
     const pid_t pid =
         Spawn({"identify", "--log", "exp.csv", "--config", kConfigs + "ident_cybership2.json",

@@ -21,6 +21,7 @@
 #include "io/identification_log_reader.h"
 #include "io/json_reader.h"
 #include "io/tune_config_reader.h"
+#include "tests/test_util.h"
 
 namespace usvtune {
 namespace {
@@ -60,26 +61,7 @@ std::string IdentErrorOf(const std::vector<std::string>& sets) {
   return ErrorFrom([&] { LoadIdentConfigText("{}", "i.json", sets); });
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "usvtune_limits_XXXXXX").string();
-    path_ = ::mkdtemp(tmpl.data()) ? fs::path(tmpl) : fs::path();
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path Write(const std::string& name, const std::string& text) const {
-    fs::create_directories((path_ / name).parent_path());
-    std::ofstream(path_ / name, std::ios::binary) << text;
-    return path_ / name;
-  }
-
- private:
-  fs::path path_;
-};
+using testing::TempDir;
 
 // Runs the test body in `dir`, back in the old working directory after.
 class ScopedCwd {
