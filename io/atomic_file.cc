@@ -57,18 +57,26 @@ AtomicFile::AtomicFile(std::string path, Durability durability)
   // `.name.tmp-<pid>-<n>`: hidden, unique per process and call; O_EXCL
   // guards against a leftover of another process. Created with 0666 so
   // that the umask, not mkstemp's 0600, sets the final permissions.
+  // The name is registered before the file exists: a signal between the
+  // two then unlinks a name not yet created, where the other order would
+  // leave a file no handler knows of. (An EEXIST name holds our pid: it is a
+  // leftover of a dead process, so a signal unlinking it loses nothing.)
   static std::atomic<unsigned> counter{0};
   for (int attempt = 0;; ++attempt) {
     const fs::path temp =
         target.parent_path() / (std::string(".").append(target.filename().string()) + ".tmp-" +
                                 std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    slot_ = Register(temp.string());
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) {
       ::close(fd);
       temp_ = temp.string();
-      slot_ = Register(temp_);
       break;
     }
+    const int open_errno = errno;
+    Unregister(slot_);
+    slot_ = -1;
+    errno = open_errno;
     if (errno != EEXIST || attempt > 100)
       throw OutputError(
           path_ + ": cannot create a file in " +

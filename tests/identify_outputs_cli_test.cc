@@ -85,9 +85,12 @@ TEST_F(CliIdentifyOutputs, SignalsRemoveTheTemporaryAndExit128PlusSignal) {
                "solver.function_tolerance=1e-300", "--set", "solver.parameter_tolerance=1e-300",
                "--set", "solver.gradient_tolerance=1e-300"});
     ASSERT_GT(pid, 0);
+    // This process's temporary: a leftover of the previous signal must not
+    // count as this fit having begun.
+    const std::string prefix = ".hull.json.tmp-" + std::to_string(pid) + "-";
     EXPECT_TRUE(WaitUntil([&] {
       for (const std::string& t : Temporaries(dir_ / "work"))
-        if (t.rfind(".hull.json.tmp-", 0) == 0) return true;
+        if (t.rfind(prefix, 0) == 0) return true;
       return false;
     }));
     ASSERT_EQ(::kill(pid, sig), 0);
