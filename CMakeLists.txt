@@ -40,13 +40,45 @@ endfunction()
 
 include(GNUInstallDirs)
 
+# One library per part (README "Layout"): usvtune_library(<target> EXPORT
+# <name> SOURCES … HEADERS … [PRIVATE_HEADERS …] LINKS …). Downstream code
+# links usvtune::<name> and includes <usvtune/<folder>/<header>>; only
+# HEADERS are installed. LINKS are PUBLIC: a part's headers include those
+# of the parts it links.
+function(usvtune_library target)
+  cmake_parse_arguments(ARG "" "EXPORT" "SOURCES;HEADERS;PRIVATE_HEADERS;LINKS" ${ARGN})
+  # Without sources: a header-only (INTERFACE) library.
+  if(ARG_SOURCES)
+    add_library(${target} ${ARG_SOURCES} ${ARG_HEADERS} ${ARG_PRIVATE_HEADERS})
+    set(scope PUBLIC)
+    usvtune_warnings(${target})
+  else()
+    add_library(${target} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  add_library(usvtune::${ARG_EXPORT} ALIAS ${target})
+  target_include_directories(${target} ${scope}
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    # Installed headers include each other as "core/sim/x.h".
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} ${scope} ${ARG_LINKS})
+  target_compile_features(${target} ${scope} cxx_std_20)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT})
+  install(TARGETS ${target} EXPORT usvtuneTargets)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  install(FILES ${ARG_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/${folder})
+endfunction()
+
+# In dependency order: each part links only parts above it.
 add_subdirectory(core)
-add_subdirectory(io)
+add_subdirectory(analysis)
 add_subdirectory(optimizers)
-# Always: it holds the observer-bench engine (usvtune_bench) that io and
-# `usvtune bench` use; the Google Benchmark programs in it follow
-# USVTUNE_BUILD_BENCHMARKS.
-add_subdirectory(benchmarks)
+add_subdirectory(io)
+add_subdirectory(testing)
+if(USVTUNE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
 if(USVTUNE_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -7,7 +7,8 @@ add_executable(usvtune
   identify_command.cc
   bench_command.cc
   stop_signals.cc)
-target_link_libraries(usvtune PRIVATE usvtune::io CLI11::CLI11)
+target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench
+                                      usvtune_identification_solver CLI11::CLI11)
 target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
 # tools/plot_bench.py is installed beside the binary's tree, in
 # share/usvtune/, and found relative to the running executable, so an

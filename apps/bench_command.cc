@@ -16,16 +16,16 @@
 #include <optional>
 #include <thread>
 
+#include "analysis/observer_bench.h"
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
 #include "apps/stop_signals.h"
-#include "benchmarks/observer_bench.h"
 #include "io/atomic_file.h"
-#include "io/bench_config_reader.h"
-#include "io/bench_report_writer.h"
+#include "io/bench/bench_config_reader.h"
+#include "io/bench/bench_report_writer.h"
 #include "io/json_path.h"
 #include "io/output_paths.h"
-#include "io/tuned_gains_reader.h"
+#include "io/tuning/tuned_gains_reader.h"
 
 #ifndef USVTUNE_PLOT_SCRIPT_RELATIVE
 #define USVTUNE_PLOT_SCRIPT_RELATIVE "../share/usvtune/plot_bench.py"

@@ -1,7 +1,7 @@
 // `usvtune bench`: every observer variant of a bench config on every one of
-// its scenarios (io/bench_config_reader.h), run on all cores by the engine of
-// benchmarks/observer_bench.h, reported in an output directory
-// (io/bench_report_writer.h), then drawn by tools/plot_bench.py when Python
+// its scenarios (io/bench/bench_config_reader.h), run on all cores by the engine of
+// analysis/observer_bench.h, reported in an output directory
+// (io/bench/bench_report_writer.h), then drawn by tools/plot_bench.py when Python
 // with matplotlib is available.
 #pragma once
 

@@ -14,12 +14,12 @@
 #include "apps/exit_codes.h"
 #include "apps/stop_signals.h"
 #include "io/atomic_file.h"
-#include "io/hull_file.h"
-#include "io/ident_config_reader.h"
-#include "io/identification_log_reader.h"
+#include "io/identification/hull_file.h"
+#include "io/identification/ident_config_reader.h"
+#include "io/identification/identification_log_reader.h"
 #include "io/json_path.h"
 #include "io/output_paths.h"
-#include "optimizers/hull_identifier.h"
+#include "optimizers/identification/solver/hull_identifier.h"
 
 namespace usvtune::cli {
 namespace {

@@ -1,8 +1,8 @@
 // `usvtune identify`: hull parameters from logged data (equations.md §13). Reads the
-// log CSVs (io/identification_log_reader.h) and the ident.json config
-// (io/ident_config_reader.h), runs the multiple-shooting Ceres fit of
-// optimizers/hull_identifier.h on all logs jointly, prints a parameter
-// table and writes hull.json (io/hull_file.h) atomically.
+// log CSVs (io/identification/identification_log_reader.h) and the ident.json config
+// (io/identification/ident_config_reader.h), runs the multiple-shooting Ceres fit of
+// optimizers/identification/solver/hull_identifier.h on all logs jointly, prints a parameter
+// table and writes hull.json (io/identification/hull_file.h) atomically.
 #pragma once
 
 #include <string>

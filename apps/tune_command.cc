@@ -11,18 +11,18 @@
 #include <optional>
 #include <sstream>
 
+#include "analysis/robust_cost.h"
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
 #include "apps/stop_signals.h"
-#include "core/run_metrics.h"
-#include "core/simulator.h"
+#include "core/sim/run_metrics.h"
+#include "core/sim/simulator.h"
 #include "io/atomic_file.h"
 #include "io/output_paths.h"
 #include "io/summary_writer.h"
-#include "io/tune_config_reader.h"
-#include "optimizers/gain_space.h"
-#include "optimizers/robust_cost.h"
-#include "optimizers/tuner.h"
+#include "io/tuning/tune_config_reader.h"
+#include "optimizers/tuning/gain_space.h"
+#include "optimizers/tuning/tuner.h"
 
 namespace usvtune::cli {
 namespace {

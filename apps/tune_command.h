@@ -1,6 +1,6 @@
 // `usvtune tune`: tunes ω0, ωc (and ωd) of each observer variant on a tune
-// config (io/tune_config_reader.h) with the global-then-local NLopt search
-// of optimizers/tuner.h; a results table on stdout, progress on stderr,
+// config (io/tuning/tune_config_reader.h) with the global-then-local NLopt search
+// of optimizers/tuning/tuner.h; a results table on stdout, progress on stderr,
 // the results and a ready-to-run config for the best variant in --out.
 #pragma once
 

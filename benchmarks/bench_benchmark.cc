@@ -9,9 +9,9 @@
 #include <sstream>
 #include <string>
 
-#include "benchmarks/observer_bench.h"
-#include "io/bench_config_reader.h"
-#include "io/bench_report_writer.h"
+#include "analysis/observer_bench.h"
+#include "io/bench/bench_config_reader.h"
+#include "io/bench/bench_report_writer.h"
 
 namespace usvtune {
 namespace {

@@ -1,9 +1,8 @@
-// Hull identification speed (equations.md §13, optimizers/hull_identifier.h): the
-// reference case, 12,000 noisy samples (120 s at 100 Hz, all six channels,
-// realistic sensor noise, σ estimated: two fits) — target under 2 s — and the
-// growth with the log length (20, 60, 120, 600 s). Plus the larger version
-// of the interval-calibration test: the 95 % coverage over many seeded
-// draws. Logs are made before timing starts.
+// Hull identification speed (equations.md §13, optimizers/identification/solver/hull_identifier.h):
+// the reference case, 12,000 noisy samples (120 s at 100 Hz, all six channels, realistic sensor
+// noise, σ estimated: two fits) — target under 2 s — and the growth with the log length (20, 60,
+// 120, 600 s). Plus the larger version of the interval-calibration test: the 95 % coverage over
+// many seeded draws. Logs are made before timing starts.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "optimizers/hull_identifier.h"
-#include "tests/identification_log_maker.h"
+#include "optimizers/identification/solver/hull_identifier.h"
+#include "testing/identification_log_maker.h"
 
 namespace usvtune {
 namespace {

@@ -4,9 +4,9 @@
 // of 10,000 steps) takes seconds.
 #include <benchmark/benchmark.h>
 
-#include "core/paper_scenario.h"
-#include "core/run_metrics.h"
-#include "core/simulator.h"
+#include "core/sim/paper_scenario.h"
+#include "core/sim/run_metrics.h"
+#include "core/sim/simulator.h"
 
 namespace usvtune {
 namespace {

@@ -1,4 +1,4 @@
-// Cost evaluations per second (optimizers/cost.h, robust_cost.h): one
+// Cost evaluations per second (core/sim/cost.h, robust_cost.h): one
 // configs/tune_paper.json-like scenario (T = 100 s, 10,000 steps), and a
 // 9-scenario robust set like configs/tune_robust.json (T = 50 s, JONSWAP
 // waves, noise, masses 0.8–1.3) with 1 and 2 threads. Target: 2,000
@@ -6,9 +6,9 @@
 // evaluations/s), so that a tune of all six variants takes about a minute.
 #include <benchmark/benchmark.h>
 
-#include "core/paper_scenario.h"
-#include "optimizers/cost.h"
-#include "optimizers/robust_cost.h"
+#include "analysis/robust_cost.h"
+#include "core/sim/cost.h"
+#include "core/sim/paper_scenario.h"
 
 namespace usvtune {
 namespace {

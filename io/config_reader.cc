@@ -43,7 +43,7 @@ bool Contains(Keys keys, std::string_view key) {
 
 // ---- key sets, in the order docs/config_reference.md lists them ----------
 
-// "tune" is read by io/tune_config_reader.h (strictly); a scenario reader
+// "tune" is read by io/tuning/tune_config_reader.h (strictly); a scenario reader
 // lets it through so that a tune config also simulates as is.
 constexpr std::array<std::string_view, 7> kTopKeys = {
     "vessel", "disturbance", "noise", "reference", "controller", "sim", "tune"};

@@ -6,7 +6,7 @@
 //   paper.json: controller.omega0: -3 must be > 0
 //
 // The core never sees JSON; this is the only place where config text
-// becomes the plain structs of core/scenario.h.
+// becomes the plain structs of core/sim/scenario.h.
 #pragma once
 
 #include <filesystem>
@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/scenario.h"
+#include "core/sim/scenario.h"
 #include "io/config_overrides.h"
 #include "io/json_path.h"
 #include "io/output_paths.h"

@@ -95,7 +95,9 @@ std::optional<std::string> FindNonUtf8In(const Json& j, const std::string& path)
     if (!IsValidUtf8(text)) return path + " \"" + ShowBytes(text) + "\"";
   } else if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {
-      if (!IsValidUtf8(it.key())) return at("\"" + ShowBytes(it.key()) + "\" (a key)");
+      // Built by append: GCC 12 reports a false -Wrestrict for "…" + std::string&& here.
+      if (!IsValidUtf8(it.key()))
+        return at(std::string("\"").append(ShowBytes(it.key())).append("\" (a key)"));
       if (auto bad = FindNonUtf8In(it.value(), at(it.key()))) return bad;
     }
   } else if (j.is_array()) {

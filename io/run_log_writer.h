@@ -19,7 +19,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/simulator.h"
+#include "core/sim/simulator.h"
 
 namespace usvtune {
 

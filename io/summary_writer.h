@@ -1,5 +1,5 @@
 // The `simulate --summary` JSON and the table printed on stdout, both from
-// a RunSummary (core/run_metrics.h) and the config it ran.
+// a RunSummary (core/sim/run_metrics.h) and the config it ran.
 //
 // JSON layout:
 //   { "stable": bool, "failure": "…", "t_fail": s   (the last two only when unstable),
@@ -13,14 +13,14 @@
 // An open-loop run tracks no reference: its channels carry only "effort"
 // and "tau_rms" (the excitation), and state_range says where it went.
 // A non-finite or undefined metric (a run that blew up; max_steady_error of
-// an unstable run, core/run_metrics.h) is written as null, JSON having no
+// an unstable run, core/sim/run_metrics.h) is written as null, JSON having no
 // NaN, and printed as nan.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/run_metrics.h"
+#include "core/sim/run_metrics.h"
 #include "io/config_reader.h"
 
 namespace usvtune {

@@ -1,26 +1,76 @@
 include(GoogleTest)
-# Every tests/<name>_test.cc is one GoogleTest binary, registered with CTest
-# case by case (the Ceres `ceres_test(name)` pattern, with the list taken
-# from the folder so that adding a test is adding a file).
-file(GLOB USVTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-foreach(src ${USVTUNE_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE usvtune::core GTest::gtest_main Threads::Threads)
-  foreach(lib usvtune_io usvtune_optimizers usvtune_identification)
-    if(TARGET ${lib})
-      target_link_libraries(${name} PRIVATE ${lib})
-    endif()
-  endforeach()
+# usvtune_test(<name> [CLI] LINKS <targets>…): tests/<name>.cc is one
+# GoogleTest binary, registered with CTest case by case (the Ceres
+# `ceres_test(name)` pattern). Each test links only the parts it tests, so a
+# core test links neither NLopt nor Ceres; CLI tests run the built
+# `usvtune` and link only the shared helpers.
+set(USVTUNE_REGISTERED_TESTS "")
+function(usvtune_test name)
+  cmake_parse_arguments(ARG "CLI" "" "LINKS" ${ARGN})
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARG_LINKS} GTest::gtest_main Threads::Threads)
   target_compile_definitions(${name} PRIVATE
     USVTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     USVTUNE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  if(TARGET usvtune)
+  if(ARG_CLI)
+    if(NOT TARGET usvtune)
+      return()  # USVTUNE_BUILD_APPS=OFF: nothing to run
+    endif()
     target_compile_definitions(${name} PRIVATE USVTUNE_CLI="$<TARGET_FILE:usvtune>")
     add_dependencies(${name} usvtune)
   endif()
   usvtune_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  set(USVTUNE_REGISTERED_TESTS ${USVTUNE_REGISTERED_TESTS} ${name} PARENT_SCOPE)
+endfunction()
+
+# core/model, core/estimation, core/control
+usvtune_test(cubic_spline_test LINKS usvtune_model)
+usvtune_test(reference_test LINKS usvtune_model)
+usvtune_test(disturbance_test LINKS usvtune_model usvtune_testing)
+usvtune_test(vessel_model_test LINKS usvtune_model usvtune_testing)
+usvtune_test(eso_design_test LINKS usvtune_estimation usvtune_testing)
+usvtune_test(eso_noise_test LINKS usvtune_estimation usvtune_model usvtune_testing)
+usvtune_test(eso_steady_state_test LINKS usvtune_estimation usvtune_testing)
+usvtune_test(input_mapping_test LINKS usvtune_control usvtune_testing)
+# core/sim
+usvtune_test(bench_true_disturbance_test LINKS usvtune_sim)
+usvtune_test(conformance_test LINKS usvtune_sim)
+usvtune_test(rk4_test LINKS usvtune_sim)
+usvtune_test(run_metrics_test LINKS usvtune_sim)
+# analysis, optimizers
+usvtune_test(bench_metrics_test LINKS usvtune_analysis)
+usvtune_test(cost_penalty_test LINKS usvtune_analysis)
+usvtune_test(tune_pipeline_test LINKS usvtune_tuning)
+usvtune_test(identification_test LINKS usvtune_identification_solver usvtune_testing)
+# io
+usvtune_test(config_reader_test LINKS usvtune_io usvtune_testing)
+usvtune_test(no_allocation_test LINKS usvtune_io)
+usvtune_test(output_paths_test LINKS usvtune_io)
+usvtune_test(paper_closed_loop_test LINKS usvtune_io)
+usvtune_test(run_log_writer_test LINKS usvtune_io)
+usvtune_test(cli_checks_test LINKS usvtune_io)
+usvtune_test(identification_log_reader_test LINKS usvtune_io_identification)
+usvtune_test(bench_config_reader_test LINKS usvtune_io_bench usvtune_io_tuning)
+usvtune_test(input_limits_test
+  LINKS usvtune_io_bench usvtune_io_identification usvtune_io_tuning usvtune_testing)
+# the command-line tool
+usvtune_test(bench_cli_test CLI LINKS usvtune_io usvtune_testing)
+usvtune_test(bench_output_dir_test CLI LINKS usvtune_testing)
+usvtune_test(cli_simulate_test CLI LINKS usvtune_io usvtune_testing)
+usvtune_test(identify_cli_test CLI LINKS usvtune_model usvtune_testing)
+usvtune_test(identify_outputs_cli_test CLI LINKS usvtune_testing)
+usvtune_test(input_defects_cli_test CLI LINKS usvtune_testing)
+usvtune_test(tune_cli_test CLI LINKS usvtune_testing)
+
+# A test file that is not listed above is a configure error, not a test
+# that silently never runs.
+file(GLOB USVTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${USVTUNE_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  if(NOT name IN_LIST USVTUNE_REGISTERED_TESTS AND TARGET usvtune)
+    message(FATAL_ERROR "tests/${name}.cc is not registered: add usvtune_test(${name} LINKS …) to tests/CMakeLists.txt")
+  endif()
 endforeach()
 
 # tools/plot_bench.py, the bench figures: tested with Debian's python3 and
@@ -35,6 +85,11 @@ if(USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
 else()
   message(STATUS "usvtune: /usr/bin/python3 with matplotlib not found; plot_bench_script test skipped")
 endif()
+
+# The layering rules on the target graph (README "Layout").
+add_test(NAME target_layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(target_layers PROPERTIES TIMEOUT 120)
 
 # find_package(usvtune) from an install prefix: a downstream project links
 # the simulation library and runs a scenario. The sanitizer flags are not

@@ -1,7 +1,7 @@
-// The bench config reader (io/bench_config_reader.h): how scenarios,
+// The bench config reader (io/bench/bench_config_reader.h): how scenarios,
 // variants, tuned gains and the studies become runs, and the shipped
 // configs/bench_paper.json. Nothing is simulated here.
-#include "io/bench_config_reader.h"
+#include "io/bench/bench_config_reader.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "io/json_path.h"
-#include "io/tuned_gains_reader.h"
+#include "io/tuning/tuned_gains_reader.h"
 
 namespace usvtune {
 namespace {

@@ -1,14 +1,14 @@
-// The observer-bench metrics (core/observer_metrics.h, the run summary's
-// core/run_metrics.h, their composition in benchmarks/observer_bench.h)
+// The observer-bench metrics (analysis/observer_metrics.h, the run summary's
+// core/sim/run_metrics.h, their composition in analysis/observer_bench.h)
 // against values computed by hand on short synthetic signals.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "benchmarks/observer_bench.h"
-#include "core/observer_metrics.h"
-#include "core/run_metrics.h"
+#include "analysis/observer_bench.h"
+#include "analysis/observer_metrics.h"
+#include "core/sim/run_metrics.h"
 
 namespace usvtune {
 namespace {

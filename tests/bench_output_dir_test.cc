@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "tests/cli_test_util.h"
+#include "testing/cli_test_util.h"
 
 namespace usvtune {
 namespace {

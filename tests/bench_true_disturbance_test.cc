@@ -11,9 +11,9 @@
 #include <cmath>
 #include <vector>
 
-#include "core/paper_scenario.h"
-#include "core/simulator.h"
-#include "core/vessel_model.h"
+#include "core/model/vessel_model.h"
+#include "core/sim/paper_scenario.h"
+#include "core/sim/simulator.h"
 
 namespace usvtune {
 namespace {

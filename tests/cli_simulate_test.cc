@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "io/csv_table.h"
-#include "tests/cli_test_util.h"
+#include "testing/cli_test_util.h"
 
 namespace usvtune {
 namespace {

@@ -15,16 +15,16 @@
 #include <string>
 #include <vector>
 
-#include "core/simulator.h"
+#include "core/sim/simulator.h"
 #include "io/closest_match.h"
 #include "io/config_overrides.h"
 #include "io/csv_table.h"
 #include "io/json_reader.h"
 #include "io/run_log_writer.h"
-#include "tests/test_util.h"
+#include "testing/test_util.h"
 
-#if __has_include("core/paper_scenario.h")
-#include "core/paper_scenario.h"
+#if __has_include("core/sim/paper_scenario.h")
+#include "core/sim/paper_scenario.h"
 #define USVTUNE_HAVE_PAPER_SCENARIO 1
 #endif
 

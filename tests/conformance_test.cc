@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/paper_scenario.h"
-#include "core/simulator.h"
+#include "core/sim/paper_scenario.h"
+#include "core/sim/simulator.h"
 
 namespace usvtune {
 namespace {

@@ -1,4 +1,4 @@
-// The tuning cost (equations.md §11, optimizers/cost.h): its terms against the run
+// The tuning cost (equations.md §11, core/sim/cost.h): its terms against the run
 // metrics computed independently, the stability penalty's ordering, the
 // linear pre-rejection, and the robust aggregate's thread-count
 // independence. Short horizons (T = 10 s) keep it fast under sanitizers.
@@ -7,12 +7,12 @@
 #include <cmath>
 #include <limits>
 
-#include "core/paper_scenario.h"
-#include "core/run_metrics.h"
-#include "core/simulator.h"
-#include "core/waves.h"
-#include "optimizers/cost.h"
-#include "optimizers/robust_cost.h"
+#include "analysis/robust_cost.h"
+#include "core/model/waves.h"
+#include "core/sim/cost.h"
+#include "core/sim/paper_scenario.h"
+#include "core/sim/run_metrics.h"
+#include "core/sim/simulator.h"
 
 namespace usvtune {
 namespace {

@@ -1,7 +1,7 @@
-// The tabulated-reference spline (core/cubic_spline.h): exact on cubics
+// The tabulated-reference spline (core/model/cubic_spline.h): exact on cubics
 // (the not-a-knot property), and the interpolation orders h⁴, h³, h² of
 // the value and its two derivatives on a smooth signal, ends included.
-#include "core/cubic_spline.h"
+#include "core/model/cubic_spline.h"
 
 #include <gtest/gtest.h>
 

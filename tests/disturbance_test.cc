@@ -1,8 +1,8 @@
-// Environmental disturbances (equations.md §3; core/disturbance.h, waves.h, wind.h):
+// Environmental disturbances (equations.md §3; core/model/disturbance.h, waves.h, wind.h):
 // the sum of terms against hand computation (eq. (36) among them), the
 // seeded JONSWAP wave train (determinism, bins, normalization, variance) and
 // the wind force in hand-computed head, beam, tail and quartering cases.
-#include "core/disturbance.h"
+#include "core/model/disturbance.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <numbers>
 #include <vector>
 
-#include "core/waves.h"
-#include "core/wind.h"
-#include "tests/test_util.h"
+#include "core/model/waves.h"
+#include "core/model/wind.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

@@ -1,13 +1,13 @@
-// Observer design (equations.md §8, core/eso_design.h), stamped over every variant:
+// Observer design (equations.md §8, core/estimation/eso_design.h), stamped over every variant:
 //   continuous: det(sI − (A − LC)) = (s + ω0)ⁿ, and L equals the closed forms;
 //   discrete, both forms: det(zI − ErrorDynamics) = (z − β)ⁿ, β = e^{−ω0 Ts};
 //   L agrees with the same design repeated in long double; L_p = A_d L_c;
 //   the LESO model matches its hand-derived ZOH discretization.
 // Coefficients are computed by Faddeev–LeVerrier in long double
-// (tests/test_util.h), never from computed eigenvalues: an n-fold eigenvalue
+// (testing/test_util.h), never from computed eigenvalues: an n-fold eigenvalue
 // scatters by ≈ ε^{1/n}, which is the only tolerance the eigenvalue check
 // gets.
-#include "core/eso_design.h"
+#include "core/estimation/eso_design.h"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@
 #include <tuple>
 #include <vector>
 
-#include "tests/test_util.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

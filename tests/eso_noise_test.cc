@@ -1,5 +1,5 @@
 // equations.md §7: "At the same ω0, an N-variant's estimates carry less measurement
-// noise than its plain variant's." The observer alone (core/eso.h) at
+// noise than its plain variant's." The observer alone (core/estimation/eso.h) at
 // ω0 = 10 rad/s, Ts = 0.01 s, fed y = p + N, N seeded Gaussian with
 // σ = 0.01 m (usvtune::Rng), on a signal of the class both variants model.
 //
@@ -13,9 +13,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/eso_design.h"
-#include "core/random.h"
-#include "tests/test_util.h"
+#include "core/estimation/eso_design.h"
+#include "core/model/random.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

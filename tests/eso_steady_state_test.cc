@@ -1,5 +1,5 @@
-// The running observer alone (core/eso.h EsoBank, designed by
-// core/eso_design.h) on one channel ÿ = f + b0 U with U held per sample,
+// The running observer alone (core/estimation/eso.h EsoBank, designed by
+// core/estimation/eso_design.h) on one channel ÿ = f + b0 U with U held per sample,
 // equations.md §7 "Expected behaviour":
 //  - a plain variant's estimation error goes to zero on the class it models
 //    (LESO: constant f; GESO m: degree ≤ m − 1; HESO: sinusoid at ωd plus a
@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "core/eso.h"
-#include "core/eso_design.h"
-#include "tests/test_util.h"
+#include "core/estimation/eso.h"
+#include "core/estimation/eso_design.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

@@ -1,7 +1,7 @@
-// The identification log reader (io/identification_log_reader.h): which
+// The identification log reader (io/identification/identification_log_reader.h): which
 // channels a log gives, column mapping, ψ unwrapping, and each bad-input
 // class of the issue failing with the file, the line and the column.
-#include "io/identification_log_reader.h"
+#include "io/identification/identification_log_reader.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// Hull identification (equations.md §13, optimizers/hull_identifier.h) on seeded logs
-// made by the core simulator's open-loop mode (tests/identification_log_maker.h):
+// Hull identification (equations.md §13, optimizers/identification/solver/hull_identifier.h) on
+// seeded logs made by the core simulator's open-loop mode (testing/identification_log_maker.h):
 // exact recovery from noise-free data, accuracy and interval coverage with
 // a realistic sensor noise, calibration over seeded draws, the segment Jacobian
 // against central differences, fixed parameters, and the joint fit of two
@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "core/random.h"
-#include "optimizers/hull_identifier.h"
-#include "optimizers/shooting_residual.h"
-#include "tests/identification_log_maker.h"
-#include "tests/test_util.h"
+#include "core/model/random.h"
+#include "optimizers/identification/shooting_residual.h"
+#include "optimizers/identification/solver/hull_identifier.h"
+#include "testing/identification_log_maker.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

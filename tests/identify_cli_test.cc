@@ -15,8 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/vessel_model.h"
-#include "tests/cli_test_util.h"
+#include "core/model/vessel_model.h"
+#include "testing/cli_test_util.h"
 
 namespace usvtune {
 namespace {

@@ -13,15 +13,15 @@
 #include <string>
 #include <vector>
 
-#include "io/bench_config_reader.h"
+#include "io/bench/bench_config_reader.h"
 #include "io/config_overrides.h"
 #include "io/config_reader.h"
 #include "io/csv_table.h"
-#include "io/ident_config_reader.h"
-#include "io/identification_log_reader.h"
+#include "io/identification/ident_config_reader.h"
+#include "io/identification/identification_log_reader.h"
 #include "io/json_reader.h"
-#include "io/tune_config_reader.h"
-#include "tests/test_util.h"
+#include "io/tuning/tune_config_reader.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

@@ -1,9 +1,9 @@
-// Virtual input → body force (equations.md §6, core/input_mapping.h):
+// Virtual input → body force (equations.md §6, core/control/input_mapping.h):
 //   rotated: τ = M̂ J(ψ)ᵀ U, and back U = J(ψ) M̂⁻¹ τ;
 //   diagonal: τ = M̂ U;
 //   saturation clips τ per axis, and u_applied is the virtual input of the
 //   clipped force exactly (so the observer does not wind up).
-#include "core/input_mapping.h"
+#include "core/control/input_mapping.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/random.h"
-#include "core/vessel_model.h"
-#include "tests/test_util.h"
+#include "core/model/random.h"
+#include "core/model/vessel_model.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

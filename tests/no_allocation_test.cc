@@ -28,9 +28,9 @@ void UsvtuneRecordEigenAssert(const char* what, const char* file, int line);
 #include <string>
 #include <vector>
 
-#include "core/paper_scenario.h"
-#include "core/run_metrics.h"
-#include "core/simulator.h"
+#include "core/sim/paper_scenario.h"
+#include "core/sim/run_metrics.h"
+#include "core/sim/simulator.h"
 #include "io/run_log_writer.h"
 
 namespace {
@@ -145,7 +145,7 @@ TEST(NoAllocationInstruments, FireOnDeliberateAllocations) {
   EXPECT_EQ(c3, Counts{});
 }
 
-// The paper scenario (core/paper_scenario.h), with the
+// The paper scenario (core/sim/paper_scenario.h), with the
 // JONSWAP waves and a wind term added. It starts on the reference (y = 10 m,
 // u = 0.5 m/s) instead of 10 m off it: from the paper's zero start the
 // transient yaws the vessel through ±1.5 rad, and GESO, NGESO and NHESO at

@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "core/linear_analysis.h"
-#include "core/run_metrics.h"
-#include "core/simulator.h"
+#include "core/control/linear_analysis.h"
+#include "core/sim/run_metrics.h"
+#include "core/sim/simulator.h"
 #include "io/config_reader.h"
 
 namespace usvtune {

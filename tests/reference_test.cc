@@ -1,11 +1,11 @@
-// Reference trajectories (equations.md §5, core/reference.h): the analytic ṙ and r̈
+// Reference trajectories (equations.md §5, core/model/reference.h): the analytic ṙ and r̈
 // against central finite differences of r, with the truncation and rounding
 // bounds of the difference formulas, and the geometry of each path.
 //
 //   (r(t+h) − r(t−h)) / 2h        − ṙ = h²/6 r⃛(ξ)           + rounding ≤ 2δ/2h
 //   (r(t+h) − 2r(t) + r(t−h)) / h² − r̈ = h²/12 r⁗(ξ)         + rounding ≤ 4δ/h²
 // with δ the absolute rounding of one evaluation of r.
-#include "core/reference.h"
+#include "core/model/reference.h"
 
 #include <gtest/gtest.h>
 

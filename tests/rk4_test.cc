@@ -1,8 +1,8 @@
-// Order of the classic RK4 step (core/rk4.h): the global error at a fixed
+// Order of the classic RK4 step (core/model/rk4.h): the global error at a fixed
 // time T is C h⁴ + O(h⁵), so halving h divides it by 16 up to an O(h)
 // relative correction. Every case below keeps λh ≤ 0.2 (λ the fastest rate),
 // where that correction is a few percent: the ratio is asserted in [14, 18].
-#include "core/rk4.h"
+#include "core/model/rk4.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <functional>
 
-#include "core/simulator.h"
-#include "core/vessel_model.h"
+#include "core/model/vessel_model.h"
+#include "core/sim/simulator.h"
 
 namespace usvtune {
 namespace {

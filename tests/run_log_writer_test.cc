@@ -12,8 +12,8 @@
 #include <sstream>
 #include <string>
 
-#include "core/paper_scenario.h"
-#include "core/simulator.h"
+#include "core/sim/paper_scenario.h"
+#include "core/sim/simulator.h"
 
 namespace usvtune {
 namespace {

@@ -1,7 +1,7 @@
 // RunSummary figures that have no value: an unstable run's max_steady_error
 // is NaN (not the 0 of an empty max), and the state ranges of an open-loop
 // run are the min and max of the states it visited.
-#include "core/run_metrics.h"
+#include "core/sim/run_metrics.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/paper_scenario.h"
+#include "core/sim/paper_scenario.h"
 
 namespace usvtune {
 namespace {

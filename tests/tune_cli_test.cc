@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/cli_test_util.h"
+#include "testing/cli_test_util.h"
 
 namespace usvtune {
 namespace {

@@ -1,4 +1,4 @@
-// The search (optimizers/tuner.h, equations.md §12): it finds a known minimum, is
+// The search (optimizers/tuning/tuner.h, equations.md §12): it finds a known minimum, is
 // reproducible by seed, stops cleanly and keeps its best point; and on the
 // paper scenario (short horizon, small budget) it lowers the cost of every
 // variant from the shipped gains.
@@ -8,11 +8,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/paper_scenario.h"
-#include "optimizers/cost.h"
-#include "optimizers/gain_space.h"
-#include "optimizers/nlopt_algorithms.h"
-#include "optimizers/tuner.h"
+#include "core/sim/cost.h"
+#include "core/sim/paper_scenario.h"
+#include "optimizers/tuning/gain_space.h"
+#include "optimizers/tuning/nlopt_algorithms.h"
+#include "optimizers/tuning/tuner.h"
 
 namespace usvtune {
 namespace {

@@ -1,8 +1,8 @@
-// Properties of the 3-DOF vessel model (equations.md §2, core/vessel_model.h):
+// Properties of the 3-DOF vessel model (equations.md §2, core/model/vessel_model.h):
 // the equations written out by hand, energy conservation without damping,
 // the skew-symmetry νᵀ C(ν) ν = 0, the steady surge speed, and the scalar
 // templating (long double, and autodiff against finite differences).
-#include "core/vessel_model.h"
+#include "core/model/vessel_model.h"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <limits>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "core/random.h"
-#include "core/rk4.h"
-#include "tests/test_util.h"
+#include "core/model/random.h"
+#include "core/model/rk4.h"
+#include "testing/test_util.h"
 
 namespace usvtune {
 namespace {

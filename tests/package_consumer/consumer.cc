@@ -1,9 +1,9 @@
 // Runs the paper's §5 scenario through the installed library and checks the
 // figure README.md pins for it: HESO at the shipped gains stays stable and
 // tracks x to about 1.3e-4 m over the steady window (50–100 s).
-#include <usvtune/core/paper_scenario.h>
-#include <usvtune/core/run_metrics.h>
-#include <usvtune/core/simulator.h>
+#include <usvtune/core/sim/paper_scenario.h>
+#include <usvtune/core/sim/run_metrics.h>
+#include <usvtune/core/sim/simulator.h>
 
 #include <cstdio>
 

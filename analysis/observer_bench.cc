@@ -1,0 +1,114 @@
+#include "analysis/observer_bench.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "analysis/observer_metrics.h"
+
+namespace usvtune {
+namespace {
+
+// Keeps every sample, with τ_w and the true total disturbance f, which the
+// simulator computes only for sinks that ask for them.
+struct RecordingSink {
+  static constexpr bool kWantsDisturbance = true;
+  static constexpr bool kWantsTrueDisturbance = true;
+  std::vector<StepSample>* samples;
+  void operator()(const StepSample& s) const { samples->push_back(s); }
+};
+
+}  // namespace
+
+BenchResult EvaluateBenchSamples(const BenchRun& run, const RunStatus& status,
+                                 std::span<const StepSample> samples) {
+  const SimOptions& sim = run.config.sim;
+  const double Ts = sim.Ts;
+  // The four figures of the simulate summary come from the same
+  // accumulator, so bench and `simulate --summary` agree to the bit.
+  MetricsAccumulator acc(Ts, sim.steps(), run.steady_start);
+  for (const StepSample& s : samples) acc(s);
+  const RunSummary summary = acc.Finish(status);
+
+  BenchResult out;
+  out.status = status;
+  const std::size_t n = samples.size();
+  std::vector<double> t(n), tau(n), f_hat(n), f(n), p_hat(n), p(n);
+  for (std::size_t k = 0; k < n; ++k) t[k] = samples[k].t;
+  for (int i = 0; i < 3; ++i) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const StepSample& s = samples[k];
+      tau[k] = s.tau_b[i];
+      f_hat[k] = s.f_hat[i];
+      f[k] = s.f[i];
+      p_hat[k] = s.p_hat[i];
+      p[k] = s.x[i];
+    }
+    ChannelBenchMetrics& m = out.channel[i];
+    const ChannelMetrics& c = summary.channel[i];
+    m.max_steady_error = c.max_steady_error;
+    m.rms_error = c.rms_error;
+    m.iae = c.iae;
+    m.effort = c.effort;
+    m.fhat_error_rms = RmsDifferenceFrom(f_hat, f, t, run.steady_start, Ts);
+    m.rate_rms = RateRms(tau, Ts);
+    m.noise_gain = NoiseGain(p_hat, p, t, run.steady_start, Ts, run.config.noise.std[i]);
+    m.peak_tau_1s = PeakAbsUntil(tau, t, 1.0, Ts);
+    // A run that stopped early has no (complete) steady window.
+    if (!status.stable) {
+      constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+      m.max_steady_error = m.fhat_error_rms = m.noise_gain = kNan;
+    }
+  }
+  return out;
+}
+
+BenchResult RunBenchCase(const BenchRun& run, std::vector<StepSample>* samples) {
+  const Simulator simulator(run.config);
+  samples->clear();
+  samples->reserve(static_cast<std::size_t>(run.config.sim.steps()) + 1);
+  const RunStatus status = simulator.Run(RecordingSink{samples});
+  return EvaluateBenchSamples(run, status, *samples);
+}
+
+std::vector<BenchResult> RunObserverBench(std::span<const BenchRun> runs,
+                                          const BenchOptions& options,
+                                          const BenchLogCallback& on_log) {
+  std::vector<BenchResult> results(runs.size());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, std::max<int>(1, static_cast<int>(runs.size())));
+
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr first_error;
+  std::mutex error_mutex;
+  const auto worker = [&] {
+    std::vector<StepSample> samples;
+    const auto stopped = [&] { return options.stop && options.stop->load(); };
+    for (std::size_t i; !failed.load() && !stopped() && (i = next.fetch_add(1)) < runs.size();) {
+      try {
+        results[i] = RunBenchCase(runs[i], &samples);
+        if (runs[i].log && on_log) on_log(i, samples);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = std::current_exception();
+        failed.store(true);
+      }
+    }
+  };
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int w = 0; w < threads; ++w) pool.emplace_back(worker);
+    for (std::thread& th : pool) th.join();
+  }
+  if (first_error) std::rethrow_exception(first_error);
+  return results;
+}
+
+}  // namespace usvtune

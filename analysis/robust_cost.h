@@ -1,0 +1,44 @@
+// Robust cost over a scenario set (equations.md §11): the scenarios (plant
+// scalings, disturbance and noise seeds) are evaluated independently, in
+// parallel on `threads` std::threads, each into its own slot; the
+// aggregate is then taken in scenario order. So the result is
+// bit-identical for any thread count.
+//
+//   mean:  (1/n) Σ J_s
+//   max:   max_s J_s
+//   cvar:  CVaR_α, the mean of the ⌈(1 − α) n⌉ largest J_s (α = 0: the mean;
+//          α → 1: the max)
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/sim/cost.h"
+#include "core/sim/scenario.h"
+
+namespace usvtune {
+
+enum class Aggregate { kMean, kMax, kCvar };
+const char* AggregateName(Aggregate a);
+
+struct RobustCostOptions {
+  Aggregate aggregate = Aggregate::kMean;
+  double cvar_alpha = 0.8;  // CVaR level α ∈ [0, 1)
+  int threads = 0;          // 0: std::thread::hardware_concurrency()
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RobustCost {
+  double value = 0.0;                    // the aggregate
+  std::vector<CostBreakdown> scenarios;  // in scenario order
+  bool all_stable() const;
+};
+
+double AggregateCosts(std::vector<double> costs, const RobustCostOptions& options);
+
+// Never throws for a bad candidate (each EvaluateCost does not).
+RobustCost EvaluateRobustCost(const std::vector<Scenario>& scenarios, const CostOptions& cost,
+                              const RobustCostOptions& options);
+
+}  // namespace usvtune

@@ -1,0 +1,91 @@
+// Everything that defines one closed-loop (or open-loop) run, as plain
+// structs with in-class defaults. The config reader fills these; the core
+// never sees JSON.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/control/input_mapping.h"
+#include "core/control/open_loop_input.h"
+#include "core/estimation/eso_design.h"
+#include "core/model/disturbance.h"
+#include "core/model/reference.h"
+#include "core/model/vessel_model.h"
+
+namespace usvtune {
+
+struct SimOptions {
+  double T = 100.0;  // horizon [s]; a whole number of periods Ts
+  double Ts = 0.01;  // controller period [s]
+  int substeps = 1;  // RK4 plant steps per period
+  // Stability bounds (equations.md §11): a run stops at the first sample whose
+  // tracking error or body velocity leaves them, or turns non-finite.
+  Eigen::Vector3d error_bound{20.0, 20.0, std::numbers::pi};  // [m, m, rad]
+  double velocity_bound = 100.0;                              // |u|,|v|,|r| limit
+  Eigen::Matrix<double, 6, 1> initial_state = Eigen::Matrix<double, 6, 1>::Zero();  // [η; ν]
+
+  // The most periods a run may have. K periods are simulated (and logged)
+  // one by one: the bound keeps a run within minutes, a `simulate --out`
+  // log within ~45 GB, and K far inside a long (std::lround of a larger
+  // ratio overflows).
+  static constexpr double kMaxSteps = 1e8;
+
+  // Number of periods K = T / Ts; rows are logged at k = 0 … K.
+  long steps() const;
+  bool IsValid(std::string* error) const;
+};
+
+struct NoiseOptions {
+  Eigen::Vector3d std = Eigen::Vector3d::Zero();  // σ per DOF [m, m, rad]
+  std::uint64_t seed = 1;
+  bool enabled() const { return (std.array() > 0.0).any(); }
+};
+
+struct AdrcOptions {
+  ObserverKind observer = ObserverKind::kHeso;
+  int geso_order = 3;  // GESO/NGESO polynomial order m
+  ObserverForm form = ObserverForm::kCurrent;
+  std::array<double, 3> omega0{10.0, 10.0, 10.0};  // observer bandwidth per channel [rad/s]
+  std::array<double, 3> omegac{2.0, 2.0, 2.0};     // controller bandwidth [rad/s]
+  // Embedded disturbance frequencies per channel (HESO/NHESO) [rad/s].
+  std::array<std::vector<double>, 3> omegad{{{1.0}, {1.0}, {1.0}}};
+  double b0 = 1.0;
+  InputMapping mapping = InputMapping::kRotated;
+  bool feedforward = true;
+  std::optional<Eigen::Vector3d> tau_max;  // body-frame limits [N, N, N m]
+
+  ObserverSpec ChannelSpec(int channel) const;
+  bool IsValid(std::string* error) const;
+};
+
+struct OpenLoopOptions {
+  std::optional<InputSchedule> schedule;  // replay; otherwise `excitation`
+  ExcitationOptions excitation;
+};
+
+struct ControllerOptions {
+  enum class Type { kAdrc, kOpenLoop };
+  Type type = Type::kAdrc;
+  AdrcOptions adrc;
+  OpenLoopOptions open_loop;
+};
+
+struct Scenario {
+  HullParams nominal = PaperHull();  // the controller's model M̂
+  HullParams plant = PaperHull();    // the simulated vessel
+  std::vector<DisturbanceTerm> disturbances;
+  NoiseOptions noise;
+  ReferenceOptions reference;
+  ControllerOptions controller;
+  SimOptions sim;
+
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace usvtune

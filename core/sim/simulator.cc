@@ -1,0 +1,33 @@
+#include "core/sim/simulator.h"
+
+namespace usvtune {
+
+const char* RunFailureName(RunFailure f) {
+  switch (f) {
+    case RunFailure::kNone:
+      return "none";
+    case RunFailure::kNonFinite:
+      return "non-finite state";
+    case RunFailure::kErrorBound:
+      return "tracking error bound exceeded";
+    case RunFailure::kVelocityBound:
+      return "velocity bound exceeded";
+  }
+  return "?";
+}
+
+Simulator::Simulator(const Scenario& scenario) : s_(scenario) {
+  std::string error;
+  if (!s_.IsValid(&error)) throw std::invalid_argument(error);
+  disturbance_ = DisturbanceSum(s_.disturbances);
+  disturbance_.PrepareStep(s_.sim.Ts / s_.sim.substeps);
+  if (s_.controller.type != ControllerOptions::Type::kAdrc) return;
+  const AdrcOptions& o = s_.controller.adrc;
+  for (int i = 0; i < 3; ++i) {
+    designs_[i] = DesignDiscreteEso<double>(o.ChannelSpec(i), o.omega0[i], s_.sim.Ts, o.form);
+    laws_[i] = ChannelLaw::FromBandwidth(o.omegac[i], o.b0, o.feedforward);
+  }
+  n_ = static_cast<int>(designs_[0].Ad.rows());
+}
+
+}  // namespace usvtune

@@ -1,0 +1,353 @@
+// The closed-loop (or open-loop) simulation of one Scenario, in the step
+// order of equations.md §9. Per controller period k (t_k = k Ts):
+//
+//   1. y_k = η(t_k) + N_k   (N-variants: y_I,k = y_I,k−1 + Ts (y_k + y_k−1)/2)
+//   2. current form: ẑ_k = z̄_k + L_c (y_k − C z̄_k); at k = 0, ẑ_0 = [y_0, 0, …]
+//   3. U_k from ẑ_k and r(t_k); saturate and map to τ_k
+//   4. hold τ_k over [t_k, t_k+1), `substeps` RK4 steps, τ_w at every stage
+//   5. z̄_k+1 = A_d ẑ_k + B_d U_k (or the predictive recursion)
+//
+// Each period is handed to a sink as a StepSample; the sink is a template
+// parameter, so a cost evaluation can accumulate its sums without storing
+// a trajectory, and the whole step is inlined: no allocation, no virtual call.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "core/control/control_law.h"
+#include "core/control/input_mapping.h"
+#include "core/control/open_loop_input.h"
+#include "core/estimation/eso.h"
+#include "core/model/disturbance.h"
+#include "core/model/random.h"
+#include "core/model/reference.h"
+#include "core/model/rk4.h"
+#include "core/model/vessel_model.h"
+#include "core/sim/scenario.h"
+
+namespace usvtune {
+
+using State6 = Eigen::Matrix<double, 6, 1>;
+
+// What one logged row holds (equations.md §9): η(t_k), ν(t_k), the reference at
+// t_k, τ_k, and the estimates ẑ_k that U_k used.
+struct StepSample {
+  long k = 0;
+  double t = 0.0;
+  State6 x = State6::Zero();  // [η; ν]
+  ReferenceSample ref;
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();          // measured pose
+  Eigen::Vector3d tau_b = Eigen::Vector3d::Zero();      // applied force
+  Eigen::Vector3d u_applied = Eigen::Vector3d::Zero();  // its virtual input
+  Eigen::Vector3d p_hat = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_hat = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_hat = Eigen::Vector3d::Zero();  // earth-frame channel units
+  // τ_w(t_k, x_k): computed only for sinks that declare kWantsDisturbance
+  // (or kWantsTrueDisturbance).
+  Eigen::Vector3d tau_w = Eigen::Vector3d::Zero();
+  // The true total disturbance of each channel, f = η̈ − b0 U (equations.md §6:
+  // ÿ_i = f_i + b0 U_i), what f̂ estimates, in its earth-frame channel units
+  // [m/s², m/s², rad/s²]: η̈ from the plant's own derivatives at (t_k, x_k)
+  // under τ_k + τ_w(t_k, x_k) (the right limit at t_k: τ_k is held from t_k
+  // on), U the applied virtual input U_applied (zero in open loop).
+  // Computed only for sinks that declare kWantsTrueDisturbance, so that the
+  // plain step pays nothing for it.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+};
+
+enum class RunFailure { kNone, kNonFinite, kErrorBound, kVelocityBound };
+const char* RunFailureName(RunFailure f);
+
+struct RunStatus {
+  bool stable = true;
+  RunFailure failure = RunFailure::kNone;
+  double t_fail = 0.0;  // time of the first failing sample [s]
+  long samples = 0;     // samples handed to the sink
+};
+
+template <typename Sink>
+concept WantsDisturbance = requires {
+  requires Sink::kWantsDisturbance;
+};
+template <typename Sink>
+concept WantsTrueDisturbance = requires {
+  requires Sink::kWantsTrueDisturbance;
+};
+
+class Simulator {
+ public:
+  // Validates (throws std::invalid_argument naming the field) and designs
+  // the discrete observers once.
+  explicit Simulator(const Scenario& scenario);
+
+  const Scenario& scenario() const { return s_; }
+  const DiscreteEso<double>& design(int channel) const { return designs_[channel]; }
+
+  // Runs the whole horizon, handing each sample to `sink(const StepSample&)`.
+  template <typename Sink>
+  RunStatus Run(Sink&& sink) const;
+
+  // Trigonometric values carried from one plant step to the next, so that
+  // a step needs no sin/cos call for the heading or the sinusoid
+  // disturbances (JONSWAP waves and wind still evaluate their own): cos/sin
+  // of the heading and the sinusoid phasors where the previous step ended.
+  // Each carried step adds a rounding or two, so they are recomputed exactly every
+  // kRefreshSteps steps: the drift stays within ~1e-14.
+  struct TrigCarry {
+    static constexpr int kRefreshSteps = 32;
+    int age = kRefreshSteps;  // steps since the exact values; ≥ kRefresh: none
+    double t_end = 0.0, psi = 0.0, cos_psi = 1.0, sin_psi = 0.0;
+    DisturbanceSum::StagePhasors phasors;
+    bool valid_for(double t, double heading) const {
+      // k Ts and (k−1) Ts + Ts may differ in the last bit; phasors 1 ulp of
+      // t apart are the same to rounding.
+      return age < kRefreshSteps && heading == psi && std::abs(t - t_end) <= 4e-16 * std::abs(t);
+    }
+  };
+
+  // Plant step over one period with τ held (step 4): `substeps` RK4 steps.
+  //
+  // Trigonometry dominates the step, so an RK4 step calls no sin/cos: the
+  // disturbance sinusoids come from StagePhasors (exact angle addition), and
+  // the stage headings ψ0 + δ from cos ψ0, sin ψ0 rotated by the small δ,
+  // whose sin/cos a short Taylor series gives to full double precision
+  // (truncation below 1e-18 for |δ| < 0.01). `carry` (optional) holds the
+  // values at the end of the previous step.
+  State6 StepPlant(double t, const State6& x, const Eigen::Vector3d& tau_b,
+                   TrigCarry* carry = nullptr) const {
+    const double h = s_.sim.Ts / s_.sim.substeps;
+    const HullParams& p = s_.plant;
+    const bool phased = disturbance_.phasable();
+    TrigCarry local;
+    TrigCarry& c = carry ? *carry : local;
+    DisturbanceSum::StagePhasors& phasors = c.phasors;
+    State6 out = x;
+    for (int i = 0; i < s_.sim.substeps; ++i) {
+      const double t0 = t + i * h;
+      const double psi0 = out[2];
+      const bool reuse = c.valid_for(t0, psi0);
+      if (!reuse) c.age = 0;
+      if (phased) disturbance_.FillStagePhasors(t0, h, &phasors, reuse ? &phasors : nullptr);
+      const double c0 = reuse ? c.cos_psi : std::cos(psi0);
+      const double s0 = reuse ? c.sin_psi : std::sin(psi0);
+      // Rk4Step evaluates f at t0, t0 + h/2, t0 + h/2, t0 + h, in that order.
+      int call = 0;
+      auto f = [&](double ts, const State6& xs) -> State6 {
+        static constexpr int kStageOfCall[4] = {0, 1, 1, 2};
+        double cs, sn;
+        RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
+        const int stage = kStageOfCall[call++ & 3];
+        const Eigen::Vector3d nu = xs.tail<3>();
+        const Eigen::Vector3d tw =
+            disturbance_.Evaluate(ts, cs, sn, nu, phased && stage >= 0 ? &phasors : nullptr, stage);
+        return VesselDerivative<double>(p, cs, sn, nu, tau_b + tw);
+      };
+      out = Rk4Step(f, t0, out, h);
+      ++c.age;
+      c.t_end = t0 + h;
+      c.psi = out[2];
+      RotateHeading(c0, s0, out[2] - psi0, out[2], &c.cos_psi, &c.sin_psi);
+    }
+    return out;
+  }
+
+  // cos and sin of ψ = ψ0 + δ from those of ψ0.
+  static void RotateHeading(double c0, double s0, double delta, double psi, double* c, double* s) {
+    if (delta == 0.0) {
+      *c = c0;
+      *s = s0;
+    } else if (std::abs(delta) < 1e-2) {
+      constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
+      constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
+      const double d2 = delta * delta;
+      const double sd = delta * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42)));
+      const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56)));
+      *c = c0 * cd - s0 * sd;
+      *s = s0 * cd + c0 * sd;
+    } else {
+      *c = std::cos(psi);
+      *s = std::sin(psi);
+    }
+  }
+
+  Eigen::Vector3d Disturbance(double t, const State6& x) const {
+    return disturbance_.Evaluate(t, x[2], x.tail<3>());
+  }
+
+  // f = η̈ − b0 U_applied (StepSample::f) at state x under the total force
+  // τ + τ_w.
+  Eigen::Vector3d TrueDisturbance(const State6& x, const Eigen::Vector3d& tau_total_b,
+                                  const Eigen::Vector3d& u_applied, double b0) const {
+    const Eigen::Vector3d nu = x.tail<3>();
+    return EarthAcceleration<double>(s_.plant, std::cos(x[2]), std::sin(x[2]), nu, tau_total_b) -
+           b0 * u_applied;
+  }
+
+ private:
+  template <int N, typename Sink>
+  RunStatus RunAdrc(Sink& sink) const;
+  template <typename Sink>
+  RunStatus RunOpenLoop(Sink& sink) const;
+  // Bounds and finiteness (equations.md §11); kNone when the sample is fine.
+  RunFailure Check(const StepSample& s) const;
+
+  Scenario s_;
+  DisturbanceSum disturbance_;
+  std::array<DiscreteEso<double>, 3> designs_;
+  std::array<ChannelLaw, 3> laws_;
+  int n_ = 0;
+};
+
+// ---------------------------------------------------------------------------
+
+inline RunFailure Simulator::Check(const StepSample& s) const {
+  // Fast path: six comparisons, written so that NaN fails them. A NaN or Inf
+  // in τ or f̂ reaches the state within one step and is caught there.
+  bool ok = true;
+  for (int i = 0; i < 3; ++i) ok &= std::abs(s.ref.r[i] - s.x[i]) <= s_.sim.error_bound[i];
+  for (int i = 3; i < 6; ++i) ok &= std::abs(s.x[i]) <= s_.sim.velocity_bound;
+  if (ok && std::isfinite(s.tau_b[0] + s.tau_b[1] + s.tau_b[2])) return RunFailure::kNone;
+  // Slow path, once per failed run: name the reason.
+  if (!s.x.allFinite() || !s.tau_b.allFinite() || !s.f_hat.allFinite())
+    return RunFailure::kNonFinite;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(s.ref.r[i] - s.x[i]) > s_.sim.error_bound[i]) return RunFailure::kErrorBound;
+  return RunFailure::kVelocityBound;
+}
+
+template <typename Sink>
+RunStatus Simulator::Run(Sink&& sink) const {
+  if (s_.controller.type == ControllerOptions::Type::kOpenLoop) return RunOpenLoop(sink);
+  // One instantiation per observer size, chosen once per run.
+  return [&]<int... Ns>(std::integer_sequence<int, Ns...>) {
+    RunStatus status;
+    ((n_ == Ns + 3 ? (status = RunAdrc<Ns + 3>(sink), true) : false) || ...);
+    return status;
+  }
+  (std::make_integer_sequence<int, kMaxObserverStates - 2>{});
+}
+
+template <int N, typename Sink>
+RunStatus Simulator::RunAdrc(Sink& sink) const {
+  const AdrcOptions& o = s_.controller.adrc;
+  const double Ts = s_.sim.Ts;
+  const long K = s_.sim.steps();
+  const bool integral = IsIntegralVariant(o.observer);
+  const Reference reference(s_.reference);
+  const Eigen::Vector3d mass(s_.nominal.m11, s_.nominal.m22, s_.nominal.m33);
+  const InputMapper mapper(o.mapping, mass, o.tau_max.has_value(),
+                           o.tau_max.value_or(Eigen::Vector3d::Zero()));
+  const bool noisy = s_.noise.enabled();
+  Rng rng(s_.noise.seed);
+
+  EsoBank<N> eso(designs_, PositionIndex(o.observer));
+  TrigCarry trig;
+  StepSample smp;
+  smp.x = s_.sim.initial_state;
+  Eigen::Vector3d y_prev = Eigen::Vector3d::Zero(), y_int = Eigen::Vector3d::Zero();
+  RunStatus status;
+  for (long k = 0; k <= K; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    smp.k = k;
+    smp.t = t;
+    // 1. Measure.
+    smp.y = smp.x.template head<3>();
+    if (noisy)
+      for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
+    if (integral && k > 0) y_int += 0.5 * Ts * (smp.y + y_prev);  // trapezoid, equations.md §8
+    const Eigen::Vector3d& y_obs = integral ? y_int : smp.y;
+    // 2. Measurement update.
+    if (k == 0) {
+      eso.Reset(smp.y);
+    } else if (eso.is_current()) {
+      eso.Correct(y_obs);
+    }
+    // 3. Control law and mapping.
+    smp.ref = reference.Evaluate(t);
+    Eigen::Vector3d u;
+    for (int i = 0; i < 3; ++i) {
+      smp.p_hat[i] = eso.position(i);
+      smp.v_hat[i] = eso.velocity(i);
+      smp.f_hat[i] = eso.disturbance(i);
+      u[i] = laws_[i].VirtualInput(smp.ref.r[i], smp.ref.rd[i], smp.ref.rdd[i], smp.p_hat[i],
+                                   smp.v_hat[i], smp.f_hat[i]);
+    }
+    // Noise-free, ψ_meas is ψ, whose sin/cos the plant step carried over.
+    const bool carried = trig.valid_for(t, smp.y[2]);
+    const MappedInput in =
+        carried ? mapper.Map(u, trig.cos_psi, trig.sin_psi) : mapper.Map(u, smp.y[2]);
+    smp.tau_b = in.tau_b;
+    smp.u_applied = in.u_applied;
+    using SinkType = std::remove_cvref_t<Sink>;
+    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
+      smp.tau_w = Disturbance(t, smp.x);
+    if constexpr (WantsTrueDisturbance<SinkType>)
+      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, smp.u_applied, o.b0);
+    sink(std::as_const(smp));
+    ++status.samples;
+    if (const RunFailure f = Check(smp); f != RunFailure::kNone) {
+      status.stable = false;
+      status.failure = f;
+      status.t_fail = t;
+      return status;
+    }
+    if (k == K) break;
+    // 4. Plant over [t_k, t_k+1).
+    smp.x = StepPlant(t, smp.x, smp.tau_b, &trig);
+    // 5. Time update.
+    eso.Advance(smp.u_applied, y_obs);
+    y_prev = smp.y;
+  }
+  return status;
+}
+
+template <typename Sink>
+RunStatus Simulator::RunOpenLoop(Sink& sink) const {
+  const double Ts = s_.sim.Ts;
+  const long K = s_.sim.steps();
+  const Reference reference(s_.reference);
+  const OpenLoopOptions& ol = s_.controller.open_loop;
+  OpenLoopInput input =
+      ol.schedule ? OpenLoopInput(*ol.schedule) : OpenLoopInput(ol.excitation, s_.sim.T);
+  const bool noisy = s_.noise.enabled();
+  Rng rng(s_.noise.seed);
+  StepSample smp;
+  smp.x = s_.sim.initial_state;
+  RunStatus status;
+  TrigCarry trig;
+  for (long k = 0; k <= K; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    smp.k = k;
+    smp.t = t;
+    smp.y = smp.x.template head<3>();
+    if (noisy)
+      for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
+    smp.ref = reference.Evaluate(t);
+    smp.tau_b = input.Evaluate(t);
+    using SinkType = std::remove_cvref_t<Sink>;
+    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
+      smp.tau_w = Disturbance(t, smp.x);
+    if constexpr (WantsTrueDisturbance<SinkType>)
+      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, Eigen::Vector3d::Zero(), 1.0);
+    sink(std::as_const(smp));
+    ++status.samples;
+    // Open loop has no tracking task: only finiteness and velocity count.
+    if (!smp.x.allFinite() || !smp.tau_b.allFinite() ||
+        (smp.x.tail<3>().array().abs() > s_.sim.velocity_bound).any()) {
+      status.stable = false;
+      status.failure = smp.x.allFinite() && smp.tau_b.allFinite() ? RunFailure::kVelocityBound
+                                                                  : RunFailure::kNonFinite;
+      status.t_fail = t;
+      return status;
+    }
+    if (k == K) break;
+    smp.x = StepPlant(t, smp.x, smp.tau_b, &trig);
+  }
+  return status;
+}
+
+}  // namespace usvtune

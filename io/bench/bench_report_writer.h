@@ -1,0 +1,59 @@
+// The `usvtune bench --out DIR` directory, the interface that
+// tools/plot_bench.py reads (docs/cli_reference.md "usvtune bench"):
+//
+//   DIR/report.md                  one Table-3-style table per scenario, the metric
+//                                  details, the studies
+//   DIR/results.csv                scenario,variant,channel,metric,value (the main runs)
+//   DIR/logs/<scenario>/<variant>.csv   the simulate log columns, then f_*, phat_*, vhat_*
+//   DIR/bench.json                 manifest: scenarios, variants, windows, studies
+//   DIR/omega0_sweep.csv           variant,omega0,channel,max_steady_error
+//   DIR/discretization.csv         form,Ts,variant,channel,max_steady_error
+//
+// Numbers in the CSV files have 17 significant digits (they read back to the
+// same double); an undefined metric is `nan`. Every file is written
+// atomically (io/atomic_file.h). Figures (DIR/figures/) are the plot
+// script's.
+#pragma once
+
+#include <filesystem>
+#include <ostream>
+#include <span>
+#include <string>
+
+#include "analysis/observer_bench.h"
+#include "io/bench/bench_config_reader.h"
+
+namespace usvtune {
+
+// The run-log header (io/run_log_writer.h) followed by f_x, f_y, f_n (the
+// true total disturbance) and phat_*, vhat_* (the observer's position and
+// velocity estimates, earth-frame channel units: m, m, rad; m/s, m/s, rad/s).
+std::string BenchLogHeader();
+void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out);
+
+// DIR/logs/<scenario>/<variant>.csv
+std::filesystem::path BenchLogPath(const std::filesystem::path& dir, const std::string& scenario,
+                                   const std::string& variant);
+
+// Creates DIR and DIR/logs/<scenario>/ for every scenario; throws
+// OutputError.
+void PrepareBenchDirectory(const std::filesystem::path& dir, const BenchConfig& config);
+
+struct BenchTiming {
+  double matrix_s = 0.0;  // wall time of the main matrix [s]
+  double total_s = 0.0;   // wall time of all runs, logs included [s]
+  int threads = 1;
+};
+
+// results.csv, bench.json, the study CSVs and report.md; throws OutputError.
+void WriteBenchOutputs(const std::filesystem::path& dir, const BenchConfig& config,
+                       std::span<const BenchResult> results, const BenchTiming& timing);
+
+// report.md as text (also what the tests read back).
+std::string FormatBenchReport(const BenchConfig& config, std::span<const BenchResult> results,
+                              const BenchTiming& timing);
+
+// The short stdout table: max |e| per scenario and variant.
+std::string FormatBenchSummary(const BenchConfig& config, std::span<const BenchResult> results);
+
+}  // namespace usvtune

@@ -1,0 +1,336 @@
+#include "io/tuning/tune_config_reader.h"
+
+#include <array>
+#include <optional>
+#include <sstream>
+
+#include "io/closest_match.h"
+#include "io/config_overrides.h"
+#include "io/integer_limits.h"
+#include "io/json_reader.h"
+#include "optimizers/tuning/nlopt_algorithms.h"
+
+namespace usvtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr std::array<std::string_view, 17> kTuneKeys = {
+    "variants",    "criterion", "weights",  "Q",     "R",    "penalty",  "min_bandwidth_ratio",
+    "per_channel", "bounds",    "global",   "local", "seed", "max_time", "aggregate",
+    "cvar_alpha",  "threads",   "scenarios"};
+constexpr std::array<std::string_view, 3> kWeightKeys = {"error", "effort", "rate"};
+constexpr std::array<std::string_view, 3> kBoundKeys = {"omega0", "omegac", "omegad"};
+constexpr std::array<std::string_view, 3> kGlobalKeys = {"algorithm", "evaluations",
+                                                         "local_algorithm"};
+constexpr std::array<std::string_view, 3> kLocalKeys = {"algorithm", "evaluations", "xtol_rel"};
+constexpr std::array<std::string_view, 2> kScenarioKeys = {"name", "set"};
+// Same order as ErrorCriterion, Aggregate, ObserverKind.
+constexpr std::array<std::string_view, 3> kCriteria = {"ISE", "IAE", "ITAE"};
+constexpr std::array<std::string_view, 3> kAggregates = {"mean", "max", "cvar"};
+constexpr std::array<std::string_view, 6> kObservers = {"LESO",  "GESO",  "HESO",
+                                                        "NLESO", "NGESO", "NHESO"};
+
+std::vector<std::string_view> Names(std::span<const NamedAlgorithm> list) {
+  std::vector<std::string_view> v;
+  for (const NamedAlgorithm& a : list) v.push_back(a.name);
+  return v;
+}
+
+json Vec(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
+
+// The largest cost weight (w_e, w_u, w_du, Q_i, R_i). J sums K weighted
+// squares (equations.md §11), so a weight near DBL_MAX overflows on the first
+// nonzero sample and a stable run reads as "non-finite" at t = 0. With
+// each weight <= 1e12, the product w_e Q_i stays below 1e24 and J
+// overflows only when the unweighted sums pass ~1e284, which no run kept
+// within sim.error_bound reaches; 1e12 is still 1e12 times any weight a
+// tuning needs to make one term dominate.
+constexpr double kMaxCostWeight = 1e12;
+// The largest penalty P: the costliest outcome is 4P (a refused scenario),
+// which must stay finite; 1e30 leaves room for that and lies far above the
+// cost of any stable run at weights <= kMaxCostWeight.
+constexpr double kMaxPenalty = 1e30;
+// Integer bounds (docs/config_reference.md).
+constexpr long long kMaxEvaluations = 100000000;
+
+// The index of `kind` in `list`, if there: a variant tuned twice would only
+// cost time and make the results ambiguous.
+std::optional<std::size_t> FindDuplicate(const std::vector<ObserverKind>& list, ObserverKind kind) {
+  for (std::size_t i = 0; i < list.size(); ++i)
+    if (list[i] == kind) return i;
+  return std::nullopt;
+}
+
+class TuneReader {
+ public:
+  explicit TuneReader(const std::string& source) : r_(source) {}
+
+  void Read(const JsonNode& node, TuneConfig* out) {
+    r_.ExpectObject(node);
+    r_.CheckKeys(node, kTuneKeys);
+    ReadVariants(r_.Child(node, "variants"), out);
+    CostOptions& c = out->cost;
+    c.criterion = static_cast<ErrorCriterion>(
+        r_.Choice(r_.Child(node, "criterion"), kCriteria, static_cast<int>(c.criterion)));
+    const JsonNode w = r_.Child(node, "weights");
+    r_.ExpectObject(w);
+    r_.CheckKeys(w, kWeightKeys);
+    c.w_error = Weight(r_.Child(w, "error"), c.w_error);
+    c.w_effort = Weight(r_.Child(w, "effort"), c.w_effort);
+    c.w_rate = Weight(r_.Child(w, "rate"), c.w_rate);
+    c.Q = Weights(r_.Child(node, "Q"), c.Q);
+    c.R = Weights(r_.Child(node, "R"), c.R);
+    const JsonNode penalty = r_.Child(node, "penalty");
+    c.penalty = r_.Number(penalty, c.penalty, Bound::kPositive);
+    CheckAtMost(penalty.path, c.penalty, kMaxPenalty,
+                "1e30 (4 P, the largest cost, must be finite)");
+    c.min_bandwidth_ratio = r_.Number(r_.Child(node, "min_bandwidth_ratio"), c.min_bandwidth_ratio,
+                                      Bound::kNonNegative);
+
+    GainSpaceOptions& g = out->gains;
+    g.per_channel = r_.Bool(r_.Child(node, "per_channel"), g.per_channel);
+    const JsonNode b = r_.Child(node, "bounds");
+    r_.ExpectObject(b);
+    r_.CheckKeys(b, kBoundKeys);
+    g.omega0 = ReadBounds(r_.Child(b, "omega0"), g.omega0);
+    g.omegac = ReadBounds(r_.Child(b, "omegac"), g.omegac);
+    g.omegad = ReadBounds(r_.Child(b, "omegad"), g.omegad);
+
+    TunerOptions& t = out->tuner;
+    const JsonNode gl = r_.Child(node, "global");
+    r_.ExpectObject(gl);
+    r_.CheckKeys(gl, kGlobalKeys);
+    static const std::vector<std::string_view> global = Names(GlobalAlgorithms());
+    static const std::vector<std::string_view> local = Names(LocalAlgorithms());
+    t.global_algorithm = Algorithm(r_.Child(gl, "algorithm"), global, t.global_algorithm);
+    t.global_evaluations = static_cast<int>(
+        r_.Integer(r_.Child(gl, "evaluations"), t.global_evaluations, 0, kMaxEvaluations));
+    t.mlsl_local_algorithm =
+        Algorithm(r_.Child(gl, "local_algorithm"), local, t.mlsl_local_algorithm);
+    const JsonNode lo = r_.Child(node, "local");
+    r_.ExpectObject(lo);
+    r_.CheckKeys(lo, kLocalKeys);
+    t.local_algorithm = Algorithm(r_.Child(lo, "algorithm"), local, t.local_algorithm);
+    t.local_evaluations = static_cast<int>(
+        r_.Integer(r_.Child(lo, "evaluations"), t.local_evaluations, 0, kMaxEvaluations));
+    t.local_xtol_rel = r_.Number(r_.Child(lo, "xtol_rel"), t.local_xtol_rel, Bound::kPositive);
+    t.seed = r_.Seed(r_.Child(node, "seed"), t.seed);
+    t.max_time_s = r_.Number(r_.Child(node, "max_time"), t.max_time_s, Bound::kNonNegative);
+
+    RobustCostOptions& ro = out->robust;
+    ro.aggregate = static_cast<Aggregate>(
+        r_.Choice(r_.Child(node, "aggregate"), kAggregates, static_cast<int>(ro.aggregate)));
+    const JsonNode alpha = r_.Child(node, "cvar_alpha");
+    ro.cvar_alpha = r_.Number(alpha, ro.cvar_alpha, Bound::kNonNegative);
+    if (!(ro.cvar_alpha < 1.0))
+      r_.Fail(alpha.path, JsonReader::ShowNumber(ro.cvar_alpha) + " must be < 1");
+    ro.threads =
+        static_cast<int>(r_.Integer(r_.Child(node, "threads"), ro.threads, 0, kMaxThreads));
+
+    out->resolved_tune = {
+        {"variants", VariantNames(out->variants)},
+        {"criterion", ErrorCriterionName(c.criterion)},
+        {"weights", {{"error", c.w_error}, {"effort", c.w_effort}, {"rate", c.w_rate}}},
+        {"Q", Vec(c.Q)},
+        {"R", Vec(c.R)},
+        {"penalty", c.penalty},
+        {"min_bandwidth_ratio", c.min_bandwidth_ratio},
+        {"per_channel", g.per_channel},
+        {"bounds",
+         {{"omega0", {g.omega0.lo, g.omega0.hi}},
+          {"omegac", {g.omegac.lo, g.omegac.hi}},
+          {"omegad", {g.omegad.lo, g.omegad.hi}}}},
+        {"global",
+         {{"algorithm", t.global_algorithm},
+          {"evaluations", t.global_evaluations},
+          {"local_algorithm", t.mlsl_local_algorithm}}},
+        {"local",
+         {{"algorithm", t.local_algorithm},
+          {"evaluations", t.local_evaluations},
+          {"xtol_rel", t.local_xtol_rel}}},
+        {"seed", t.seed},
+        {"max_time", t.max_time_s},
+        {"aggregate", AggregateName(ro.aggregate)},
+        {"cvar_alpha", ro.cvar_alpha},
+        {"threads", ro.threads}};
+  }
+
+  // The scenario list: name and `set` assignments.
+  std::vector<std::pair<std::string, std::vector<std::string>>> ReadScenarioList(
+      const JsonNode& node) {
+    std::vector<std::pair<std::string, std::vector<std::string>>> out;
+    r_.ExpectArray(node, "an array of {\"name\", \"set\"} objects");
+    if (!node.present()) return out;
+    for (std::size_t i = 0; i < node.value->size(); ++i) {
+      const JsonNode s{&(*node.value)[i], node.path.Index(i)};
+      if (!s.value->is_object()) r_.Fail(s.path, JsonReader::Show(*s.value) + " must be an object");
+      r_.CheckKeys(s, kScenarioKeys);
+      std::string name = r_.String(r_.Child(s, "name"), "scenario " + std::to_string(i));
+      const JsonNode set = r_.Child(s, "set");
+      r_.ExpectArray(set, "an array of \"path=value\" strings");
+      std::vector<std::string> sets;
+      if (set.present())
+        for (std::size_t j = 0; j < set.value->size(); ++j)
+          sets.push_back(r_.String(JsonNode{&(*set.value)[j], set.path.Index(j)}, ""));
+      out.emplace_back(std::move(name), std::move(sets));
+    }
+    return out;
+  }
+
+  const JsonReader& reader() const { return r_; }
+
+ private:
+  void CheckAtMost(const JsonPath& path, double x, double max, const std::string& why) const {
+    if (x > max) r_.Fail(path, JsonReader::ShowNumber(x) + " must be <= " + why);
+  }
+  static constexpr const char* kWeightRule = "1e12 (a larger weight overflows the cost)";
+  double Weight(const JsonNode& node, double fallback) const {
+    const double x = r_.Number(node, fallback, Bound::kNonNegative);
+    CheckAtMost(node.path, x, kMaxCostWeight, kWeightRule);
+    return x;
+  }
+  // A number for all three channels, or an array of three.
+  Eigen::Vector3d Weights(const JsonNode& node, const Eigen::Vector3d& fallback) const {
+    const Eigen::Vector3d v = r_.Vector3(node, fallback, Bound::kNonNegative, true);
+    const bool array = node.present() && node.value->is_array();
+    for (int i = 0; i < 3; ++i)
+      CheckAtMost(array ? node.path.Index(i) : node.path, v[i], kMaxCostWeight, kWeightRule);
+    return v;
+  }
+
+  GainBounds ReadBounds(const JsonNode& node, GainBounds fallback) {
+    const Eigen::VectorXd v =
+        r_.Numbers(node, Eigen::Vector2d(fallback.lo, fallback.hi), 2, Bound::kPositive);
+    if (!(v[0] < v[1]))
+      r_.Fail(node.path, "[" + JsonReader::ShowNumber(v[0]) + ", " + JsonReader::ShowNumber(v[1]) +
+                             "]: lower bound must be < upper bound");
+    return {v[0], v[1]};
+  }
+
+  std::string Algorithm(const JsonNode& node, const std::vector<std::string_view>& valid,
+                        const std::string& fallback) {
+    // Choice names the valid algorithms and the closest one.
+    int def = 0;
+    for (std::size_t i = 0; i < valid.size(); ++i)
+      if (valid[i] == fallback) def = static_cast<int>(i);
+    return std::string(valid[r_.Choice(node, valid, def)]);
+  }
+
+  void ReadVariants(const JsonNode& node, TuneConfig* out) {
+    r_.ExpectArray(node, "an array of observer names");
+    if (!node.present()) return;
+    out->variants.clear();
+    for (std::size_t i = 0; i < node.value->size(); ++i) {
+      const JsonNode element{&(*node.value)[i], node.path.Index(i)};
+      const auto kind = static_cast<ObserverKind>(r_.Choice(element, kObservers, 0));
+      if (const auto dup = FindDuplicate(out->variants, kind))
+        r_.Fail(element.path, "\"" + std::string(ObserverName(kind)) +
+                                  "\" is listed twice (also [" + std::to_string(*dup) + "])");
+      out->variants.push_back(kind);
+    }
+    if (out->variants.empty()) r_.Fail(node.path, "[] must name at least one observer");
+  }
+
+  static json VariantNames(const std::vector<ObserverKind>& v) {
+    json a = json::array();
+    for (ObserverKind k : v) a.push_back(ObserverName(k));
+    return a;
+  }
+
+  JsonReader r_;
+};
+
+}  // namespace
+
+std::vector<ObserverKind> ParseVariantList(const std::string& list) {
+  std::vector<ObserverKind> out;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    bool found = false;
+    for (std::size_t i = 0; i < kObservers.size(); ++i)
+      if (kObservers[i] == item) {
+        const auto kind = static_cast<ObserverKind>(i);
+        if (FindDuplicate(out, kind))
+          throw ConfigError("--variants: \"" + item + "\" is listed twice in \"" + list + "\"");
+        out.push_back(kind);
+        found = true;
+      }
+    if (!found) {
+      std::string msg = "--variants: \"" + item + "\" is not one of " + JoinNames(kObservers);
+      if (const auto best = ClosestMatch(item, kObservers))
+        msg += "; did you mean \"" + *best + "\"?";
+      throw ConfigError(msg);
+    }
+  }
+  if (out.empty()) throw ConfigError("--variants: names no observer");
+  return out;
+}
+
+TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
+                              const fs::path& base_dir, std::span<const std::string> overrides) {
+  std::vector<ConfigOverride> parsed;
+  for (const std::string& a : overrides) parsed.push_back(ParseOverride(a));
+  json document = ParseJsonStrict(text, source);
+  for (const ConfigOverride& o : parsed) ApplyOverride(o, &document);
+
+  TuneConfig out;
+  out.variants = {ObserverKind::kLeso,  ObserverKind::kGeso,  ObserverKind::kHeso,
+                  ObserverKind::kNleso, ObserverKind::kNgeso, ObserverKind::kNheso};
+  const std::vector<PathAnchor> cli = CommandLineAnchors(parsed);
+  out.base = ReadConfig(document, source, base_dir, cli);
+  if (out.base.scenario.controller.type != ControllerOptions::Type::kAdrc)
+    throw ConfigError(source + ": controller.type: tuning needs an \"adrc\" controller");
+  TuneReader reader(source);
+  const JsonNode root = reader.reader().Root(document);
+  const JsonNode tune = reader.reader().Child(root, "tune");
+  reader.Read(tune, &out);
+  const auto list = reader.ReadScenarioList(reader.reader().Child(tune, "scenarios"));
+  json names = json::array();
+  if (list.empty()) {
+    out.scenario_names = {"base"};
+    out.scenarios = {out.base};
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    json doc = document;
+    // A file name in a scenario's `set` is relative to where the `set`
+    // entry was written: the config file, or the command line when a
+    // --set supplied the entry itself.
+    std::vector<PathAnchor> anchors = cli;
+    for (std::size_t j = 0; j < list[i].second.size(); ++j) {
+      const ConfigOverride o = ParseOverride(list[i].second[j]);
+      ApplyOverride(o, &doc);
+      const JsonPath entry = JsonPath().Key("tune").Key("scenarios").Index(i).Key("set").Index(j);
+      fs::path dir = base_dir;
+      for (const PathAnchor& a : cli)
+        if (entry.Within(a.path)) dir = a.dir;
+      anchors.push_back({o.target, dir});
+    }
+    // Named in messages by the scenario, so that a bad `set` is found.
+    LoadedConfig c = ReadConfig(
+        doc, source + " (tune.scenarios[" + std::to_string(i) + "] \"" + list[i].first + "\")",
+        base_dir, anchors);
+    if (c.scenario.controller.type != ControllerOptions::Type::kAdrc)
+      throw ConfigError(source + ": tune.scenarios[" + std::to_string(i) +
+                        "]: tuning needs an \"adrc\" controller");
+    out.scenario_names.push_back(list[i].first);
+    out.scenarios.push_back(std::move(c));
+    names.push_back({{"name", list[i].first}, {"set", list[i].second}});
+  }
+  out.resolved_tune["scenarios"] = names;
+  out.input_files = out.base.input_files;
+  for (const LoadedConfig& c : out.scenarios)
+    out.input_files.insert(out.input_files.end(), c.input_files.begin(), c.input_files.end());
+  return out;
+}
+
+TuneConfig LoadTuneConfigFile(const std::string& path, std::span<const std::string> overrides) {
+  TuneConfig c =
+      LoadTuneConfigText(ReadConfigFileText(path), path, fs::path(path).parent_path(), overrides);
+  c.input_files.insert(c.input_files.begin(), {"the config file", path});
+  return c;
+}
+
+}  // namespace usvtune

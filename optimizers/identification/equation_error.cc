@@ -1,0 +1,149 @@
+#include "optimizers/identification/equation_error.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "optimizers/identification/savitzky_golay.h"
+
+namespace usvtune {
+
+SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& options) {
+  const std::size_t n = log.size();
+  if (n < 2) throw std::invalid_argument(log.name + ": fewer than 2 samples");
+  const double dt = (log.t.back() - log.t.front()) / double(n - 1);
+  int m = std::max(2, static_cast<int>(std::lround(0.5 * options.window_s / dt)));
+  m = std::min<int>(m, static_cast<int>((n - 1) / 2));
+  const int order = std::min(options.order, 2 * m);
+  SmoothedLog out;
+  out.x.assign(n, Vec6d::Zero());
+  out.x_dot.assign(n, Vec6d::Zero());
+  std::vector<double> y(n);
+  for (int c = 0; c < kIdentChannels; ++c) {
+    if (!log.measured[c]) continue;
+    for (std::size_t k = 0; k < n; ++k) y[k] = log.z[k][c];
+    const std::vector<double> s = SavitzkyGolay(y, dt, m, order, 0);
+    const std::vector<double> d = SavitzkyGolay(y, dt, m, order, 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      out.x[k][c] = s[k];
+      out.x_dot[k][c] = d[k];
+    }
+  }
+  const bool xy = log.measured[0] && log.measured[1];
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec6d& x = out.x[k];
+    const Vec6d& xd = out.x_dot[k];
+    // Heading from course minus drift angle, when only x, y and u, v say it.
+    if (!log.measured[2] && xy && log.measured[3] && log.measured[4])
+      x[2] = std::atan2(xd[1], xd[0]) - std::atan2(x[4], x[3]);
+    if (xy) {
+      const double c = std::cos(x[2]), s = std::sin(x[2]);
+      const double u = c * xd[0] + s * xd[1], v = -s * xd[0] + c * xd[1];
+      if (!log.measured[3]) x[3] = u;
+      if (!log.measured[4]) x[4] = v;
+    }
+    if (!log.measured[5] && log.measured[2]) x[5] = xd[2];
+  }
+  // ν̇ of channels that were derived rather than measured.
+  for (int c = 3; c < 6; ++c) {
+    if (log.measured[c]) continue;
+    for (std::size_t k = 0; k < n; ++k) y[k] = out.x[k][c];
+    const std::vector<double> d = SavitzkyGolay(y, dt, m, order, 1);
+    for (std::size_t k = 0; k < n; ++k) out.x_dot[k][c] = d[k];
+  }
+  return out;
+}
+
+EquationErrorResult EquationErrorEstimate(
+    const std::vector<IdentificationLog>& logs, const std::vector<SmoothedLog>& smoothed,
+    const std::vector<std::size_t>& end,
+    const std::array<std::optional<double>, HullParams::kSize>& fixed, bool estimate_bias) {
+  constexpr int P = HullParams::kSize;
+  const int nb = estimate_bias ? 3 : 0;
+  std::size_t rows = 0;
+  for (std::size_t e : end) rows += 3 * e;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, P + nb);
+  Eigen::VectorXd b(rows);
+  // Each DOF's rows are divided by its RMS force so that the three
+  // equations weigh alike whatever their units.
+  Eigen::Vector3d tau_ss = Eigen::Vector3d::Zero();
+  std::size_t count = 0;
+  for (std::size_t l = 0; l < logs.size(); ++l)
+    for (std::size_t k = 0; k < end[l]; ++k, ++count) tau_ss += logs[l].tau_b[k].cwiseAbs2();
+  Eigen::Vector3d w;
+  for (int i = 0; i < 3; ++i) {
+    const double rms = std::sqrt(tau_ss[i] / std::max<std::size_t>(count, 1));
+    w[i] = rms > 0 ? 1.0 / rms : 1.0;
+  }
+  std::size_t row = 0;
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    for (std::size_t k = 0; k < end[l]; ++k) {
+      const Vec6d& x = smoothed[l].x[k];
+      const Vec6d& xd = smoothed[l].x_dot[k];
+      const double u = x[3], v = x[4], r = x[5];
+      const Eigen::Vector3d& tau = logs[l].tau_b[k];
+      // θ = [m11, m22, m33, Xu, Yv, Nr, Xuu, Yvv, Nrr].
+      double rx[P] = {xd[3], -v * r, 0, u, 0, 0, std::abs(u) * u, 0, 0};
+      double ry[P] = {u * r, xd[4], 0, 0, v, 0, 0, std::abs(v) * v, 0};
+      double rn[P] = {-u * v, u * v, xd[5], 0, 0, r, 0, 0, std::abs(r) * r};
+      const double* regs[3] = {rx, ry, rn};
+      for (int i = 0; i < 3; ++i, ++row) {
+        for (int p = 0; p < P; ++p) A(row, p) = w[i] * regs[i][p];
+        if (nb) A(row, P + i) = -w[i];
+        b[row] = w[i] * tau[i];
+      }
+    }
+  }
+  // Fixed parameters move to the right-hand side; their columns go.
+  std::vector<int> free_cols;
+  for (int p = 0; p < P; ++p) {
+    if (fixed[p]) {
+      b -= A.col(p) * *fixed[p];
+    } else {
+      free_cols.push_back(p);
+    }
+  }
+  for (int i = 0; i < nb; ++i) free_cols.push_back(P + i);
+  Eigen::MatrixXd Af(rows, free_cols.size());
+  for (std::size_t j = 0; j < free_cols.size(); ++j) Af.col(j) = A.col(free_cols[j]);
+  // Column scaling, then the minimum-norm solution: an unexcited
+  // parameter (a zero column) comes out as 0 instead of garbage.
+  Eigen::VectorXd scale(free_cols.size());
+  for (std::size_t j = 0; j < free_cols.size(); ++j) {
+    const double nrm = Af.col(j).norm();
+    scale[j] = nrm > 0 ? 1.0 / nrm : 0.0;
+    Af.col(j) *= scale[j];
+  }
+  Eigen::VectorXd sol = Eigen::VectorXd::Zero(free_cols.size());
+  if (!free_cols.empty() && rows > 0) {
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> qr(Af);
+    qr.setThreshold(1e-10);
+    sol = qr.solve(b).cwiseProduct(scale);
+  }
+  EquationErrorResult out;
+  for (int p = 0; p < P; ++p) out.raw[p] = fixed[p] ? *fixed[p] : 0.0;
+  for (std::size_t j = 0; j < free_cols.size(); ++j) {
+    if (free_cols[j] < P)
+      out.raw[free_cols[j]] = sol[j];
+    else
+      out.bias[free_cols[j] - P] = sol[j];
+  }
+  // θ must be positive for the log parameterization. A non-positive or
+  // non-finite value (an unexcited parameter, or one swamped by the
+  // regressor noise) starts instead at a small fraction of its DOF's mass:
+  // damping of 1 % of the mass per second, a mass of 1 % of the largest.
+  const double mmax = std::max({out.raw[0], out.raw[1], out.raw[2], 1e-3});
+  for (int p = 0; p < P; ++p) {
+    double v = out.raw[p];
+    if (!(v > 0) || !std::isfinite(v)) {
+      const double mass = p < 3 ? mmax : std::max(out.raw[p % 3], 0.01 * mmax);
+      v = 0.01 * mass;
+      if (p < 3) v = std::max(v, 1e-3);
+    }
+    out.theta[p] = v;
+  }
+  return out;
+}
+
+}  // namespace usvtune

@@ -1,0 +1,207 @@
+// One multiple-shooting segment of the equations.md §13 output-error fit, as a
+// templated Ceres cost functor (autodiff with fixed-size Jets).
+//
+// The segment covers samples i0 … i1 of a log. From its free initial state
+// s_j = [η; ν](t_i0) the *same* templated vessel model as the simulator
+// (core/model/vessel_model.h VesselDerivative<T>) is integrated with the RK4 of
+// core/model/rk4.h, `substeps` steps per sample interval, the logged τ_k (+ the
+// optional bias b) held over [t_k, t_k+1). Residuals:
+//
+//   measurement  (x̂_c(t_k) − z_c,k) / σ_c   for each used channel c, at
+//                k = i0 … i1 − 1 (… i1 for the last segment of a log);
+//   continuity   (x̂(t_i1) − s_j+1) / σ_cont   (6 components), when a next
+//                segment starts at i1.
+//
+// A trial θ far out (a Levenberg–Marquardt step that is then rejected) may
+// make the integration blow up; the functor then returns false, which Ceres
+// takes as "cannot evaluate here", rather than handing it NaN.
+//
+// θ enters as log θ, so the model always sees positive coefficients.
+// A robust loss, when chosen, is applied per residual inside the functor
+// (r → sign(r)·√ρ(r²)), because a Ceres LossFunction would act on the
+// whole segment's squared norm at once.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+#include "core/model/rk4.h"
+#include "core/model/vessel_model.h"
+#include "optimizers/identification/identification_data.h"
+
+namespace usvtune {
+
+enum class IdentLoss { kNone, kHuber, kCauchy };
+
+// Weights shared by every segment of a fit and updated between fits (the
+// noise std re-estimation), so that the cost functions need not be rebuilt.
+struct ShootingWeights {
+  std::array<double, kIdentChannels> inv_sigma{};       // 1/σ_c; 0 for unused channels
+  std::array<double, kIdentChannels> inv_continuity{};  // 1/σ_cont per state component
+  IdentLoss loss = IdentLoss::kNone;
+  double loss_scale = 3.0;  // δ of the robust loss, in whitened units (σ)
+};
+
+struct ShootingSegment {
+  const IdentificationLog* log = nullptr;
+  std::size_t i0 = 0, i1 = 0;  // first and last sample
+  bool has_next = false;       // continuity residuals to s_j+1
+  int substeps = 1;
+  std::array<bool, kIdentChannels> used{};  // channels with measurement residuals
+  const ShootingWeights* weights = nullptr;
+
+  int used_channels() const {
+    int n = 0;
+    for (bool u : used) n += u;
+    return n;
+  }
+  std::size_t measured_samples() const { return i1 - i0 + (has_next ? 0 : 1); }
+  int num_residuals() const {
+    return static_cast<int>(measured_samples()) * used_channels() + (has_next ? 6 : 0);
+  }
+};
+
+// The model integrated over one sample interval [t_k, t_k+1) with τ held.
+template <typename T>
+Vec6<T> StepVessel(const HullParamsT<T>& p, const Vec6<T>& x, const Vec3<T>& tau, double dt,
+                   int substeps) {
+  const double h = dt / substeps;
+  const auto f = [&](double, const Vec6<T>& xs) -> Vec6<T> {
+    return VesselDerivative<T>(p, xs, tau);
+  };
+  Vec6<T> out = x;
+  for (int i = 0; i < substeps; ++i) out = Rk4Step(f, 0.0, out, h);
+  return out;
+}
+
+template <typename T>
+HullParamsT<T> HullFromLog(const T* log_theta) {
+  using std::exp;
+  HullParamsT<T> p;
+  for (int i = 0; i < HullParams::kSize; ++i) p[i] = exp(log_theta[i]);
+  return p;
+}
+
+// kBias: a bias block b (3) follows log θ (9). kNext: the next segment's
+// initial state (6) follows s_j (6). Parameter blocks, in order:
+// log θ, [b], s_j, [s_j+1].
+template <bool kBias, bool kNext>
+class ShootingResidual {
+ public:
+  explicit ShootingResidual(const ShootingSegment& seg) : seg_(seg) {}
+
+  template <typename T>
+  bool operator()(const T* log_theta, const T* a, T* residual) const {
+    static_assert(sizeof(T) > 0 && !kBias && !kNext);
+    return Evaluate(log_theta, static_cast<const T*>(nullptr), a, static_cast<const T*>(nullptr),
+                    residual);
+  }
+  template <typename T>
+  bool operator()(const T* log_theta, const T* a, const T* b, T* residual) const {
+    static_assert(sizeof(T) > 0 && kBias != kNext);
+    if constexpr (kBias)
+      return Evaluate(log_theta, a, b, static_cast<const T*>(nullptr), residual);
+    else
+      return Evaluate(log_theta, static_cast<const T*>(nullptr), a, b, residual);
+  }
+  template <typename T>
+  bool operator()(const T* log_theta, const T* bias, const T* s0, const T* s1, T* residual) const {
+    static_assert(sizeof(T) > 0 && kBias && kNext);
+    return Evaluate(log_theta, bias, s0, s1, residual);
+  }
+
+  const ShootingSegment& segment() const { return seg_; }
+
+ private:
+  // |u| + |v| + |r| beyond which a trial run has diverged [m/s, rad/s].
+  static constexpr double kDivergedSpeed = 1e6;
+
+  template <typename T>
+  static double ValueOf(const T& x) {
+    if constexpr (std::is_same_v<T, double>)
+      return x;
+    else
+      return x.a;  // ceres::Jet
+  }
+
+  template <typename T>
+  static T Robust(const T& r, IdentLoss loss, double delta) {
+    using std::abs;
+    using std::log;
+    using std::sqrt;
+    switch (loss) {
+      case IdentLoss::kNone:
+        return r;
+      case IdentLoss::kHuber: {
+        // ρ(s) = s for s ≤ δ², 2δ√s − δ² beyond.
+        const T a = abs(r);
+        if (a <= T(delta)) return r;
+        const T m = sqrt(T(2.0 * delta) * a - T(delta * delta));
+        return r < T(0) ? T(-m) : m;
+      }
+      case IdentLoss::kCauchy: {
+        // ρ(s) = δ² log(1 + s/δ²).
+        const T m = T(delta) * sqrt(log(T(1) + r * r / T(delta * delta)));
+        return r < T(0) ? T(-m) : m;
+      }
+    }
+    return r;
+  }
+
+  template <typename T>
+  bool Evaluate(const T* log_theta, const T* bias, const T* s0, const T* s1, T* residual) const {
+    const IdentificationLog& log = *seg_.log;
+    const ShootingWeights& w = *seg_.weights;
+    const HullParamsT<T> p = HullFromLog(log_theta);
+    Vec6<T> x;
+    for (int i = 0; i < 6; ++i) x[i] = s0[i];
+    Vec3<T> b = Vec3<T>::Zero();
+    if constexpr (kBias)
+      for (int i = 0; i < 3; ++i) b[i] = bias[i];
+    int r = 0;
+    for (std::size_t k = seg_.i0;; ++k) {
+      if (k < seg_.i1 || !seg_.has_next) {
+        const Vec6d& z = log.z[k];
+        for (int c = 0; c < kIdentChannels; ++c)
+          if (seg_.used[c])
+            residual[r++] = Robust(T((x[c] - z[c]) * w.inv_sigma[c]), w.loss, w.loss_scale);
+      }
+      if (k == seg_.i1) break;
+      if (!(std::abs(ValueOf(x[3])) + std::abs(ValueOf(x[4])) + std::abs(ValueOf(x[5])) <
+            kDivergedSpeed))
+        return false;
+      const Vec3<T> tau = log.tau_b[k].template cast<T>() + b;
+      x = StepVessel<T>(p, x, tau, log.t[k + 1] - log.t[k], seg_.substeps);
+    }
+    if constexpr (kNext)
+      for (int i = 0; i < 6; ++i) residual[r++] = (x[i] - s1[i]) * w.inv_continuity[i];
+    for (int i = 0; i < r; ++i)
+      if (!std::isfinite(ValueOf(residual[i]))) return false;
+    return true;
+  }
+
+  ShootingSegment seg_;
+};
+
+// The state trajectory over samples i0 … i1 from x0 (doubles), for
+// residual statistics and the validation runs.
+inline std::vector<Vec6d> SimulateSamples(const IdentificationLog& log, std::size_t i0,
+                                          std::size_t i1, const HullParams& p,
+                                          const Eigen::Vector3d& bias, const Vec6d& x0,
+                                          int substeps) {
+  std::vector<Vec6d> out;
+  out.reserve(i1 - i0 + 1);
+  Vec6d x = x0;
+  for (std::size_t k = i0;; ++k) {
+    out.push_back(x);
+    if (k == i1) break;
+    x = StepVessel<double>(p, x, Eigen::Vector3d(log.tau_b[k] + bias), log.t[k + 1] - log.t[k],
+                           substeps);
+  }
+  return out;
+}
+
+}  // namespace usvtune

@@ -1,0 +1,5 @@
+# The multiple-shooting output-error fit in Ceres (equations.md §13).
+usvtune_library(usvtune_identification_solver EXPORT identification_solver
+  SOURCES hull_identifier.cc
+  HEADERS hull_identifier.h
+  LINKS usvtune_identification Ceres::ceres)

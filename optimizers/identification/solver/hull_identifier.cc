@@ -1,0 +1,697 @@
+#include "optimizers/identification/solver/hull_identifier.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+#include <string_view>
+
+namespace usvtune {
+namespace {
+
+constexpr int P = HullParams::kSize;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
+constexpr double kMaxCell = 1e150;          // largest |log value| whose square sums stay finite
+constexpr std::string_view kTauNames[3] = {"tau_x", "tau_y", "tau_n"};
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+// Where a log is cut: the estimation part is samples 0 … est_end, the
+// hold-out est_end … n − 1; segments start at starts[j] and the last one
+// ends at est_end (it absorbs the remainder, so it is 1 to 2 segments long).
+struct LogPlan {
+  std::size_t est_end = 0;
+  std::vector<std::size_t> starts;
+  std::array<bool, kIdentChannels> used{};
+  std::array<bool, 6> held{};  // initial-state components nothing observes
+};
+
+double MeanPeriod(const IdentificationLog& log) {
+  return (log.t.back() - log.t.front()) / double(log.size() - 1);
+}
+
+void ValidateLogs(const std::vector<IdentificationLog>& logs, const HullIdentifierOptions& o) {
+  if (logs.empty()) throw std::invalid_argument("IdentifyHull: no log given");
+  for (const IdentificationLog& log : logs) {
+    const std::string& name = log.name;
+    if (log.tau_b.size() != log.size() || log.z.size() != log.size())
+      throw std::invalid_argument(name + ": t has " + std::to_string(log.size()) +
+                                  " samples but tau has " + std::to_string(log.tau_b.size()) +
+                                  " and the channels " + std::to_string(log.z.size()));
+    if (log.size() < 3) throw std::invalid_argument(name + ": fewer than 3 samples");
+    for (std::size_t k = 1; k < log.size(); ++k)
+      if (!(log.t[k] > log.t[k - 1]))
+        throw std::invalid_argument(name + ": t is not strictly increasing at sample " +
+                                    std::to_string(k));
+    if (!log.has_positions() && !log.has_velocities())
+      throw std::invalid_argument(name + ": needs all of x, y, psi or all of u, v, r (or both)");
+    bool any = false;
+    for (int c = 0; c < kIdentChannels; ++c) any |= log.measured[c] && o.use[c];
+    if (!any) throw std::invalid_argument(name + ": none of the channels to fit is in the log");
+    const std::size_t need = o.MinimumSamples(MeanPeriod(log));
+    if (log.size() < need)
+      throw std::invalid_argument(
+          name + ": " + std::to_string(log.size()) + " samples (Ts = " + Num(MeanPeriod(log)) +
+          " s) are too few for one segment_length_s = " + Num(o.segment_length_s) +
+          " s segment plus a holdout_fraction = " + Num(o.holdout_fraction) + " hold-out; " +
+          (need == kUnreachableSamples ? std::string("no log can be that long")
+                                       : "at least " + std::to_string(need) + " needed"));
+    // The fit squares (x̂ − z)/σ and sums it over the log: a cell beyond
+    // 1e150 overflows that to inf, and Ceres then fails on a garbage θ.
+    const auto check = [&](double v, std::size_t k, std::string_view what) {
+      if (!(std::abs(v) <= kMaxCell))
+        throw std::invalid_argument(
+            name + ": sample " + std::to_string(k) + " (t = " + Num(log.t[k]) +
+            "): " + std::string(what) + " = " + Num(v) +
+            (std::isfinite(v) ? " is too large (|value| must be <= " + Num(kMaxCell) + ")"
+                              : " is not finite"));
+    };
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      check(log.t[k], k, "t");
+      for (int i = 0; i < 3; ++i) check(log.tau_b[k][i], k, kTauNames[i]);
+      for (int c = 0; c < kIdentChannels; ++c)
+        if (log.measured[c]) check(log.z[k][c], k, kIdentChannelNames[c]);
+    }
+  }
+}
+
+LogPlan PlanLog(const IdentificationLog& log, const HullIdentifierOptions& o) {
+  LogPlan plan;
+  const std::size_t n = log.size();
+  plan.est_end = EstimationEnd(n, o.holdout_fraction);
+  const std::size_t steps = SegmentSteps(o.segment_length_s, MeanPeriod(log));
+  const std::size_t count = std::max<std::size_t>(1, plan.est_end / steps);
+  for (std::size_t j = 0; j < count; ++j) plan.starts.push_back(j * steps);
+  for (int c = 0; c < kIdentChannels; ++c) plan.used[c] = log.measured[c] && o.use[c];
+  // x and y enter nothing else; ψ only the positions.
+  plan.held[0] = !plan.used[0];
+  plan.held[1] = !plan.used[1];
+  plan.held[2] = !plan.used[0] && !plan.used[1] && !plan.used[2];
+  return plan;
+}
+
+// Noise std from the second difference: for white noise e, Δ²e has
+// variance 6σ², and at a fast sampling the signal's Δ² is small. Only the
+// start of the first fit; the residuals replace it.
+std::array<double, kIdentChannels> DifferenceNoiseStd(const std::vector<IdentificationLog>& logs,
+                                                      const std::vector<LogPlan>& plans) {
+  std::array<double, kIdentChannels> ss{}, cnt{}, scale{};
+  for (std::size_t l = 0; l < logs.size(); ++l)
+    for (int c = 0; c < kIdentChannels; ++c) {
+      if (!plans[l].used[c]) continue;
+      for (std::size_t k = 1; k + 1 <= plans[l].est_end; ++k) {
+        const double d = logs[l].z[k + 1][c] - 2 * logs[l].z[k][c] + logs[l].z[k - 1][c];
+        ss[c] += d * d;
+        cnt[c] += 1;
+        scale[c] = std::max(scale[c], std::abs(logs[l].z[k][c]));
+      }
+    }
+  std::array<double, kIdentChannels> out{};
+  for (int c = 0; c < kIdentChannels; ++c)
+    out[c] = cnt[c] > 0 ? std::max(std::sqrt(ss[c] / (6 * cnt[c])), 1e-9 * std::max(scale[c], 1e-3))
+                        : 1.0;
+  return out;
+}
+
+struct SegmentRef {
+  std::size_t log = 0, first = 0, last = 0;
+  bool has_next = false;
+  double* state = nullptr;
+};
+
+// The multiple-shooting problem and its storage.
+class ShootingProblem {
+ public:
+  ShootingProblem(const std::vector<IdentificationLog>& logs, const std::vector<LogPlan>& plans,
+                  const std::vector<SmoothedLog>& smoothed, const HullParams& start,
+                  const HullIdentifierOptions& o)
+      : logs_(logs), plans_(plans), o_(o) {
+    for (int i = 0; i < P; ++i) log_theta_[i] = std::log(start[i]);
+    std::size_t total = 0;
+    for (const LogPlan& p : plans) total += p.starts.size();
+    states_.resize(6 * total);  // no reallocation after blocks point into it
+    std::size_t s = 0;
+    for (std::size_t l = 0; l < logs.size(); ++l) {
+      const LogPlan& plan = plans[l];
+      for (std::size_t j = 0; j < plan.starts.size(); ++j, ++s) {
+        SegmentRef ref;
+        ref.log = l;
+        ref.first = plan.starts[j];
+        ref.has_next = j + 1 < plan.starts.size();
+        ref.last = ref.has_next ? plan.starts[j + 1] : plan.est_end;
+        ref.state = &states_[6 * s];
+        const Vec6d& x0 = smoothed[l].x[ref.first];
+        for (int i = 0; i < 6; ++i) ref.state[i] = x0[i];
+        segments_.push_back(ref);
+      }
+    }
+    weights_.loss = o.loss;
+    weights_.loss_scale = o.loss_scale;
+    Build();
+  }
+
+  ceres::Problem& problem() { return problem_; }
+  double* log_theta() { return log_theta_.data(); }
+  double* bias() { return bias_.data(); }
+  ShootingWeights& weights() { return weights_; }
+  const std::vector<SegmentRef>& segments() const { return segments_; }
+  long free_parameters() const { return free_parameters_; }
+
+  HullParams theta() const {
+    HullParams p;
+    for (int i = 0; i < P; ++i) p[i] = std::exp(log_theta_[i]);
+    return p;
+  }
+  Eigen::Vector3d bias_vector() const { return Eigen::Vector3d(bias_[0], bias_[1], bias_[2]); }
+
+  // Σ e² and counts per channel of the unweighted measurement residuals;
+  // with `abs`, also every |e| (for a median).
+  void ResidualSums(std::array<double, kIdentChannels>* ss,
+                    std::array<double, kIdentChannels>* count,
+                    std::array<std::vector<double>, kIdentChannels>* abs = nullptr) const {
+    ss->fill(0.0);
+    count->fill(0.0);
+    const HullParams p = theta();
+    for (const SegmentRef& s : segments_) {
+      const IdentificationLog& log = logs_[s.log];
+      Vec6d x0;
+      for (int i = 0; i < 6; ++i) x0[i] = s.state[i];
+      const std::vector<Vec6d> x =
+          SimulateSamples(log, s.first, s.last, p, bias_vector(), x0, o_.substeps);
+      const std::size_t m = s.last - s.first + (s.has_next ? 0 : 1);
+      for (std::size_t k = 0; k < m; ++k)
+        for (int c = 0; c < kIdentChannels; ++c)
+          if (plans_[s.log].used[c]) {
+            const double e = x[k][c] - log.z[s.first + k][c];
+            (*ss)[c] += e * e;
+            (*count)[c] += 1;
+            if (abs) (*abs)[c].push_back(std::abs(e));
+          }
+    }
+  }
+
+  // σ per channel → measurement and continuity weights (equations.md §13: continuity
+  // as if its σ were `continuity_std_ratio` of the channel's). A state
+  // component without a measured channel borrows the smallest σ of its
+  // group (positions or velocities), or else of the other group.
+  void SetNoiseStd(const std::array<double, kIdentChannels>& sigma,
+                   const std::array<bool, kIdentChannels>& used_any) {
+    double group_min[2] = {kNaN, kNaN};
+    for (int c = 0; c < kIdentChannels; ++c) {
+      weights_.inv_sigma[c] = used_any[c] ? 1.0 / sigma[c] : 0.0;
+      if (used_any[c]) {
+        double& g = group_min[c / 3];
+        g = std::isnan(g) ? sigma[c] : std::min(g, sigma[c]);
+      }
+    }
+    for (int i = 0; i < 6; ++i) {
+      double s = used_any[i] ? sigma[i] : group_min[i / 3];
+      if (std::isnan(s)) s = group_min[1 - i / 3];
+      weights_.inv_continuity[i] = 1.0 / (o_.continuity_std_ratio * s);
+    }
+  }
+
+ private:
+  void Build() {
+    const bool bias = o_.estimate_bias;
+    for (const SegmentRef& s : segments_) {
+      ShootingSegment seg;
+      seg.log = &logs_[s.log];
+      seg.i0 = s.first;
+      seg.i1 = s.last;
+      seg.has_next = s.has_next;
+      seg.substeps = o_.substeps;
+      seg.used = plans_[s.log].used;
+      seg.weights = &weights_;
+      const int nr = seg.num_residuals();
+      double* next = s.has_next ? (&s + 1)->state : nullptr;
+      ceres::CostFunction* cost = nullptr;
+      if (bias && s.has_next)
+        cost = new ceres::AutoDiffCostFunction<ShootingResidual<true, true>, ceres::DYNAMIC, P, 3,
+                                               6, 6>(new ShootingResidual<true, true>(seg), nr);
+      else if (bias)
+        cost =
+            new ceres::AutoDiffCostFunction<ShootingResidual<true, false>, ceres::DYNAMIC, P, 3, 6>(
+                new ShootingResidual<true, false>(seg), nr);
+      else if (s.has_next)
+        cost =
+            new ceres::AutoDiffCostFunction<ShootingResidual<false, true>, ceres::DYNAMIC, P, 6, 6>(
+                new ShootingResidual<false, true>(seg), nr);
+      else
+        cost =
+            new ceres::AutoDiffCostFunction<ShootingResidual<false, false>, ceres::DYNAMIC, P, 6>(
+                new ShootingResidual<false, false>(seg), nr);
+      std::vector<double*> blocks = {log_theta_.data()};
+      if (bias) blocks.push_back(bias_.data());
+      blocks.push_back(s.state);
+      if (next) blocks.push_back(next);
+      problem_.AddResidualBlock(cost, nullptr, blocks);
+    }
+    // Fixed parameters: a subset manifold on log θ (or the whole block).
+    std::vector<int> fixed;
+    for (int i = 0; i < P; ++i)
+      if (o_.fixed[i]) fixed.push_back(i);
+    if (static_cast<int>(fixed.size()) == P) {
+      problem_.SetParameterBlockConstant(log_theta_.data());
+    } else if (!fixed.empty()) {
+      problem_.SetManifold(log_theta_.data(), new ceres::SubsetManifold(P, fixed));
+    }
+    free_parameters_ = P - static_cast<long>(fixed.size()) + (bias ? 3 : 0);
+    for (const SegmentRef& s : segments_) {
+      std::vector<int> held;
+      for (int i = 0; i < 6; ++i)
+        if (plans_[s.log].held[i]) held.push_back(i);
+      if (!held.empty()) problem_.SetManifold(s.state, new ceres::SubsetManifold(6, held));
+      free_parameters_ += 6 - static_cast<long>(held.size());
+    }
+  }
+
+  const std::vector<IdentificationLog>& logs_;
+  const std::vector<LogPlan>& plans_;
+  const HullIdentifierOptions& o_;
+  std::array<double, P> log_theta_{};
+  std::array<double, 3> bias_{};
+  std::vector<double> states_;
+  std::vector<SegmentRef> segments_;
+  ShootingWeights weights_;
+  ceres::Problem problem_;
+  long free_parameters_ = 0;
+};
+
+// The free θ and bias components the logs do not determine. The columns
+// of J for log θ are already comparable: the change of the residuals in σ
+// units per relative change of θ; the bias columns are put in units of the
+// logged force's RMS (`force_scale`). The segment states s are eliminated
+// from JᵀJ: S = A − B C⁻¹ Bᵀ is the information on the parameters left once
+// every state is fitted (and does not depend on the states' units). A
+// direction v with vᵀ S v below 1e-6 (a relative std above 1000) or below
+// 1e-12 of the largest (numerically null) is not determined; its large
+// components are the parameters to name. Called when the covariance has
+// failed, so such a direction does exist: with none below the tolerance,
+// the weakest one is taken.
+std::vector<std::string> UndeterminedParameters(ShootingProblem& sp, const HullIdentifierOptions& o,
+                                                const Eigen::Vector3d& force_scale) {
+  std::vector<std::string> names;
+  std::vector<double> scale;
+  std::vector<double*> blocks;
+  for (int i = 0; i < P; ++i)
+    if (!o.fixed[i]) {
+      names.emplace_back(HullParams::kNames[i]);
+      scale.push_back(1.0);
+    }
+  if (!names.empty()) blocks.push_back(sp.log_theta());
+  if (o.estimate_bias) {
+    blocks.push_back(sp.bias());
+    const char* bias_names[3] = {"bias_x", "bias_y", "bias_n"};
+    for (int i = 0; i < 3; ++i) {
+      names.emplace_back(bias_names[i]);
+      scale.push_back(force_scale[i]);
+    }
+  }
+  const int q = static_cast<int>(names.size());
+  if (q == 0) return {};
+  for (const SegmentRef& s : sp.segments()) blocks.push_back(s.state);
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  eo.num_threads = o.threads;
+  ceres::CRSMatrix crs;
+  if (!sp.problem().Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return names;
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> J(
+      crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(),
+      crs.cols.data(), crs.values.data());
+  const int n = crs.num_cols, m = n - q;
+  const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
+  std::vector<std::string> out;
+  std::vector<int> live;  // parameter columns that move some residual
+  for (int j = 0; j < q; ++j) {
+    if (H.coeff(j, j) > 0 && std::isfinite(H.coeff(j, j)))
+      live.push_back(j);
+    else
+      out.push_back(names[j]);
+  }
+  if (!live.empty()) {
+    Eigen::MatrixXd S = Eigen::MatrixXd(H.topLeftCorner(q, q));
+    if (m > 0) {
+      // States scaled to a unit diagonal (S does not depend on it), and a
+      // ridge that keeps C factorable when a state is itself undetermined.
+      Eigen::VectorXd d(m);
+      for (int j = 0; j < m; ++j) {
+        const double h = H.coeff(q + j, q + j);
+        d[j] = h > 0 && std::isfinite(h) ? 1.0 / std::sqrt(h) : 0.0;
+      }
+      Eigen::SparseMatrix<double> C = d.asDiagonal() * H.bottomRightCorner(m, m) * d.asDiagonal();
+      Eigen::SparseMatrix<double> ridge(m, m);
+      ridge.setIdentity();
+      C += 1e-12 * ridge;
+      for (int j = 0; j < m; ++j)
+        if (d[j] == 0.0) C.coeffRef(j, j) = 1.0;
+      const Eigen::MatrixXd B = Eigen::MatrixXd(H.topRightCorner(q, m)) * d.asDiagonal();
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(C);
+      if (ldlt.info() != Eigen::Success) return names;
+      S -= B * ldlt.solve(Eigen::MatrixXd(B.transpose()));
+    }
+    const int k = static_cast<int>(live.size());
+    Eigen::MatrixXd Sl(k, k);
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b)
+        Sl(a, b) =
+            0.5 * (S(live[a], live[b]) + S(live[b], live[a])) * scale[live[a]] * scale[live[b]];
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Sl);
+    if (es.info() != Eigen::Success) return names;
+    const Eigen::VectorXd& lambda = es.eigenvalues();  // ascending
+    const double tol = std::max(1e-6, 1e-12 * lambda[k - 1]);
+    std::vector<bool> named(k, false);
+    for (int e = 0; e < k; ++e) {
+      if (!(lambda[e] <= tol) && (e > 0 || !out.empty())) break;
+      // A unit vector: a component of 0.2 carries 4 % of the direction.
+      for (int a = 0; a < k; ++a) named[a] = named[a] || std::abs(es.eigenvectors()(a, e)) >= 0.2;
+    }
+    for (int a = 0; a < k; ++a)
+      if (named[a]) out.push_back(names[live[a]]);
+  }
+  // In θ order.
+  std::vector<std::string> sorted;
+  for (const std::string& nm : names)
+    if (std::find(out.begin(), out.end(), nm) != out.end()) sorted.push_back(nm);
+  return sorted;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i == 0 ? "" : ", ") + v[i];
+  return s;
+}
+
+}  // namespace
+
+HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs,
+                                      const HullIdentifierOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument("HullIdentifierOptions: " + why);
+  ValidateLogs(logs, o);
+
+  HullIdentificationResult res;
+  std::vector<LogPlan> plans;
+  for (const IdentificationLog& log : logs) plans.push_back(PlanLog(log, o));
+  std::array<bool, kIdentChannels> used_any{};
+  for (const LogPlan& p : plans)
+    for (int c = 0; c < kIdentChannels; ++c) used_any[c] = used_any[c] || p.used[c];
+  res.used = used_any;
+
+  // 1. Equation-error start.
+  std::vector<SmoothedLog> smoothed;
+  std::vector<std::size_t> ends;
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    smoothed.push_back(SmoothLog(logs[l], o.smoothing));
+    ends.push_back(plans[l].est_end + 1);
+  }
+  const EquationErrorResult ee =
+      EquationErrorEstimate(logs, smoothed, ends, o.fixed, o.estimate_bias);
+  HullParams start = ee.theta;
+  for (int i = 0; i < P; ++i) {
+    if (o.initial[i]) start[i] = *o.initial[i];
+    if (o.fixed[i]) start[i] = *o.fixed[i];
+    res.fixed[i] = o.fixed[i].has_value();
+    if (!o.initial[i] && !o.fixed[i] && !(ee.raw[i] > 0))
+      res.warnings.push_back(std::string(HullParams::kNames[i]) +
+                             ": the equation-error start was " + Num(ee.raw[i]) +
+                             " (not positive); started from " + Num(start[i]) + " instead");
+  }
+  res.initial = start;
+
+  ShootingProblem sp(logs, plans, smoothed, start, o);
+  if (o.estimate_bias)
+    for (int i = 0; i < 3; ++i) sp.bias()[i] = ee.bias[i];
+  res.has_bias = o.estimate_bias;
+
+  // 2.–4. Fit; with unknown noise std, fit, estimate σ, refit.
+  std::array<double, kIdentChannels> sigma = DifferenceNoiseStd(logs, plans);
+  bool estimate = false;
+  for (int c = 0; c < kIdentChannels; ++c) {
+    res.noise_estimated[c] = used_any[c] && !o.noise_std[c];
+    estimate |= res.noise_estimated[c];
+    if (o.noise_std[c]) sigma[c] = *o.noise_std[c];
+  }
+  sp.SetNoiseStd(sigma, used_any);
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.num_threads = o.threads;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.gradient_tolerance = o.gradient_tolerance;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+
+  long measurements = 0;
+  for (const SegmentRef& s : sp.segments()) {
+    int nc = 0;
+    for (bool u : plans[s.log].used) nc += u;
+    measurements += static_cast<long>(s.last - s.first + (s.has_next ? 0 : 1)) * nc;
+  }
+  const auto reestimate = [&] {
+    std::array<double, kIdentChannels> ss, cnt;
+    std::array<std::vector<double>, kIdentChannels> abs;
+    const bool robust = o.loss != IdentLoss::kNone;
+    sp.ResidualSums(&ss, &cnt, robust ? &abs : nullptr);
+    // Unbiased for the whole problem: Σ e² / (n_c (1 − p / N)). With a
+    // robust loss the scale must be robust too, or the outliers it is meant
+    // to discount would inflate σ̂ and hide themselves: 1.4826 · median |e|
+    // (the normal-consistent MAD), with the same degrees-of-freedom factor.
+    const double dof = std::max(0.1, 1.0 - double(sp.free_parameters()) / double(measurements));
+    for (int c = 0; c < kIdentChannels; ++c)
+      if (res.noise_estimated[c] && cnt[c] > 0) {
+        const double floor = 1e-12 * std::max(1.0, sigma[c]);
+        double var = ss[c] / cnt[c];
+        if (robust) {
+          std::vector<double>& a = abs[c];
+          std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+          const double mad = 1.482602218505602 * a[a.size() / 2];
+          var = mad * mad;
+        }
+        sigma[c] = std::max(std::sqrt(var / dof), floor);
+      }
+    sp.SetNoiseStd(sigma, used_any);
+  };
+
+  HullIdentificationSummary& sum = res.summary;
+  ceres::Solver::Summary cs;
+  const int fits = estimate ? 2 : 1;
+  for (int f = 0; f < fits; ++f) {
+    ceres::Solve(so, &sp.problem(), &cs);
+    sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
+    sum.solver_time_s += cs.total_time_in_seconds;
+    ++sum.fits;
+    if (estimate) reestimate();
+  }
+  sum.termination = ceres::TerminationTypeToString(cs.termination_type);
+  sum.message = cs.message;
+  sum.initial_cost = cs.initial_cost;
+  sum.final_cost = cs.final_cost;
+  sum.segments = static_cast<int>(sp.segments().size());
+  sum.residuals = cs.num_residuals;
+  sum.parameters = sp.free_parameters();
+  sum.status = cs.termination_type == ceres::CONVERGENCE
+                   ? HullIdentificationSummary::Status::kConverged
+               : cs.termination_type == ceres::NO_CONVERGENCE
+                   ? HullIdentificationSummary::Status::kNoConvergence
+                   : HullIdentificationSummary::Status::kFailure;
+  if (sum.status == HullIdentificationSummary::Status::kNoConvergence)
+    res.warnings.push_back("Ceres stopped at max_iterations (" + std::to_string(o.max_iterations) +
+                           ") before converging: " + cs.message);
+  if (sum.status == HullIdentificationSummary::Status::kFailure)
+    res.warnings.push_back("Ceres failed: " + cs.message);
+  res.theta = sp.theta();
+  // exp(log θ) may differ from the fixed value in the last bit.
+  for (int i = 0; i < P; ++i)
+    if (o.fixed[i]) res.theta[i] = *o.fixed[i];
+  res.bias = sp.bias_vector();
+  for (int c = 0; c < kIdentChannels; ++c) res.noise_std[c] = used_any[c] ? sigma[c] : kNaN;
+
+  // 5. Covariance of log θ (and b) with the final weights.
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  co.num_threads = o.threads;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{sp.log_theta(), sp.log_theta()}};
+  if (o.estimate_bias) blocks.push_back({sp.bias(), sp.bias()});
+  bool any_free = false;
+  for (int i = 0; i < P; ++i) any_free |= !res.fixed[i];
+  Eigen::Matrix<double, P, P, Eigen::RowMajor> C =
+      Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
+  // After a failed solve the Jacobian is not finite, and SuiteSparseQR
+  // would only fail on it too (printing through CHOLMOD, which no Ceres option
+  // silences).
+  const bool solved =
+      sum.status != HullIdentificationSummary::Status::kFailure && std::isfinite(cs.final_cost);
+  sum.covariance_ok = solved && (any_free || o.estimate_bias) && cov.Compute(blocks, &sp.problem());
+  if (sum.covariance_ok)
+    sum.covariance_ok = cov.GetCovarianceBlock(sp.log_theta(), sp.log_theta(), C.data());
+  Eigen::Matrix3d Cb = Eigen::Matrix3d::Zero();
+  if (sum.covariance_ok && o.estimate_bias) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> b;
+    cov.GetCovarianceBlock(sp.bias(), sp.bias(), b.data());
+    Cb = b;
+  }
+  for (int i = 0; i < P; ++i) {
+    const double th = res.theta[i];
+    if (res.fixed[i]) {
+      res.std_dev[i] = 0.0;
+      res.lower95[i] = res.upper95[i] = th;
+      res.flag[i] = "fixed";
+      continue;
+    }
+    if (!sum.covariance_ok || !(C(i, i) >= 0)) {
+      res.std_dev[i] = res.lower95[i] = res.upper95[i] = kNaN;
+      res.flag[i] = "no covariance";
+      continue;
+    }
+    // Delta method for the std; the interval is the log-scale one mapped
+    // back, so it stays positive.
+    const double sl = std::sqrt(C(i, i));
+    res.std_dev[i] = th * sl;
+    res.lower95[i] = th * std::exp(-kZ95 * sl);
+    res.upper95[i] = th * std::exp(kZ95 * sl);
+  }
+  for (int i = 0; i < 3; ++i) res.bias_std[i] = sum.covariance_ok ? std::sqrt(Cb(i, i)) : kNaN;
+  // θ = exp(log θ) at 0 or inf: the fit ran a parameter off, which no
+  // data that determined it would allow.
+  std::vector<std::string> ran_off;
+  for (int i = 0; i < P; ++i)
+    if (!(res.theta[i] > 0 && std::isfinite(res.theta[i])))
+      ran_off.emplace_back(HullParams::kNames[i]);
+  if (!solved || !res.bias.allFinite()) {
+    res.failure = HullFitFailure::kSolver;
+    res.failure_message =
+        sum.status == HullIdentificationSummary::Status::kFailure
+            ? "Ceres failed (" + sum.termination + "): " + cs.message
+            : "the fit diverged: the cost or the bias is not finite (" + cs.message + ")";
+  } else if (!ran_off.empty() || (!sum.covariance_ok && (any_free || o.estimate_bias))) {
+    Eigen::Vector3d force_scale;
+    for (int i = 0; i < 3; ++i) {
+      double ss = 0.0, cnt = 0.0;
+      for (const IdentificationLog& log : logs)
+        for (const Eigen::Vector3d& tau : log.tau_b) ss += tau[i] * tau[i], cnt += 1;
+      force_scale[i] = ss > 0 ? std::sqrt(ss / cnt) : 1.0;
+    }
+    // Union: a θ driven towards 0 has a vanishing log-θ column, so it is
+    // usually in both.
+    std::vector<std::string> found;
+    if (!sum.covariance_ok) found = UndeterminedParameters(sp, o, force_scale);
+    for (int i = 0; i < P; ++i) {
+      const std::string_view nm = HullParams::kNames[i];
+      if (std::find(found.begin(), found.end(), nm) != found.end() ||
+          std::find(ran_off.begin(), ran_off.end(), nm) != ran_off.end())
+        res.undetermined.emplace_back(nm);
+    }
+    for (const char* b : {"bias_x", "bias_y", "bias_n"})
+      if (std::find(found.begin(), found.end(), b) != found.end()) res.undetermined.emplace_back(b);
+    res.failure = HullFitFailure::kUndetermined;
+    res.failure_message = "the logs do not determine " + Join(res.undetermined) +
+                          (sum.covariance_ok ? std::string(" (the fit drove them to 0 or infinity)")
+                                             : " (rank-deficient Jacobian)") +
+                          ": excite " + (res.undetermined.size() == 1 ? "it" : "them") +
+                          " more, or hold " + (res.undetermined.size() == 1 ? "it" : "them") +
+                          " with `fixed`";
+    for (int i = 0; i < P; ++i)
+      if (std::find(res.undetermined.begin(), res.undetermined.end(), HullParams::kNames[i]) !=
+          res.undetermined.end())
+        res.flag[i] = "undetermined";
+  }
+  if (solved && !sum.covariance_ok && (any_free || o.estimate_bias))
+    res.warnings.push_back(
+        "the covariance could not be computed (rank-deficient Jacobian); std and intervals are "
+        "NaN");
+  res.correlation.setIdentity();
+  if (sum.covariance_ok) {
+    for (int i = 0; i < P; ++i)
+      for (int j = 0; j < P; ++j)
+        if (i != j && !res.fixed[i] && !res.fixed[j])
+          res.correlation(i, j) = C(i, j) / std::sqrt(C(i, i) * C(j, j));
+    for (int i = 0; i < P; ++i) {
+      if (res.fixed[i]) continue;
+      const double rel = res.std_dev[i] / res.theta[i];
+      if (rel > o.warn_relative_std) {
+        res.flag[i] = "poorly excited";
+        res.warnings.push_back(std::string(HullParams::kNames[i]) + ": relative std " + Num(rel) +
+                               " > " + Num(o.warn_relative_std) + " (poorly excited)");
+      }
+    }
+    for (int i = 0; i < P; ++i)
+      for (int j = i + 1; j < P; ++j)
+        if (std::abs(res.correlation(i, j)) > o.warn_correlation) {
+          res.warnings.push_back(std::string(HullParams::kNames[i]) + " and " +
+                                 std::string(HullParams::kNames[j]) + ": correlation " +
+                                 Num(res.correlation(i, j)) + " (|.| > " + Num(o.warn_correlation) +
+                                 ")");
+          for (int k : {i, j})
+            if (res.flag[k].empty()) res.flag[k] = "correlated";
+        }
+  }
+
+  // 6. Simulated versus logged: a free run over each estimation part from
+  // the first segment's state, and over the hold-out from the state the
+  // last segment predicts at its start.
+  std::array<double, kIdentChannels> e_est{}, v_est{}, e_val{}, v_val{};
+  const auto accumulate = [&](const IdentificationLog& log, const LogPlan& plan, std::size_t i0,
+                              const std::vector<Vec6d>& x, std::size_t from,
+                              std::array<double, kIdentChannels>& ess,
+                              std::array<double, kIdentChannels>& vss, long& count) {
+    for (int c = 0; c < kIdentChannels; ++c) {
+      if (!plan.used[c]) continue;
+      double mean = 0;
+      for (std::size_t k = from; k < x.size(); ++k) mean += log.z[i0 + k][c];
+      mean /= double(x.size() - from);
+      for (std::size_t k = from; k < x.size(); ++k) {
+        const double e = x[k][c] - log.z[i0 + k][c], d = log.z[i0 + k][c] - mean;
+        ess[c] += e * e;
+        vss[c] += d * d;
+      }
+    }
+    count += static_cast<long>(x.size() - from);
+  };
+  const HullParams theta = res.theta;
+  for (std::size_t l = 0, s = 0; l < logs.size(); ++l) {
+    const LogPlan& plan = plans[l];
+    const SegmentRef& first = sp.segments()[s];
+    const SegmentRef& last = sp.segments()[s + plan.starts.size() - 1];
+    s += plan.starts.size();
+    Vec6d x0 = Eigen::Map<const Vec6d>(first.state);
+    const std::vector<Vec6d> est =
+        SimulateSamples(logs[l], 0, plan.est_end, theta, res.bias, x0, o.substeps);
+    accumulate(logs[l], plan, 0, est, 0, e_est, v_est, res.samples_estimation);
+    if (plan.est_end + 1 < logs[l].size()) {
+      const Vec6d xl = Eigen::Map<const Vec6d>(last.state);
+      const Vec6d xe =
+          SimulateSamples(logs[l], last.first, plan.est_end, theta, res.bias, xl, o.substeps)
+              .back();
+      const std::vector<Vec6d> val = SimulateSamples(logs[l], plan.est_end, logs[l].size() - 1,
+                                                     theta, res.bias, xe, o.substeps);
+      accumulate(logs[l], plan, plan.est_end, val, 1, e_val, v_val, res.samples_validation);
+    }
+  }
+  for (int c = 0; c < kIdentChannels; ++c) {
+    res.nrmse_estimation[c] = used_any[c] && v_est[c] > 0 ? std::sqrt(e_est[c] / v_est[c]) : kNaN;
+    res.nrmse_validation[c] = used_any[c] && v_val[c] > 0 ? std::sqrt(e_val[c] / v_val[c]) : kNaN;
+  }
+  sum.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return res;
+}
+
+}  // namespace usvtune
