@@ -11,9 +11,23 @@ function(run)
   endif()
 endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+# Every installed header, all in one translation unit (one per header
+# took minutes): an installed header that includes one that is not
+# installed fails here.
+file(GLOB_RECURSE headers RELATIVE ${prefix}/include ${prefix}/include/usvtune/*.h)
+set(all_headers ${BUILD_DIR}/package_consumer/all_headers.cc)
+file(WRITE ${all_headers} "")
+foreach(h ${headers})
+  file(APPEND ${all_headers} "#include <${h}>\n")
+endforeach()
+list(LENGTH headers count)
+if(count LESS 30)
+  message(FATAL_ERROR "package_consumer: only ${count} headers installed: ${headers}")
+endif()
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/package_consumer -B ${consumer}
-    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
-run(${CMAKE_COMMAND} --build ${consumer})
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
+    "-DALL_HEADERS=${all_headers}")
+run(${CMAKE_COMMAND} --build ${consumer} --parallel 2)
 run(${consumer}/consumer)
 # The bench's plot script is installed where the installed binary looks.
 if(NOT EXISTS ${prefix}/share/usvtune/plot_bench.py OR NOT EXISTS ${prefix}/bin/usvtune)

@@ -6,3 +6,11 @@ project(usvtune_consumer LANGUAGES CXX)
 find_package(usvtune REQUIRED CONFIG)
 add_executable(consumer consumer.cc)
 target_link_libraries(consumer PRIVATE usvtune::sim)
+
+# ALL_HEADERS (from the test): a file that includes every installed
+# header, compiled against every exported part.
+if(ALL_HEADERS)
+  add_library(installed_headers OBJECT ${ALL_HEADERS})
+  target_link_libraries(installed_headers PRIVATE usvtune::io_tuning usvtune::io_identification
+                                                  usvtune::io_bench usvtune::identification_solver)
+endif()
