@@ -11,7 +11,7 @@ function(usvtune_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LINKS} GTest::gtest_main Threads::Threads)
   target_compile_definitions(${name} PRIVATE
     USVTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    USVTUNE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    USVTUNE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(ARG_CLI)
     if(NOT TARGET usvtune)
       return()  # USVTUNE_BUILD_APPS=OFF: nothing to run

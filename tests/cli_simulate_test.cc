@@ -76,8 +76,8 @@ TEST_F(CliSimulate, CsvReproducesTheConformanceVector) {
   const Result r = RunLine(Sim() + " --set sim.T=20 --out run.csv --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   const CsvTable got = CsvTable::ReadFile(Work("run.csv").string());
-  const CsvTable ref =
-      CsvTable::ReadFile(std::string(USVTUNE_SHARED_DIR) + "/vectors/paper_HESO_current_w0_10.csv");
+  const CsvTable ref = CsvTable::ReadFile(std::string(USVTUNE_TEST_DATA_DIR) +
+                                          "/vectors/paper_HESO_current_w0_10.csv");
   ASSERT_EQ(got.rows(), ref.rows());
   for (const std::string& name : ref.header()) {
     const std::vector<double> a = got.Numeric(name), b = ref.Numeric(name);

@@ -211,8 +211,8 @@ TEST(PaperConfig, WithShortHorizonReproducesConformanceVector) {
   RunLogRecorder log(c.scenario.sim.steps());
   ASSERT_TRUE(sim.Run(log).stable);
 
-  const CsvTable ref =
-      CsvTable::ReadFile(std::string(USVTUNE_SHARED_DIR) + "/vectors/paper_HESO_current_w0_10.csv");
+  const CsvTable ref = CsvTable::ReadFile(std::string(USVTUNE_TEST_DATA_DIR) +
+                                          "/vectors/paper_HESO_current_w0_10.csv");
   ASSERT_EQ(ref.rows(), 2001u);
   ASSERT_EQ(log.rows().size(), ref.rows());
   for (const std::string& name : ref.header()) {

@@ -1,4 +1,4 @@
-// The simulator reproduces ../shared/vectors, a trajectory computed by two
+// The simulator reproduces tests/data/vectors, a trajectory computed by two
 // independent implementations of the equations (docs/equations.md; they agree to 3e-10), to 1e-9 of
 // each column's largest magnitude.
 #include <gtest/gtest.h>
@@ -53,7 +53,7 @@ Scenario PaperHesoScenario() {
 
 TEST(Conformance, PaperHesoCurrentMatchesSharedVectors) {
   const Table ref =
-      ReadCsv(std::string(USVTUNE_SHARED_DIR) + "/vectors/paper_HESO_current_w0_10.csv");
+      ReadCsv(std::string(USVTUNE_TEST_DATA_DIR) + "/vectors/paper_HESO_current_w0_10.csv");
   ASSERT_EQ(ref.rows.size(), 2001u);
   std::vector<StepSample> got;
   const Simulator sim(PaperHesoScenario());
