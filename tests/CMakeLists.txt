@@ -41,6 +41,8 @@ usvtune_test(run_metrics_test LINKS usvtune_sim)
 # analysis, optimizers
 usvtune_test(bench_metrics_test LINKS usvtune_analysis)
 usvtune_test(cost_penalty_test LINKS usvtune_analysis)
+usvtune_test(hull_draws_test LINKS usvtune_analysis)
+usvtune_test(monte_carlo_statistics_test LINKS usvtune_analysis)
 usvtune_test(tune_pipeline_test LINKS usvtune_tuning)
 usvtune_test(identification_test LINKS usvtune_identification_solver usvtune_testing)
 # io

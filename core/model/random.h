@@ -13,6 +13,19 @@
 
 namespace usvtune {
 
+// The seed of stream `index` of a campaign seeded by `seed` (SplitMix64
+// finalizers over both): draw i of a Monte Carlo campaign depends on
+// (seed, i) alone, so it is the same for any campaign size, thread count or
+// shard (equations.md §17).
+inline std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t index) {
+  const auto mix = [](std::uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  return mix(seed + 0x9e3779b97f4a7c15ULL * (mix(index + 0x9e3779b97f4a7c15ULL) | 1));
+}
+
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : engine_(seed) {}

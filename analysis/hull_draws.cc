@@ -1,0 +1,114 @@
+#include "analysis/hull_draws.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/model/random.h"
+#include "core/text/number_text.h"
+
+namespace usvtune {
+namespace {
+
+constexpr int P = HullParams::kSize;
+
+std::string Name(int i) { return std::string(HullParams::kNames[i]); }
+
+}  // namespace
+
+HullDistribution HullDistribution::FromStdAndCorrelation(
+    const HullParams& mean, const std::array<double, HullParams::kSize>& std,
+    const HullCovariance& correlation) {
+  HullDistribution d;
+  d.mean = mean;
+  for (int i = 0; i < P; ++i)
+    for (int j = 0; j < P; ++j) d.covariance(i, j) = std[i] * correlation(i, j) * std[j];
+  return d;
+}
+
+bool HullDistribution::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  for (int i = 0; i < P; ++i)
+    if (!(mean[i] > 0) || !std::isfinite(mean[i]))
+      return fail("mean." + Name(i) + ": " + Num(mean[i]) + " must be > 0");
+  if (!covariance.allFinite()) return fail("covariance: not finite");
+  for (int i = 0; i < P; ++i) {
+    if (!(covariance(i, i) >= 0))
+      return fail("covariance: the variance of " + Name(i) + " is " + Num(covariance(i, i)) +
+                  " (must be >= 0)");
+    for (int j = 0; j < i; ++j) {
+      const double scale = std::sqrt(covariance(i, i) * covariance(j, j));
+      if (std::abs(covariance(i, j) - covariance(j, i)) > 1e-12 * scale)
+        return fail("covariance: not symmetric at " + Name(i) + ", " + Name(j));
+      if (scale == 0 && covariance(i, j) != 0)
+        return fail("covariance: " + Name(i) + ", " + Name(j) +
+                    " covary although one has zero variance");
+    }
+  }
+  std::array<int, P> free{};
+  int n = 0;
+  for (int i = 0; i < P; ++i)
+    if (covariance(i, i) > 0) free[n++] = i;
+  Eigen::MatrixXd block(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) block(a, b) = covariance(free[a], free[b]);
+  if (n > 0 && Eigen::LLT<Eigen::MatrixXd>(block).info() != Eigen::Success) {
+    std::string names;
+    for (int a = 0; a < n; ++a) names += (a ? ", " : "") + Name(free[a]);
+    return fail("covariance: not positive definite over the drawn parameters (" + names + ")");
+  }
+  return true;
+}
+
+HullSampler::HullSampler(const HullDistribution& distribution) : d_(distribution) {
+  std::string error;
+  if (!d_.IsValid(&error)) throw std::invalid_argument("hull distribution: " + error);
+  for (int i = 0; i < P; ++i)
+    if (d_.covariance(i, i) > 0) free_[n_free_++] = i;
+  Eigen::MatrixXd block(n_free_, n_free_);
+  for (int a = 0; a < n_free_; ++a)
+    for (int b = 0; b < n_free_; ++b) block(a, b) = d_.covariance(free_[a], free_[b]);
+  if (n_free_ > 0) lower_.topLeftCorner(n_free_, n_free_) = block.llt().matrixL();
+}
+
+HullDraw HullSampler::Draw(std::uint64_t seed, std::uint64_t index) const {
+  Rng rng(StreamSeed(seed, index));
+  HullDraw out;
+  for (;; ++out.rejected) {
+    if (out.rejected > kMaxRejectionsPerDraw)
+      throw std::invalid_argument("hull distribution: draw " + std::to_string(index) + ": " +
+                                  std::to_string(kMaxRejectionsPerDraw) +
+                                  " draws in a row had a parameter <= 0");
+    Eigen::Matrix<double, P, 1> xi = Eigen::Matrix<double, P, 1>::Zero();
+    for (int a = 0; a < n_free_; ++a) xi[a] = rng.Normal();
+    const Eigen::Matrix<double, P, 1> step = lower_ * xi;
+    out.theta = d_.mean;
+    for (int a = 0; a < n_free_; ++a) out.theta[free_[a]] += step[a];
+    bool physical = true;
+    for (int i = 0; i < P; ++i) physical = physical && out.theta[i] > 0;
+    if (physical) return out;
+  }
+}
+
+HullDraws DrawHulls(const HullDistribution& distribution, std::uint64_t seed, long n) {
+  if (n < 1) throw std::invalid_argument("hull draws: n = " + std::to_string(n) + " must be >= 1");
+  const HullSampler sampler(distribution);
+  HullDraws out;
+  out.theta.reserve(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) {
+    const HullDraw d = sampler.Draw(seed, static_cast<std::uint64_t>(i));
+    out.theta.push_back(d.theta);
+    out.rejected += d.rejected;
+  }
+  if (out.rejected > n)  // more than half of the n + rejected draws made
+    throw std::invalid_argument("hull distribution: " + std::to_string(out.rejected) + " of " +
+                                std::to_string(out.rejected + n) +
+                                " draws had a parameter <= 0 (more than half): the covariance is "
+                                "too wide for this model");
+  return out;
+}
+
+}  // namespace usvtune
