@@ -24,19 +24,26 @@
 
 namespace usvtune {
 
-inline MatX<double> ChannelClosedLoop(const DiscreteEso<double>& eso, const ObserverSpec& spec,
-                                      const ChannelLaw& law, double kappa, double Ts) {
-  const int n = static_cast<int>(eso.Ad.rows());
-  const bool integral = IsIntegralVariant(spec.kind);
+// U_k = −K ẑ_k: the law at r = 0 on the observer's estimates (p̂, v̂, f̂ at
+// PositionIndex, +1, +2), K = [Kp, Kd, 1] / b0.
+inline Eigen::RowVectorXd ChannelFeedbackGain(const ObserverSpec& spec, const ChannelLaw& law,
+                                              int n) {
   const int ip = PositionIndex(spec.kind);
-  const int np = integral ? 3 : 2;  // plant states
-  const int N = np + n;
-
-  // U_k = −K ẑ_k.
   Eigen::RowVectorXd K = Eigen::RowVectorXd::Zero(n);
   K[ip] = law.kp / law.b0;
   K[ip + 1] = law.kd / law.b0;
   K[ip + 2] = 1.0 / law.b0;
+  return K;
+}
+
+inline MatX<double> ChannelClosedLoop(const DiscreteEso<double>& eso, const ObserverSpec& spec,
+                                      const ChannelLaw& law, double kappa, double Ts) {
+  const int n = static_cast<int>(eso.Ad.rows());
+  const bool integral = IsIntegralVariant(spec.kind);
+  const int np = integral ? 3 : 2;  // plant states
+  const int N = np + n;
+
+  const Eigen::RowVectorXd K = ChannelFeedbackGain(spec, law, n);
 
   // Plant x_{k+1} = Φ x_k + Γ U_k (exact ZOH of ÿ = κ b0 U), plus the
   // trapezoid y_I,k+1 = y_I,k + Ts (p_k + p_k+1)/2.

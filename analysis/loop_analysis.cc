@@ -1,0 +1,216 @@
+#include "analysis/loop_analysis.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "core/control/linear_analysis.h"
+
+namespace usvtune {
+namespace {
+
+using cd = std::complex<double>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A discrete SISO system x+ = A x + B y, u = C x + D y.
+struct Siso {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd B;
+  Eigen::RowVectorXd C;
+  double D = 0.0;
+
+  cd At(cd z) const {
+    const int n = static_cast<int>(A.rows());
+    const Eigen::MatrixXcd zI_A = z * Eigen::MatrixXcd::Identity(n, n) - A.cast<cd>();
+    const Eigen::VectorXcd x = zI_A.partialPivLu().solve(B.cast<cd>());
+    return (C.cast<cd>() * x)(0) + D;
+  }
+};
+
+// The controller from the measured position p_k to C(z) with U = −C(z) p:
+// the observer with U_k = −K ẑ_k fed back (the law at r = 0), preceded for
+// the N-variants by the trapezoid y_I,k = y_I,k−1 + Ts (p_k−1 + p_k)/2.
+Siso Controller(const DiscreteEso<double>& eso, const ObserverSpec& spec, const ChannelLaw& law,
+                double Ts) {
+  const int n = static_cast<int>(eso.Ad.rows());
+  const Eigen::RowVectorXd K = ChannelFeedbackGain(spec, law, n);
+  Eigen::RowVectorXd Cm = Eigen::RowVectorXd::Zero(n);
+  Cm[0] = 1.0;
+  const Eigen::MatrixXd prior = eso.Ad - eso.Bd * K;  // z̄_{k+1} = (A_d − B_d K) ẑ_k
+  Siso c;
+  if (eso.form == ObserverForm::kCurrent) {
+    // State ẑ_{k−1}: ẑ_k = (I − L C)(A_d − B_d K) ẑ_{k−1} + L y_k, U_k = −K ẑ_k.
+    const Eigen::MatrixXd post = (Eigen::MatrixXd::Identity(n, n) - eso.L * Cm) * prior;
+    c.A = post;
+    c.B = eso.L;
+    c.C = K * post;
+    c.D = (K * eso.L)(0);
+  } else {
+    // ẑ_{k+1} = (A_d − B_d K − L C) ẑ_k + L y_k, U_k = −K ẑ_k.
+    c.A = prior - eso.L * Cm;
+    c.B = eso.L;
+    c.C = K;
+    c.D = 0.0;
+  }
+  if (!IsIntegralVariant(spec.kind)) return c;
+  // In series after the integrator w_{k+1} = w_k + Ts p_k, y_I,k = w_k + Ts/2 p_k.
+  Siso s;
+  s.A = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  s.A(0, 0) = 1.0;
+  s.A.bottomLeftCorner(n, 1) = c.B;
+  s.A.bottomRightCorner(n, n) = c.A;
+  s.B = Eigen::VectorXd(n + 1);
+  s.B[0] = Ts;
+  s.B.tail(n) = c.B * (0.5 * Ts);
+  s.C = Eigen::RowVectorXd(n + 1);
+  s.C[0] = c.D;
+  s.C.tail(n) = c.C;
+  s.D = c.D * 0.5 * Ts;
+  return s;
+}
+
+// ZOH of g/s² from U to p: g Ts² (z + 1) / (2 (z − 1)²).
+cd Plant(double g, double Ts, cd z) {
+  return g * Ts * Ts * (z + 1.0) / (2.0 * (z - 1.0) * (z - 1.0));
+}
+
+// The closed loop with the noise sample entering the measurement, state
+// [p, v, controller], and its output U; used for the H2 norm.
+struct ClosedLoop {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd B;  // noise input
+  Eigen::RowVectorXd C;
+  double D = 0.0;
+};
+
+ClosedLoop Close(const Siso& c, double g, double Ts) {
+  const int nc = static_cast<int>(c.A.rows());
+  Eigen::Matrix2d Ap;
+  Ap << 1.0, Ts, 0.0, 1.0;
+  const Eigen::Vector2d Bp(0.5 * Ts * Ts * g, Ts * g);
+  // y = p + n; U = −(C x_c + D y).
+  ClosedLoop cl;
+  cl.A = Eigen::MatrixXd::Zero(2 + nc, 2 + nc);
+  cl.A.topLeftCorner(2, 2) = Ap;
+  cl.A.topLeftCorner(2, 1) -= Bp * c.D;
+  cl.A.topRightCorner(2, nc) = -Bp * c.C;
+  cl.A.bottomLeftCorner(nc, 1) = c.B;
+  cl.A.bottomRightCorner(nc, nc) = c.A;
+  cl.B = Eigen::VectorXd::Zero(2 + nc);
+  cl.B.head(2) = -Bp * c.D;
+  cl.B.tail(nc) = c.B;
+  cl.C = Eigen::RowVectorXd::Zero(2 + nc);
+  cl.C[0] = -c.D;
+  cl.C.tail(nc) = -c.C;
+  cl.D = -c.D;
+  return cl;
+}
+
+// Σ h_k² of the impulse response, by the discrete Lyapunov sum
+// W = Σ (Aᵏ B)(Aᵏ B)ᵀ doubled until it converges.
+double H2Norm(const ClosedLoop& cl) {
+  Eigen::MatrixXd Ak = cl.A, W = cl.B * cl.B.transpose();
+  for (int i = 0; i < 60; ++i) {
+    const Eigen::MatrixXd next = W + Ak * W * Ak.transpose();
+    Ak = Ak * Ak;
+    const bool done = (next - W).norm() <= 1e-15 * next.norm();
+    W = next;
+    if (done || !W.allFinite()) break;
+  }
+  return std::sqrt(cl.D * cl.D + (cl.C * W * cl.C.transpose())(0));
+}
+
+// Bisection of f's sign change on [a, b] in log ω.
+template <typename F>
+double Refine(F f, double a, double b) {
+  double fa = f(a);
+  for (int i = 0; i < 60; ++i) {
+    const double m = std::sqrt(a * b), fm = f(m);
+    if ((fm < 0) == (fa < 0)) {
+      a = m;
+      fa = fm;
+    } else {
+      b = m;
+    }
+  }
+  return std::sqrt(a * b);
+}
+
+}  // namespace
+
+std::complex<double> ChannelLoopGain(const DiscreteEso<double>& eso, const ObserverSpec& spec,
+                                     const ChannelLaw& law, double kappa, double Ts, double omega) {
+  const cd z = std::polar(1.0, omega * Ts);
+  return Controller(eso, spec, law, Ts).At(z) * Plant(kappa * law.b0, Ts, z);
+}
+
+LoopMargins AnalyzeChannelLoop(const DiscreteEso<double>& eso, const ObserverSpec& spec,
+                               const ChannelLaw& law, double kappa, double Ts,
+                               const LoopAnalysisOptions& options) {
+  const Siso c = Controller(eso, spec, law, Ts);
+  const double g = kappa * law.b0;
+  const auto L = [&](double w) {
+    const cd z = std::polar(1.0, w * Ts);
+    return c.At(z) * Plant(g, Ts, z);
+  };
+  LoopMargins m;
+  m.closed_loop_stable = SpectralRadius(ChannelClosedLoop(eso, spec, law, kappa, Ts)) < 1.0;
+
+  const double w_hi = std::numbers::pi / Ts * (1.0 - 1e-9), w_lo = 1e-4 * w_hi;
+  const int N = std::max(options.grid_points, 16);
+  std::vector<double> w(N);
+  std::vector<cd> l(N);
+  for (int i = 0; i < N; ++i) {
+    w[i] = w_lo * std::pow(w_hi / w_lo, double(i) / (N - 1));
+    l[i] = L(w[i]);
+  }
+  m.gain_margin_db = kInf;
+  m.gain_reduction_margin_db = -kInf;
+  m.phase_crossover_rad_s = kNaN;
+  m.phase_margin_deg = m.gain_crossover_rad_s = m.delay_margin_s = kNaN;
+  const auto gain_db = [](cd v) { return -20.0 * std::log10(std::abs(v)); };
+  for (int i = 0; i + 1 < N; ++i) {
+    // Phase crossover: L crosses the negative real axis.
+    const auto im = [&](double x) { return L(x).imag(); };
+    if ((l[i].imag() < 0) != (l[i + 1].imag() < 0) && (l[i].real() < 0 || l[i + 1].real() < 0)) {
+      const double wc = Refine(im, w[i], w[i + 1]);
+      const cd at = L(wc);
+      if (at.real() < 0) {
+        const double db = gain_db(at);
+        if (db > 0 && db < m.gain_margin_db) {
+          m.gain_margin_db = db;
+          m.phase_crossover_rad_s = wc;
+        }
+        if (db <= 0) m.gain_reduction_margin_db = std::max(m.gain_reduction_margin_db, db);
+      }
+    }
+    // Gain crossover: |L| crosses 1.
+    const auto mag = [&](double x) { return std::log(std::abs(L(x))); };
+    if ((std::abs(l[i]) < 1) != (std::abs(l[i + 1]) < 1)) {
+      const double wc = Refine(mag, w[i], w[i + 1]);
+      const double pm = std::arg(-L(wc));  // 180° + ∠L, wrapped to (−π, π]
+      const double pm_deg = pm * 180.0 / std::numbers::pi;
+      if (std::isnan(m.phase_margin_deg) || pm_deg < m.phase_margin_deg) {
+        m.phase_margin_deg = pm_deg;
+        m.gain_crossover_rad_s = wc;
+      }
+      if (pm > 0 && (std::isnan(m.delay_margin_s) || pm / wc < m.delay_margin_s))
+        m.delay_margin_s = pm / wc;
+    }
+  }
+  for (int i = 0; i < N; ++i) {
+    const cd z = std::polar(1.0, w[i] * Ts);
+    const cd ci = c.At(z);
+    m.ms = std::max(m.ms, std::abs(1.0 / (1.0 + l[i])));
+    m.mt = std::max(m.mt, std::abs(l[i] / (1.0 + l[i])));
+    m.noise_hinf = std::max(m.noise_hinf, std::abs(ci / (1.0 + l[i])));
+  }
+  m.noise_h2 = m.closed_loop_stable ? H2Norm(Close(c, g, Ts)) : kInf;
+  return m;
+}
+
+}  // namespace usvtune
