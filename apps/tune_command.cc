@@ -6,7 +6,6 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -15,26 +14,17 @@
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
 #include "apps/stop_signals.h"
-#include "core/sim/run_metrics.h"
-#include "core/sim/simulator.h"
+#include "core/text/number_text.h"
 #include "io/atomic_file.h"
 #include "io/output_paths.h"
-#include "io/summary_writer.h"
 #include "io/tuning/tune_config_reader.h"
-#include "optimizers/tuning/gain_space.h"
-#include "optimizers/tuning/tuner.h"
+#include "io/tuning/tune_results_writer.h"
+#include "optimizers/tuning/tune_variants.h"
 
 namespace usvtune::cli {
 namespace {
 
-using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", x);
-  return buf;
-}
 
 // Progress on stderr: a live bar on a TTY (10 Hz), plain lines every 5 s
 // otherwise.
@@ -82,96 +72,18 @@ class ProgressPrinter {
   Clock::time_point last_;
 };
 
-struct VariantResult {
-  ObserverKind variant;
-  Gains gains;
-  bool has_omegad = false;
-  double default_cost = 0.0;
-  RobustCost cost;
-  RunSummary metrics;  // of the first scenario at the tuned gains
-  TuneSummary summary;
-};
-
-// A run that could not be summarized: no metric is defined.
-RunSummary UndefinedMetrics() {
-  RunSummary m;
-  m.status.stable = false;
-  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-  for (ChannelMetrics& c : m.channel) c = {kNan, kNan, kNan, kNan, kNan};
-  m.state_min.fill(kNan);
-  m.state_max.fill(kNan);
-  return m;
-}
-
-std::vector<Scenario> WithGains(const TuneConfig& config, const GainSpace& space, const Gains& g) {
-  std::vector<Scenario> out;
-  out.reserve(config.scenarios.size());
-  for (const LoadedConfig& c : config.scenarios) {
-    out.push_back(c.scenario);
-    space.Apply(g, &out.back());
-  }
-  return out;
-}
-
-ordered_json Triple(const std::array<double, 3>& a) {
-  return ordered_json::array({a[0], a[1], a[2]});
-}
-
-ordered_json BreakdownJson(const CostBreakdown& b) {
-  ordered_json j = {{"status", CostStatusName(b.status)},
-                    {"total", b.total},
-                    {"error", b.error},
-                    {"effort", b.effort},
-                    {"rate", b.rate},
-                    {"penalty", b.penalty},
-                    {"spectral_radius", b.spectral_radius}};
-  if (b.status == CostStatus::kUnstableRun) j["t_fail"] = b.t_fail;
-  if (!b.message.empty()) j["message"] = b.message;
-  return j;
-}
-
-ordered_json VariantJson(const VariantResult& r, const TuneConfig& config) {
-  ordered_json gains = {{"omega0", Triple(r.gains.omega0)}, {"omegac", Triple(r.gains.omegac)}};
-  if (r.has_omegad) gains["omegad"] = Triple(r.gains.omegad);
-  ordered_json scen = ordered_json::array();
-  for (std::size_t i = 0; i < r.cost.scenarios.size(); ++i)
-    scen.push_back(
-        {{"name", config.scenario_names[i]}, {"breakdown", BreakdownJson(r.cost.scenarios[i])}});
-  // The simulate summary's per-channel metrics, at the tuned gains.
-  LoadedConfig first = config.scenarios.front();
-  GainSpace(r.variant, config.gains).Apply(r.gains, &first.scenario);
-  const ordered_json summary = SummaryToJson(r.metrics, first);
-  return {
-      {"observer", ObserverName(r.variant)},
-      {"gains", gains},
-      {"cost", r.cost.value},
-      {"default_cost", r.default_cost},
-      {"stable", r.cost.all_stable()},
-      {"breakdown",
-       r.cost.scenarios.size() == 1 ? BreakdownJson(r.cost.scenarios[0]) : ordered_json(scen)},
-      {"channels", summary["channels"]},
-      {"evaluations", r.summary.evaluations},
-      {"global_evaluations", r.summary.global_evaluations},
-      {"local_evaluations", r.summary.local_evaluations},
-      {"wall_time_s", r.summary.wall_time_s},
-      {"algorithms",
-       {{"global", config.tuner.global_algorithm}, {"local", config.tuner.local_algorithm}}},
-      {"seed", config.tuner.seed},
-      {"nlopt_result", {{"global", r.summary.global_result}, {"local", r.summary.local_result}}},
-      {"status", TuneStatusName(r.summary.status)}};
-}
-
-// The base config with the best variant's gains: `usvtune simulate` runs it.
-nlohmann::json BestConfig(const VariantResult& r, const TuneConfig& config) {
-  nlohmann::json c = config.base.resolved;
-  c.erase("tune");
-  nlohmann::json& ctl = c["controller"];
-  ctl["observer"] = ObserverName(r.variant);
-  ctl["omega0"] = std::vector<double>(r.gains.omega0.begin(), r.gains.omega0.end());
-  ctl["omegac"] = std::vector<double>(r.gains.omegac.begin(), r.gains.omegac.end());
-  if (r.has_omegad)
-    ctl["omegad"] = std::vector<double>(r.gains.omegad.begin(), r.gains.omegad.end());
-  return c;
+// What to tune and how, from the config and the flags; the reporting
+// callbacks are the caller's.
+TuneVariantsOptions SearchOptions(const TuneConfig& config, const TuneFlags& flags) {
+  TuneVariantsOptions o;
+  o.variants = config.variants;
+  o.cost = config.cost;
+  o.robust = config.robust;
+  o.gains = config.gains;
+  o.tuner = config.tuner;
+  o.max_time_s = flags.max_time_s >= 0.0 ? flags.max_time_s : config.tuner.max_time_s;
+  o.steady_start_s = config.scenarios.front().steady_start;
+  return o;
 }
 
 std::string GainText(const std::array<double, 3>& a) {
@@ -179,21 +91,21 @@ std::string GainText(const std::array<double, 3>& a) {
   return Num(a[0]) + "/" + Num(a[1]) + "/" + Num(a[2]);
 }
 
-std::string Table(const std::vector<VariantResult>& results) {
+std::string Table(const std::vector<TunedVariant>& results) {
   std::ostringstream out;
   char line[256];
   std::snprintf(line, sizeof(line), "%-7s %-20s %-20s %-14s %12s %12s %9s %9s %9s %6s %s\n",
                 "variant", "omega0", "omegac", "omegad", "cost", "default", "maxe_x", "maxe_y",
                 "maxe_psi", "evals", "status");
   out << line;
-  for (const VariantResult& r : results) {
+  for (const TunedVariant& r : results) {
     const auto& ch = r.metrics.channel;
     std::snprintf(
         line, sizeof(line), "%-7s %-20s %-20s %-14s %12.6g %12.6g %9.3g %9.3g %9.3g %6ld %s\n",
         ObserverName(r.variant), GainText(r.gains.omega0).c_str(), GainText(r.gains.omegac).c_str(),
-        r.has_omegad ? GainText(r.gains.omegad).c_str() : "-", r.cost.value, r.default_cost,
+        r.has_omegad ? GainText(r.gains.omegad).c_str() : "-", r.cost.value, r.baseline_cost,
         ch[0].max_steady_error, ch[1].max_steady_error, ch[2].max_steady_error,
-        r.summary.evaluations, r.cost.all_stable() ? TuneStatusName(r.summary.status) : "UNSTABLE");
+        r.search.evaluations, r.cost.all_stable() ? TuneStatusName(r.search.status) : "UNSTABLE");
     out << line;
   }
   return out.str();
@@ -248,15 +160,15 @@ Subcommand AddTuneCommand(CLI::App& parent) {
 
 int RunTune(const TuneFlags& flags) {
   std::optional<TuneConfig> config;
+  TuneVariantsOptions options;
   try {
     config = LoadTuneConfigFile(flags.config, flags.sets);
     if (!flags.variants.empty()) {
       config->variants = ParseVariantList(flags.variants);
     }
+    options = SearchOptions(*config, flags);
     std::string why;
-    if (!config->cost.IsValid(&why) || !config->robust.IsValid(&why) ||
-        !config->gains.IsValid(&why) || !config->tuner.IsValid(&why))
-      throw ConfigError(flags.config + ": tune: " + why);
+    if (!options.IsValid(&why)) throw ConfigError(flags.config + ": tune: " + why);
   } catch (const ConfigError& e) {
     std::cerr << "usvtune tune: error: " << e.what() << "\n";
     return kExitUsage;
@@ -290,69 +202,20 @@ int RunTune(const TuneFlags& flags) {
     return kExitFailure;
   }
 
-  const double max_time = flags.max_time_s >= 0.0 ? flags.max_time_s : config->tuner.max_time_s;
   ProgressPrinter progress(flags.quiet);
-  const auto start = Clock::now();
-  std::vector<VariantResult> results;
-  bool interrupted = false;
-  for (std::size_t v = 0; v < config->variants.size() && !interrupted; ++v) {
-    VariantResult r;
-    r.variant = config->variants[v];
-    const GainSpace space(r.variant, config->gains);
-    r.has_omegad = space.has_omegad();
-    const CostFunction cost = [&](const std::vector<double>& x) {
-      return EvaluateRobustCost(WithGains(*config, space, space.Decode(x)), config->cost,
-                                config->robust)
-          .value;
-    };
-    // The config's own gains: the baseline and the starting point.
-    AdrcOptions given = config->base.scenario.controller.adrc;
-    Gains g0{given.omega0, given.omegac, {}};
-    for (int c = 0; c < 3; ++c) g0.omegad[c] = given.omegad[c].empty() ? 1.0 : given.omegad[c][0];
-    r.default_cost =
-        EvaluateRobustCost(WithGains(*config, space, g0), config->cost, config->robust).value;
-
-    TunerOptions topt = config->tuner;
-    topt.stop = &StopSignals::stop_flag();
-    if (max_time > 0.0) {
-      const double used = std::chrono::duration<double>(Clock::now() - start).count();
-      topt.max_time_s = std::max(1e-3, (max_time - used) / (config->variants.size() - v));
-    } else {
-      topt.max_time_s = 0.0;
-    }
-    topt.progress = [&progress](const TuneProgress& p) { progress(p); };
-    progress.Begin(ObserverName(r.variant));
-    r.summary = Tune(cost, space.lower(), space.upper(), space.Encode(given), topt);
-    progress.End(r.summary);
-    r.gains = space.Decode(r.summary.x);
-    const std::vector<Scenario> best = WithGains(*config, space, r.gains);
-    r.cost = EvaluateRobustCost(best, config->cost, config->robust);
-    try {
-      r.metrics = Summarize(Simulator(best.front()), config->scenarios.front().steady_start);
-    } catch (const std::exception&) {
-      r.metrics = UndefinedMetrics();  // the cost says why (status invalid)
-    }
-    interrupted = r.summary.interrupted() || StopSignals::stop_requested();
-    results.push_back(std::move(r));
-  }
-
-  const VariantResult* best = nullptr;
-  for (const VariantResult& r : results)
-    if (!best || r.cost.value < best->cost.value) best = &r;
+  options.stop = &StopSignals::stop_flag();
+  options.begin = [&progress](ObserverKind v) { progress.Begin(ObserverName(v)); };
+  options.progress = [&progress](const TuneProgress& p) { progress(p); };
+  options.end = [&progress](ObserverKind, const TuneSummary& s) { progress.End(s); };
+  std::vector<Scenario> scenarios;
+  for (const LoadedConfig& c : config->scenarios) scenarios.push_back(c.scenario);
+  const TuneVariantsSummary results =
+      TuneVariants(scenarios, config->base.scenario.controller.adrc, options);
+  const TunedVariant* best = results.best();
 
   if (out_file) {
-    ordered_json doc = {{"config", flags.config},
-                        {"interrupted", interrupted},
-                        {"seed", config->tuner.seed},
-                        {"tune", config->resolved_tune},
-                        {"variants", ordered_json::array()}};
-    for (const VariantResult& r : results) doc["variants"].push_back(VariantJson(r, *config));
-    if (best) {
-      doc["best"] = {{"observer", ObserverName(best->variant)}, {"cost", best->cost.value}};
-      doc["best_config"] = BestConfig(*best, *config);
-    }
     try {
-      out_file->stream() << doc.dump(2) << "\n";
+      WriteTuneResults(out_file->stream(), results, *config, flags.config);
       out_file->Commit();
     } catch (const OutputError& e) {
       std::cerr << "usvtune tune: error: " << e.what() << "\n";
@@ -363,10 +226,10 @@ int RunTune(const TuneFlags& flags) {
             << (config->scenarios.size() == 1 ? "" : "s") << ", "
             << AggregateName(config->robust.aggregate) << ", "
             << ErrorCriterionName(config->cost.criterion) << ")\n"
-            << Table(results);
+            << Table(results.variants);
   if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
-  if (interrupted) {
+  if (results.interrupted) {
     std::cerr << "usvtune tune: interrupted by " << StopSignals::signal_name() << "; "
               << (out_file ? "wrote the best gains so far to " + flags.out
                            : std::string("the best gains so far are in the table above (no "

@@ -1,7 +1,8 @@
 // `usvtune tune`: tunes ω0, ωc (and ωd) of each observer variant on a tune
-// config (io/tuning/tune_config_reader.h) with the global-then-local NLopt search
-// of optimizers/tuning/tuner.h; a results table on stdout, progress on stderr,
-// the results and a ready-to-run config for the best variant in --out.
+// config (io/tuning/tune_config_reader.h) with TuneVariants
+// (optimizers/tuning/tune_variants.h); a results table on stdout, progress
+// on stderr, the results and a ready-to-run config for the best variant in
+// --out (io/tuning/tune_results_writer.h).
 #pragma once
 
 #include <string>

@@ -1,0 +1,95 @@
+#include "io/tuning/tune_results_writer.h"
+
+#include <array>
+#include <vector>
+
+#include "io/summary_writer.h"
+
+namespace usvtune {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Triple(const std::array<double, 3>& a) {
+  return ordered_json::array({a[0], a[1], a[2]});
+}
+
+ordered_json BreakdownJson(const CostBreakdown& b) {
+  ordered_json j = {{"status", CostStatusName(b.status)},
+                    {"total", b.total},
+                    {"error", b.error},
+                    {"effort", b.effort},
+                    {"rate", b.rate},
+                    {"penalty", b.penalty},
+                    {"spectral_radius", b.spectral_radius}};
+  if (b.status == CostStatus::kUnstableRun) j["t_fail"] = b.t_fail;
+  if (!b.message.empty()) j["message"] = b.message;
+  return j;
+}
+
+ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
+  ordered_json gains = {{"omega0", Triple(r.gains.omega0)}, {"omegac", Triple(r.gains.omegac)}};
+  if (r.has_omegad) gains["omegad"] = Triple(r.gains.omegad);
+  ordered_json scen = ordered_json::array();
+  for (std::size_t i = 0; i < r.cost.scenarios.size(); ++i)
+    scen.push_back(
+        {{"name", config.scenario_names[i]}, {"breakdown", BreakdownJson(r.cost.scenarios[i])}});
+  // The simulate summary's per-channel metrics, of the config that ran.
+  LoadedConfig first = config.scenarios.front();
+  GainSpace(r.variant, config.gains).Apply(r.gains, &first.scenario);
+  const ordered_json summary = SummaryToJson(r.metrics, first);
+  return {{"observer", ObserverName(r.variant)},
+          {"gains", gains},
+          {"cost", r.cost.value},
+          {"default_cost", r.baseline_cost},
+          {"stable", r.cost.all_stable()},
+          {"breakdown",
+           r.cost.scenarios.size() == 1 ? BreakdownJson(r.cost.scenarios[0]) : ordered_json(scen)},
+          {"channels", summary["channels"]},
+          {"evaluations", r.search.evaluations},
+          {"global_evaluations", r.search.global_evaluations},
+          {"local_evaluations", r.search.local_evaluations},
+          {"wall_time_s", r.search.wall_time_s},
+          {"algorithms",
+           {{"global", config.tuner.global_algorithm}, {"local", config.tuner.local_algorithm}}},
+          {"seed", config.tuner.seed},
+          {"nlopt_result", {{"global", r.search.global_result}, {"local", r.search.local_result}}},
+          {"status", TuneStatusName(r.search.status)}};
+}
+
+// The base config with the best variant's gains: `usvtune simulate` runs it.
+nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config) {
+  nlohmann::json c = config.base.resolved;
+  c.erase("tune");
+  nlohmann::json& ctl = c["controller"];
+  ctl["observer"] = ObserverName(r.variant);
+  ctl["omega0"] = std::vector<double>(r.gains.omega0.begin(), r.gains.omega0.end());
+  ctl["omegac"] = std::vector<double>(r.gains.omegac.begin(), r.gains.omegac.end());
+  if (r.has_omegad)
+    ctl["omegad"] = std::vector<double>(r.gains.omegad.begin(), r.gains.omegad.end());
+  return c;
+}
+
+}  // namespace
+
+ordered_json TuneResultsToJson(const TuneVariantsSummary& results, const TuneConfig& config,
+                               const std::string& config_path) {
+  ordered_json doc = {{"config", config_path},
+                      {"interrupted", results.interrupted},
+                      {"seed", config.tuner.seed},
+                      {"tune", config.resolved_tune},
+                      {"variants", ordered_json::array()}};
+  for (const TunedVariant& r : results.variants) doc["variants"].push_back(VariantJson(r, config));
+  if (const TunedVariant* best = results.best()) {
+    doc["best"] = {{"observer", ObserverName(best->variant)}, {"cost", best->cost.value}};
+    doc["best_config"] = BestConfig(*best, config);
+  }
+  return doc;
+}
+
+void WriteTuneResults(std::ostream& out, const TuneVariantsSummary& results,
+                      const TuneConfig& config, const std::string& config_path) {
+  out << TuneResultsToJson(results, config, config_path).dump(2) << "\n";
+}
+
+}  // namespace usvtune
