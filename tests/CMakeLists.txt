@@ -42,6 +42,7 @@ usvtune_test(run_metrics_test LINKS usvtune_sim)
 usvtune_test(bench_metrics_test LINKS usvtune_analysis)
 usvtune_test(cost_penalty_test LINKS usvtune_analysis)
 usvtune_test(tune_pipeline_test LINKS usvtune_tuning)
+usvtune_test(tune_variants_test LINKS usvtune_tuning)
 usvtune_test(identification_test LINKS usvtune_identification_solver usvtune_testing)
 # io
 usvtune_test(config_reader_test LINKS usvtune_io usvtune_testing)
@@ -52,6 +53,7 @@ usvtune_test(run_log_writer_test LINKS usvtune_io)
 usvtune_test(cli_checks_test LINKS usvtune_io)
 usvtune_test(identification_log_reader_test LINKS usvtune_io_identification)
 usvtune_test(bench_config_reader_test LINKS usvtune_io_bench usvtune_io_tuning)
+usvtune_test(tune_results_writer_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(input_limits_test
   LINKS usvtune_io_bench usvtune_io_identification usvtune_io_tuning usvtune_testing)
 # the command-line tool
