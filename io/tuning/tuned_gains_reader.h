@@ -1,5 +1,5 @@
 // Reads the gains out of the results file that `usvtune tune --out` writes
-// (apps/tune_command.cc): for each entry of "variants", its "observer" and
+// (io/tuning/tune_results_writer.h): for each entry of "variants", its "observer" and
 // "gains" {"omega0": [3], "omegac": [3], "omegad": [3] (HESO/NHESO only)}.
 // The rest of the file (costs, breakdowns, best_config, …) is ignored, so
 // that a results file from a newer tune still reads. Errors are
