@@ -8,12 +8,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string_view>
+
+#include "core/text/number_text.h"
 
 namespace usvtune {
 namespace {
@@ -23,12 +25,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
 constexpr double kMaxCell = 1e150;          // largest |log value| whose square sums stay finite
 constexpr std::string_view kTauNames[3] = {"tau_x", "tau_y", "tau_n"};
-
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
 
 // Where a log is cut: the estimation part is samples 0 … est_end, the
 // hold-out est_end … n − 1; segments start at starts[j] and the last one
@@ -177,6 +173,21 @@ class ShootingProblem {
     return p;
   }
   Eigen::Vector3d bias_vector() const { return Eigen::Vector3d(bias_[0], bias_[1], bias_[2]); }
+  void set_bias(const Eigen::Vector3d& b) {
+    for (int i = 0; i < 3; ++i) bias_[i] = b[i];
+  }
+
+  // The measurement residuals: samples times fitted channels, over every
+  // segment (the N of the degrees-of-freedom factor).
+  long measurements() const {
+    long n = 0;
+    for (const SegmentRef& s : segments_) {
+      int nc = 0;
+      for (bool u : plans_[s.log].used) nc += u;
+      n += static_cast<long>(s.last - s.first + (s.has_next ? 0 : 1)) * nc;
+    }
+    return n;
+  }
 
   // Σ e² and counts per channel of the unweighted measurement residuals;
   // with `abs`, also every |e| (for a median).
@@ -227,41 +238,46 @@ class ShootingProblem {
 
  private:
   void Build() {
-    const bool bias = o_.estimate_bias;
-    for (const SegmentRef& s : segments_) {
-      ShootingSegment seg;
-      seg.log = &logs_[s.log];
-      seg.i0 = s.first;
-      seg.i1 = s.last;
-      seg.has_next = s.has_next;
-      seg.substeps = o_.substeps;
-      seg.used = plans_[s.log].used;
-      seg.weights = &weights_;
-      const int nr = seg.num_residuals();
-      double* next = s.has_next ? (&s + 1)->state : nullptr;
-      ceres::CostFunction* cost = nullptr;
-      if (bias && s.has_next)
-        cost = new ceres::AutoDiffCostFunction<ShootingResidual<true, true>, ceres::DYNAMIC, P, 3,
-                                               6, 6>(new ShootingResidual<true, true>(seg), nr);
-      else if (bias)
-        cost =
-            new ceres::AutoDiffCostFunction<ShootingResidual<true, false>, ceres::DYNAMIC, P, 3, 6>(
-                new ShootingResidual<true, false>(seg), nr);
-      else if (s.has_next)
-        cost =
-            new ceres::AutoDiffCostFunction<ShootingResidual<false, true>, ceres::DYNAMIC, P, 6, 6>(
-                new ShootingResidual<false, true>(seg), nr);
-      else
-        cost =
-            new ceres::AutoDiffCostFunction<ShootingResidual<false, false>, ceres::DYNAMIC, P, 6>(
-                new ShootingResidual<false, false>(seg), nr);
-      std::vector<double*> blocks = {log_theta_.data()};
-      if (bias) blocks.push_back(bias_.data());
-      blocks.push_back(s.state);
-      if (next) blocks.push_back(next);
-      problem_.AddResidualBlock(cost, nullptr, blocks);
-    }
-    // Fixed parameters: a subset manifold on log θ (or the whole block).
+    for (const SegmentRef& s : segments_) AddSegment(s);
+    HoldFixedParameters();
+  }
+
+  // One segment's residuals: over θ, b (when estimated), its own initial
+  // state and, for continuity, the next segment's.
+  void AddSegment(const SegmentRef& s) {
+    ShootingSegment seg;
+    seg.log = &logs_[s.log];
+    seg.i0 = s.first;
+    seg.i1 = s.last;
+    seg.has_next = s.has_next;
+    seg.substeps = o_.substeps;
+    seg.used = plans_[s.log].used;
+    seg.weights = &weights_;
+    std::vector<double*> blocks = {log_theta_.data()};
+    if (o_.estimate_bias) blocks.push_back(bias_.data());
+    blocks.push_back(s.state);
+    if (s.has_next) blocks.push_back((&s + 1)->state);
+    problem_.AddResidualBlock(SegmentCost(seg, o_.estimate_bias), nullptr, blocks);
+  }
+
+  static ceres::CostFunction* SegmentCost(const ShootingSegment& seg, bool bias) {
+    const int nr = seg.num_residuals();
+    if (bias && seg.has_next)
+      return new ceres::AutoDiffCostFunction<ShootingResidual<true, true>, ceres::DYNAMIC, P, 3, 6,
+                                             6>(new ShootingResidual<true, true>(seg), nr);
+    if (bias)
+      return new ceres::AutoDiffCostFunction<ShootingResidual<true, false>, ceres::DYNAMIC, P, 3,
+                                             6>(new ShootingResidual<true, false>(seg), nr);
+    if (seg.has_next)
+      return new ceres::AutoDiffCostFunction<ShootingResidual<false, true>, ceres::DYNAMIC, P, 6,
+                                             6>(new ShootingResidual<false, true>(seg), nr);
+    return new ceres::AutoDiffCostFunction<ShootingResidual<false, false>, ceres::DYNAMIC, P, 6>(
+        new ShootingResidual<false, false>(seg), nr);
+  }
+
+  // Fixed parameters and held states: a subset manifold (or a constant
+  // block); what remains free is counted for the degrees of freedom.
+  void HoldFixedParameters() {
     std::vector<int> fixed;
     for (int i = 0; i < P; ++i)
       if (o_.fixed[i]) fixed.push_back(i);
@@ -270,7 +286,7 @@ class ShootingProblem {
     } else if (!fixed.empty()) {
       problem_.SetManifold(log_theta_.data(), new ceres::SubsetManifold(P, fixed));
     }
-    free_parameters_ = P - static_cast<long>(fixed.size()) + (bias ? 3 : 0);
+    free_parameters_ = P - static_cast<long>(fixed.size()) + (o_.estimate_bias ? 3 : 0);
     for (const SegmentRef& s : segments_) {
       std::vector<int> held;
       for (int i = 0; i < 6; ++i)
@@ -292,48 +308,110 @@ class ShootingProblem {
   long free_parameters_ = 0;
 };
 
+// The columns of J that UndeterminedParameters examines: the free log θ,
+// then b, named, with the unit of each column.
+struct ParameterColumns {
+  std::vector<std::string> names;
+  std::vector<double> scale;
+  std::vector<double*> blocks;
+};
+
+ParameterColumns FreeParameterColumns(ShootingProblem& sp, const HullIdentifierOptions& o,
+                                      const Eigen::Vector3d& force_scale) {
+  ParameterColumns cols;
+  for (int i = 0; i < P; ++i)
+    if (!o.fixed[i]) {
+      cols.names.emplace_back(HullParams::kNames[i]);
+      cols.scale.push_back(1.0);
+    }
+  if (!cols.names.empty()) cols.blocks.push_back(sp.log_theta());
+  if (o.estimate_bias) {
+    cols.blocks.push_back(sp.bias());
+    const char* bias_names[3] = {"bias_x", "bias_y", "bias_n"};
+    for (int i = 0; i < 3; ++i) {
+      cols.names.emplace_back(bias_names[i]);
+      cols.scale.push_back(force_scale[i]);
+    }
+  }
+  return cols;
+}
+
+// S = A − B C⁻¹ Bᵀ of H = JᵀJ, whose first q columns are the parameters
+// and the rest the segment states; nullopt when C cannot be factored.
+std::optional<Eigen::MatrixXd> ParameterInformation(const Eigen::SparseMatrix<double>& H, int q) {
+  const int m = static_cast<int>(H.cols()) - q;
+  Eigen::MatrixXd S = Eigen::MatrixXd(H.topLeftCorner(q, q));
+  if (m == 0) return S;
+  // States scaled to a unit diagonal (S does not depend on it), and a
+  // ridge that keeps C factorable when a state is itself undetermined.
+  Eigen::VectorXd d(m);
+  for (int j = 0; j < m; ++j) {
+    const double h = H.coeff(q + j, q + j);
+    d[j] = h > 0 && std::isfinite(h) ? 1.0 / std::sqrt(h) : 0.0;
+  }
+  Eigen::SparseMatrix<double> C = d.asDiagonal() * H.bottomRightCorner(m, m) * d.asDiagonal();
+  Eigen::SparseMatrix<double> ridge(m, m);
+  ridge.setIdentity();
+  C += 1e-12 * ridge;
+  for (int j = 0; j < m; ++j)
+    if (d[j] == 0.0) C.coeffRef(j, j) = 1.0;
+  const Eigen::MatrixXd B = Eigen::MatrixXd(H.topRightCorner(q, m)) * d.asDiagonal();
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(C);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  S -= B * ldlt.solve(Eigen::MatrixXd(B.transpose()));
+  return S;
+}
+
+// Adds to `out` the live columns in the weak directions of S: a direction
+// v with vᵀ S v below 1e-6 (a relative std above 1000) or below 1e-12 of
+// the largest (numerically null); with none below, the weakest one unless
+// `out` names a dead column already. False when S has no eigenvectors.
+bool NameWeakDirections(const Eigen::MatrixXd& S, const std::vector<int>& live,
+                        const ParameterColumns& cols, std::vector<std::string>* out) {
+  const int k = static_cast<int>(live.size());
+  Eigen::MatrixXd Sl(k, k);
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b)
+      Sl(a, b) = 0.5 * (S(live[a], live[b]) + S(live[b], live[a])) * cols.scale[live[a]] *
+                 cols.scale[live[b]];
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Sl);
+  if (es.info() != Eigen::Success) return false;
+  const Eigen::VectorXd& lambda = es.eigenvalues();  // ascending
+  const double tol = std::max(1e-6, 1e-12 * lambda[k - 1]);
+  std::vector<bool> named(k, false);
+  for (int e = 0; e < k; ++e) {
+    if (!(lambda[e] <= tol) && (e > 0 || !out->empty())) break;
+    // A unit vector: a component of 0.2 carries 4 % of the direction.
+    for (int a = 0; a < k; ++a) named[a] = named[a] || std::abs(es.eigenvectors()(a, e)) >= 0.2;
+  }
+  for (int a = 0; a < k; ++a)
+    if (named[a]) out->push_back(cols.names[live[a]]);
+  return true;
+}
+
 // The free θ and bias components the logs do not determine. The columns
 // of J for log θ are already comparable: the change of the residuals in σ
 // units per relative change of θ; the bias columns are put in units of the
 // logged force's RMS (`force_scale`). The segment states s are eliminated
 // from JᵀJ: S = A − B C⁻¹ Bᵀ is the information on the parameters left once
-// every state is fitted (and does not depend on the states' units). A
-// direction v with vᵀ S v below 1e-6 (a relative std above 1000) or below
-// 1e-12 of the largest (numerically null) is not determined; its large
-// components are the parameters to name. Called when the covariance has
-// failed, so such a direction does exist: with none below the tolerance,
-// the weakest one is taken.
+// every state is fitted (and does not depend on the states' units); its
+// weak directions name the parameters (NameWeakDirections). Called when
+// the covariance has failed, so such a direction does exist: with none
+// below the tolerance, the weakest one is taken.
 std::vector<std::string> UndeterminedParameters(ShootingProblem& sp, const HullIdentifierOptions& o,
                                                 const Eigen::Vector3d& force_scale) {
-  std::vector<std::string> names;
-  std::vector<double> scale;
-  std::vector<double*> blocks;
-  for (int i = 0; i < P; ++i)
-    if (!o.fixed[i]) {
-      names.emplace_back(HullParams::kNames[i]);
-      scale.push_back(1.0);
-    }
-  if (!names.empty()) blocks.push_back(sp.log_theta());
-  if (o.estimate_bias) {
-    blocks.push_back(sp.bias());
-    const char* bias_names[3] = {"bias_x", "bias_y", "bias_n"};
-    for (int i = 0; i < 3; ++i) {
-      names.emplace_back(bias_names[i]);
-      scale.push_back(force_scale[i]);
-    }
-  }
-  const int q = static_cast<int>(names.size());
+  ParameterColumns cols = FreeParameterColumns(sp, o, force_scale);
+  const int q = static_cast<int>(cols.names.size());
   if (q == 0) return {};
-  for (const SegmentRef& s : sp.segments()) blocks.push_back(s.state);
+  for (const SegmentRef& s : sp.segments()) cols.blocks.push_back(s.state);
   ceres::Problem::EvaluateOptions eo;
-  eo.parameter_blocks = blocks;
+  eo.parameter_blocks = cols.blocks;
   eo.num_threads = o.threads;
   ceres::CRSMatrix crs;
-  if (!sp.problem().Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return names;
+  if (!sp.problem().Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return cols.names;
   const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> J(
       crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(),
       crs.cols.data(), crs.values.data());
-  const int n = crs.num_cols, m = n - q;
   const Eigen::SparseMatrix<double> H = Eigen::SparseMatrix<double>(J.transpose()) * J;
   std::vector<std::string> out;
   std::vector<int> live;  // parameter columns that move some residual
@@ -341,51 +419,15 @@ std::vector<std::string> UndeterminedParameters(ShootingProblem& sp, const HullI
     if (H.coeff(j, j) > 0 && std::isfinite(H.coeff(j, j)))
       live.push_back(j);
     else
-      out.push_back(names[j]);
+      out.push_back(cols.names[j]);
   }
   if (!live.empty()) {
-    Eigen::MatrixXd S = Eigen::MatrixXd(H.topLeftCorner(q, q));
-    if (m > 0) {
-      // States scaled to a unit diagonal (S does not depend on it), and a
-      // ridge that keeps C factorable when a state is itself undetermined.
-      Eigen::VectorXd d(m);
-      for (int j = 0; j < m; ++j) {
-        const double h = H.coeff(q + j, q + j);
-        d[j] = h > 0 && std::isfinite(h) ? 1.0 / std::sqrt(h) : 0.0;
-      }
-      Eigen::SparseMatrix<double> C = d.asDiagonal() * H.bottomRightCorner(m, m) * d.asDiagonal();
-      Eigen::SparseMatrix<double> ridge(m, m);
-      ridge.setIdentity();
-      C += 1e-12 * ridge;
-      for (int j = 0; j < m; ++j)
-        if (d[j] == 0.0) C.coeffRef(j, j) = 1.0;
-      const Eigen::MatrixXd B = Eigen::MatrixXd(H.topRightCorner(q, m)) * d.asDiagonal();
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(C);
-      if (ldlt.info() != Eigen::Success) return names;
-      S -= B * ldlt.solve(Eigen::MatrixXd(B.transpose()));
-    }
-    const int k = static_cast<int>(live.size());
-    Eigen::MatrixXd Sl(k, k);
-    for (int a = 0; a < k; ++a)
-      for (int b = 0; b < k; ++b)
-        Sl(a, b) =
-            0.5 * (S(live[a], live[b]) + S(live[b], live[a])) * scale[live[a]] * scale[live[b]];
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Sl);
-    if (es.info() != Eigen::Success) return names;
-    const Eigen::VectorXd& lambda = es.eigenvalues();  // ascending
-    const double tol = std::max(1e-6, 1e-12 * lambda[k - 1]);
-    std::vector<bool> named(k, false);
-    for (int e = 0; e < k; ++e) {
-      if (!(lambda[e] <= tol) && (e > 0 || !out.empty())) break;
-      // A unit vector: a component of 0.2 carries 4 % of the direction.
-      for (int a = 0; a < k; ++a) named[a] = named[a] || std::abs(es.eigenvectors()(a, e)) >= 0.2;
-    }
-    for (int a = 0; a < k; ++a)
-      if (named[a]) out.push_back(names[live[a]]);
+    const std::optional<Eigen::MatrixXd> S = ParameterInformation(H, q);
+    if (!S || !NameWeakDirections(*S, live, cols, &out)) return cols.names;
   }
   // In θ order.
   std::vector<std::string> sorted;
-  for (const std::string& nm : names)
+  for (const std::string& nm : cols.names)
     if (std::find(out.begin(), out.end(), nm) != out.end()) sorted.push_back(nm);
   return sorted;
 }
@@ -396,59 +438,80 @@ std::string Join(const std::vector<std::string>& v) {
   return s;
 }
 
-}  // namespace
+// ---- The steps of IdentifyHull (hull_identifier.h, equations.md §13) ----
 
-HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs,
-                                      const HullIdentifierOptions& o) {
-  const auto t_start = std::chrono::steady_clock::now();
+void Validate(const std::vector<IdentificationLog>& logs, const HullIdentifierOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument("HullIdentifierOptions: " + why);
   ValidateLogs(logs, o);
+}
 
-  HullIdentificationResult res;
+std::vector<LogPlan> PlanLogs(const std::vector<IdentificationLog>& logs,
+                              const HullIdentifierOptions& o) {
   std::vector<LogPlan> plans;
   for (const IdentificationLog& log : logs) plans.push_back(PlanLog(log, o));
-  std::array<bool, kIdentChannels> used_any{};
-  for (const LogPlan& p : plans)
-    for (int c = 0; c < kIdentChannels; ++c) used_any[c] = used_any[c] || p.used[c];
-  res.used = used_any;
+  return plans;
+}
 
-  // 1. Equation-error start.
+// A channel is fitted when some log has it.
+std::array<bool, kIdentChannels> UsedChannels(const std::vector<LogPlan>& plans) {
+  std::array<bool, kIdentChannels> used{};
+  for (const LogPlan& p : plans)
+    for (int c = 0; c < kIdentChannels; ++c) used[c] = used[c] || p.used[c];
+  return used;
+}
+
+std::vector<SmoothedLog> SmoothLogs(const std::vector<IdentificationLog>& logs,
+                                    const HullIdentifierOptions& o) {
   std::vector<SmoothedLog> smoothed;
+  for (const IdentificationLog& log : logs) smoothed.push_back(SmoothLog(log, o.smoothing));
+  return smoothed;
+}
+
+// 1. The equation-error estimate over each log's estimation part only, so
+// that the hold-out stays unseen by the fit.
+EquationErrorResult EquationErrorStart(const std::vector<IdentificationLog>& logs,
+                                       const std::vector<SmoothedLog>& smoothed,
+                                       const std::vector<LogPlan>& plans,
+                                       const HullIdentifierOptions& o) {
   std::vector<std::size_t> ends;
-  for (std::size_t l = 0; l < logs.size(); ++l) {
-    smoothed.push_back(SmoothLog(logs[l], o.smoothing));
-    ends.push_back(plans[l].est_end + 1);
-  }
-  const EquationErrorResult ee =
-      EquationErrorEstimate(logs, smoothed, ends, o.fixed, o.estimate_bias);
+  for (const LogPlan& plan : plans) ends.push_back(plan.est_end + 1);
+  return EquationErrorEstimate(logs, smoothed, ends, o.fixed, o.estimate_bias);
+}
+
+// The start of the fit: `fixed`, else `initial`, else the equation-error
+// value. A non-positive one has no log θ and keeps its replacement, the
+// clamped equation-error θ, with a warning.
+HullParams StartingTheta(const EquationErrorResult& ee, const HullIdentifierOptions& o,
+                         HullIdentificationResult* res) {
   HullParams start = ee.theta;
   for (int i = 0; i < P; ++i) {
     if (o.initial[i]) start[i] = *o.initial[i];
     if (o.fixed[i]) start[i] = *o.fixed[i];
-    res.fixed[i] = o.fixed[i].has_value();
+    res->fixed[i] = o.fixed[i].has_value();
     if (!o.initial[i] && !o.fixed[i] && !(ee.raw[i] > 0))
-      res.warnings.push_back(std::string(HullParams::kNames[i]) +
-                             ": the equation-error start was " + Num(ee.raw[i]) +
-                             " (not positive); started from " + Num(start[i]) + " instead");
+      res->warnings.push_back(std::string(HullParams::kNames[i]) +
+                              ": the equation-error start was " + Num(ee.raw[i]) +
+                              " (not positive); started from " + Num(start[i]) + " instead");
   }
-  res.initial = start;
+  return start;
+}
 
-  ShootingProblem sp(logs, plans, smoothed, start, o);
-  if (o.estimate_bias)
-    for (int i = 0; i < 3; ++i) sp.bias()[i] = ee.bias[i];
-  res.has_bias = o.estimate_bias;
-
-  // 2.–4. Fit; with unknown noise std, fit, estimate σ, refit.
+// The σ of the first fit: the given ones, else the second-difference
+// estimate, which the residuals of that fit then replace.
+std::array<double, kIdentChannels> FirstNoiseStd(const std::vector<IdentificationLog>& logs,
+                                                 const std::vector<LogPlan>& plans,
+                                                 const HullIdentifierOptions& o,
+                                                 HullIdentificationResult* res) {
   std::array<double, kIdentChannels> sigma = DifferenceNoiseStd(logs, plans);
-  bool estimate = false;
   for (int c = 0; c < kIdentChannels; ++c) {
-    res.noise_estimated[c] = used_any[c] && !o.noise_std[c];
-    estimate |= res.noise_estimated[c];
+    res->noise_estimated[c] = res->used[c] && !o.noise_std[c];
     if (o.noise_std[c]) sigma[c] = *o.noise_std[c];
   }
-  sp.SetNoiseStd(sigma, used_any);
+  return sigma;
+}
 
+ceres::Solver::Options SolverOptions(const HullIdentifierOptions& o) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.num_threads = o.threads;
@@ -458,48 +521,67 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   so.gradient_tolerance = o.gradient_tolerance;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
+  return so;
+}
 
-  long measurements = 0;
-  for (const SegmentRef& s : sp.segments()) {
-    int nc = 0;
-    for (bool u : plans[s.log].used) nc += u;
-    measurements += static_cast<long>(s.last - s.first + (s.has_next ? 0 : 1)) * nc;
-  }
-  const auto reestimate = [&] {
-    std::array<double, kIdentChannels> ss, cnt;
-    std::array<std::vector<double>, kIdentChannels> abs;
-    const bool robust = o.loss != IdentLoss::kNone;
-    sp.ResidualSums(&ss, &cnt, robust ? &abs : nullptr);
-    // Unbiased for the whole problem: Σ e² / (n_c (1 − p / N)). With a
-    // robust loss the scale must be robust too, or the outliers it is meant
-    // to discount would inflate σ̂ and hide themselves: 1.4826 · median |e|
-    // (the normal-consistent MAD), with the same degrees-of-freedom factor.
-    const double dof = std::max(0.1, 1.0 - double(sp.free_parameters()) / double(measurements));
-    for (int c = 0; c < kIdentChannels; ++c)
-      if (res.noise_estimated[c] && cnt[c] > 0) {
-        const double floor = 1e-12 * std::max(1.0, sigma[c]);
-        double var = ss[c] / cnt[c];
-        if (robust) {
-          std::vector<double>& a = abs[c];
-          std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
-          const double mad = 1.482602218505602 * a[a.size() / 2];
-          var = mad * mad;
-        }
-        sigma[c] = std::max(std::sqrt(var / dof), floor);
+// 4. σ̂ from the residuals, unbiased for the whole problem: Σ e² / (n_c (1 −
+// p / N)). With a robust loss the scale must be robust too, or the outliers
+// it is meant to discount would inflate σ̂ and hide themselves: 1.4826 ·
+// median |e| (the normal-consistent MAD), with the same degrees-of-freedom
+// factor.
+void ReestimateNoiseStd(const ShootingProblem& sp, const HullIdentifierOptions& o,
+                        const std::array<bool, kIdentChannels>& estimated,
+                        std::array<double, kIdentChannels>* sigma) {
+  std::array<double, kIdentChannels> ss, cnt;
+  std::array<std::vector<double>, kIdentChannels> abs;
+  const bool robust = o.loss != IdentLoss::kNone;
+  sp.ResidualSums(&ss, &cnt, robust ? &abs : nullptr);
+  const double dof = std::max(0.1, 1.0 - double(sp.free_parameters()) / double(sp.measurements()));
+  for (int c = 0; c < kIdentChannels; ++c)
+    if (estimated[c] && cnt[c] > 0) {
+      const double floor = 1e-12 * std::max(1.0, (*sigma)[c]);
+      double var = ss[c] / cnt[c];
+      if (robust) {
+        std::vector<double>& a = abs[c];
+        std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+        const double mad = 1.482602218505602 * a[a.size() / 2];
+        var = mad * mad;
       }
-    sp.SetNoiseStd(sigma, used_any);
-  };
+      (*sigma)[c] = std::max(std::sqrt(var / dof), floor);
+    }
+}
 
-  HullIdentificationSummary& sum = res.summary;
+// 2.–4. One fit with every σ given; else fit, estimate σ, refit. Returns
+// Ceres' summary of the last fit; `sigma` ends as the final weights' σ.
+ceres::Solver::Summary Fit(ShootingProblem* sp, const HullIdentifierOptions& o,
+                           std::array<double, kIdentChannels>* sigma,
+                           HullIdentificationResult* res) {
+  const bool estimate = std::find(res->noise_estimated.begin(), res->noise_estimated.end(), true) !=
+                        res->noise_estimated.end();
+  const ceres::Solver::Options so = SolverOptions(o);
+  HullIdentificationSummary& sum = res->summary;
   ceres::Solver::Summary cs;
   const int fits = estimate ? 2 : 1;
   for (int f = 0; f < fits; ++f) {
-    ceres::Solve(so, &sp.problem(), &cs);
+    ceres::Solve(so, &sp->problem(), &cs);
     sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
     sum.solver_time_s += cs.total_time_in_seconds;
     ++sum.fits;
-    if (estimate) reestimate();
+    if (estimate) {
+      ReestimateNoiseStd(*sp, o, res->noise_estimated, sigma);
+      sp->SetNoiseStd(*sigma, res->used);
+    }
   }
+  return cs;
+}
+
+// The summary, θ, b and σ of the fit; a stop short of convergence is a
+// warning.
+void TakeFit(const ceres::Solver::Summary& cs, const ShootingProblem& sp,
+             const HullIdentifierOptions& o, const std::array<double, kIdentChannels>& sigma,
+             HullIdentificationResult* res) {
+  using Status = HullIdentificationSummary::Status;
+  HullIdentificationSummary& sum = res->summary;
   sum.termination = ceres::TerminationTypeToString(cs.termination_type);
   sum.message = cs.message;
   sum.initial_cost = cs.initial_cost;
@@ -507,190 +589,279 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   sum.segments = static_cast<int>(sp.segments().size());
   sum.residuals = cs.num_residuals;
   sum.parameters = sp.free_parameters();
-  sum.status = cs.termination_type == ceres::CONVERGENCE
-                   ? HullIdentificationSummary::Status::kConverged
-               : cs.termination_type == ceres::NO_CONVERGENCE
-                   ? HullIdentificationSummary::Status::kNoConvergence
-                   : HullIdentificationSummary::Status::kFailure;
-  if (sum.status == HullIdentificationSummary::Status::kNoConvergence)
-    res.warnings.push_back("Ceres stopped at max_iterations (" + std::to_string(o.max_iterations) +
-                           ") before converging: " + cs.message);
-  if (sum.status == HullIdentificationSummary::Status::kFailure)
-    res.warnings.push_back("Ceres failed: " + cs.message);
-  res.theta = sp.theta();
+  sum.status = cs.termination_type == ceres::CONVERGENCE      ? Status::kConverged
+               : cs.termination_type == ceres::NO_CONVERGENCE ? Status::kNoConvergence
+                                                              : Status::kFailure;
+  if (sum.status == Status::kNoConvergence)
+    res->warnings.push_back("Ceres stopped at max_iterations (" + std::to_string(o.max_iterations) +
+                            ") before converging: " + cs.message);
+  if (sum.status == Status::kFailure) res->warnings.push_back("Ceres failed: " + cs.message);
+  res->theta = sp.theta();
   // exp(log θ) may differ from the fixed value in the last bit.
   for (int i = 0; i < P; ++i)
-    if (o.fixed[i]) res.theta[i] = *o.fixed[i];
-  res.bias = sp.bias_vector();
-  for (int c = 0; c < kIdentChannels; ++c) res.noise_std[c] = used_any[c] ? sigma[c] : kNaN;
+    if (o.fixed[i]) res->theta[i] = *o.fixed[i];
+  res->bias = sp.bias_vector();
+  for (int c = 0; c < kIdentChannels; ++c) res->noise_std[c] = res->used[c] ? sigma[c] : kNaN;
+}
 
-  // 5. Covariance of log θ (and b) with the final weights.
+// After a failed solve the Jacobian is not finite, and SuiteSparseQR
+// would only fail on it too (printing through CHOLMOD, which no Ceres option
+// silences).
+bool Solved(const HullIdentificationSummary& sum) {
+  return sum.status != HullIdentificationSummary::Status::kFailure && std::isfinite(sum.final_cost);
+}
+
+// Whether anything has a covariance: a free θ or an estimated bias.
+bool HasFreeParameters(const HullIdentificationResult& res, const HullIdentifierOptions& o) {
+  return std::find(res.fixed.begin(), res.fixed.end(), false) != res.fixed.end() || o.estimate_bias;
+}
+
+struct ParameterCovariance {
+  Eigen::Matrix<double, P, P, Eigen::RowMajor> log_theta =
+      Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
+  Eigen::Matrix3d bias = Eigen::Matrix3d::Zero();
+};
+
+// 5. Covariance of log θ (and b) with the final weights; sets
+// summary.covariance_ok.
+ParameterCovariance ComputeCovariance(ShootingProblem* sp, const HullIdentifierOptions& o,
+                                      HullIdentificationResult* res) {
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   co.num_threads = o.threads;
   ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{sp.log_theta(), sp.log_theta()}};
-  if (o.estimate_bias) blocks.push_back({sp.bias(), sp.bias()});
-  bool any_free = false;
-  for (int i = 0; i < P; ++i) any_free |= !res.fixed[i];
-  Eigen::Matrix<double, P, P, Eigen::RowMajor> C =
-      Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
-  // After a failed solve the Jacobian is not finite, and SuiteSparseQR
-  // would only fail on it too (printing through CHOLMOD, which no Ceres option
-  // silences).
-  const bool solved =
-      sum.status != HullIdentificationSummary::Status::kFailure && std::isfinite(cs.final_cost);
-  sum.covariance_ok = solved && (any_free || o.estimate_bias) && cov.Compute(blocks, &sp.problem());
-  if (sum.covariance_ok)
-    sum.covariance_ok = cov.GetCovarianceBlock(sp.log_theta(), sp.log_theta(), C.data());
-  Eigen::Matrix3d Cb = Eigen::Matrix3d::Zero();
-  if (sum.covariance_ok && o.estimate_bias) {
+  std::vector<std::pair<const double*, const double*>> blocks = {
+      {sp->log_theta(), sp->log_theta()}};
+  if (o.estimate_bias) blocks.push_back({sp->bias(), sp->bias()});
+  ParameterCovariance out;
+  bool& ok = res->summary.covariance_ok;
+  ok = Solved(res->summary) && HasFreeParameters(*res, o) && cov.Compute(blocks, &sp->problem());
+  if (ok) ok = cov.GetCovarianceBlock(sp->log_theta(), sp->log_theta(), out.log_theta.data());
+  if (ok && o.estimate_bias) {
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> b;
-    cov.GetCovarianceBlock(sp.bias(), sp.bias(), b.data());
-    Cb = b;
+    cov.GetCovarianceBlock(sp->bias(), sp->bias(), b.data());
+    out.bias = b;
   }
+  return out;
+}
+
+// Std and 95 % intervals of θ and b; NaN where the covariance failed.
+void SetIntervals(const ParameterCovariance& cov, HullIdentificationResult* res) {
+  const bool ok = res->summary.covariance_ok;
+  const auto& C = cov.log_theta;
   for (int i = 0; i < P; ++i) {
-    const double th = res.theta[i];
-    if (res.fixed[i]) {
-      res.std_dev[i] = 0.0;
-      res.lower95[i] = res.upper95[i] = th;
-      res.flag[i] = "fixed";
+    const double th = res->theta[i];
+    if (res->fixed[i]) {
+      res->std_dev[i] = 0.0;
+      res->lower95[i] = res->upper95[i] = th;
+      res->flag[i] = "fixed";
       continue;
     }
-    if (!sum.covariance_ok || !(C(i, i) >= 0)) {
-      res.std_dev[i] = res.lower95[i] = res.upper95[i] = kNaN;
-      res.flag[i] = "no covariance";
+    if (!ok || !(C(i, i) >= 0)) {
+      res->std_dev[i] = res->lower95[i] = res->upper95[i] = kNaN;
+      res->flag[i] = "no covariance";
       continue;
     }
     // Delta method for the std; the interval is the log-scale one mapped
     // back, so it stays positive.
     const double sl = std::sqrt(C(i, i));
-    res.std_dev[i] = th * sl;
-    res.lower95[i] = th * std::exp(-kZ95 * sl);
-    res.upper95[i] = th * std::exp(kZ95 * sl);
+    res->std_dev[i] = th * sl;
+    res->lower95[i] = th * std::exp(-kZ95 * sl);
+    res->upper95[i] = th * std::exp(kZ95 * sl);
   }
-  for (int i = 0; i < 3; ++i) res.bias_std[i] = sum.covariance_ok ? std::sqrt(Cb(i, i)) : kNaN;
+  for (int i = 0; i < 3; ++i) res->bias_std[i] = ok ? std::sqrt(cov.bias(i, i)) : kNaN;
+}
+
+// The RMS of each logged force, the unit of the bias columns in
+// UndeterminedParameters.
+Eigen::Vector3d ForceScale(const std::vector<IdentificationLog>& logs) {
+  Eigen::Vector3d force_scale;
+  for (int i = 0; i < 3; ++i) {
+    double ss = 0.0, cnt = 0.0;
+    for (const IdentificationLog& log : logs)
+      for (const Eigen::Vector3d& tau : log.tau_b) ss += tau[i] * tau[i], cnt += 1;
+    force_scale[i] = ss > 0 ? std::sqrt(ss / cnt) : 1.0;
+  }
+  return force_scale;
+}
+
+bool Contains(const std::vector<std::string>& v, std::string_view s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+// The parameters the fit ran off or the Jacobian does not determine, named
+// in `undetermined`, the failure message and the flags. Union: a θ driven
+// towards 0 has a vanishing log-θ column, so it is usually in both.
+void MarkUndetermined(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
+                      const HullIdentifierOptions& o, const std::vector<std::string>& ran_off,
+                      HullIdentificationResult* res) {
+  const bool ok = res->summary.covariance_ok;
+  std::vector<std::string> found;
+  if (!ok) found = UndeterminedParameters(*sp, o, ForceScale(logs));
+  for (int i = 0; i < P; ++i) {
+    const std::string_view nm = HullParams::kNames[i];
+    if (Contains(found, nm) || Contains(ran_off, nm)) res->undetermined.emplace_back(nm);
+  }
+  for (const char* b : {"bias_x", "bias_y", "bias_n"})
+    if (Contains(found, b)) res->undetermined.emplace_back(b);
+  const char* pronoun = res->undetermined.size() == 1 ? "it" : "them";
+  res->failure = HullFitFailure::kUndetermined;
+  res->failure_message =
+      "the logs do not determine " + Join(res->undetermined) +
+      (ok ? std::string(" (the fit drove them to 0 or infinity)") : " (rank-deficient Jacobian)") +
+      ": excite " + pronoun + " more, or hold " + pronoun + " with `fixed`";
+  for (int i = 0; i < P; ++i)
+    if (Contains(res->undetermined, HullParams::kNames[i])) res->flag[i] = "undetermined";
+}
+
+// Whether θ is a hull: a failed or diverged solve, or parameters the logs
+// do not determine, set `failure`.
+void DiagnoseFailure(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
+                     const HullIdentifierOptions& o, HullIdentificationResult* res) {
+  const HullIdentificationSummary& sum = res->summary;
   // θ = exp(log θ) at 0 or inf: the fit ran a parameter off, which no
   // data that determined it would allow.
   std::vector<std::string> ran_off;
   for (int i = 0; i < P; ++i)
-    if (!(res.theta[i] > 0 && std::isfinite(res.theta[i])))
+    if (!(res->theta[i] > 0 && std::isfinite(res->theta[i])))
       ran_off.emplace_back(HullParams::kNames[i]);
-  if (!solved || !res.bias.allFinite()) {
-    res.failure = HullFitFailure::kSolver;
-    res.failure_message =
+  if (!Solved(sum) || !res->bias.allFinite()) {
+    res->failure = HullFitFailure::kSolver;
+    res->failure_message =
         sum.status == HullIdentificationSummary::Status::kFailure
-            ? "Ceres failed (" + sum.termination + "): " + cs.message
-            : "the fit diverged: the cost or the bias is not finite (" + cs.message + ")";
-  } else if (!ran_off.empty() || (!sum.covariance_ok && (any_free || o.estimate_bias))) {
-    Eigen::Vector3d force_scale;
-    for (int i = 0; i < 3; ++i) {
-      double ss = 0.0, cnt = 0.0;
-      for (const IdentificationLog& log : logs)
-        for (const Eigen::Vector3d& tau : log.tau_b) ss += tau[i] * tau[i], cnt += 1;
-      force_scale[i] = ss > 0 ? std::sqrt(ss / cnt) : 1.0;
-    }
-    // Union: a θ driven towards 0 has a vanishing log-θ column, so it is
-    // usually in both.
-    std::vector<std::string> found;
-    if (!sum.covariance_ok) found = UndeterminedParameters(sp, o, force_scale);
-    for (int i = 0; i < P; ++i) {
-      const std::string_view nm = HullParams::kNames[i];
-      if (std::find(found.begin(), found.end(), nm) != found.end() ||
-          std::find(ran_off.begin(), ran_off.end(), nm) != ran_off.end())
-        res.undetermined.emplace_back(nm);
-    }
-    for (const char* b : {"bias_x", "bias_y", "bias_n"})
-      if (std::find(found.begin(), found.end(), b) != found.end()) res.undetermined.emplace_back(b);
-    res.failure = HullFitFailure::kUndetermined;
-    res.failure_message = "the logs do not determine " + Join(res.undetermined) +
-                          (sum.covariance_ok ? std::string(" (the fit drove them to 0 or infinity)")
-                                             : " (rank-deficient Jacobian)") +
-                          ": excite " + (res.undetermined.size() == 1 ? "it" : "them") +
-                          " more, or hold " + (res.undetermined.size() == 1 ? "it" : "them") +
-                          " with `fixed`";
-    for (int i = 0; i < P; ++i)
-      if (std::find(res.undetermined.begin(), res.undetermined.end(), HullParams::kNames[i]) !=
-          res.undetermined.end())
-        res.flag[i] = "undetermined";
+            ? "Ceres failed (" + sum.termination + "): " + sum.message
+            : "the fit diverged: the cost or the bias is not finite (" + sum.message + ")";
+  } else if (!ran_off.empty() || (!sum.covariance_ok && HasFreeParameters(*res, o))) {
+    MarkUndetermined(sp, logs, o, ran_off, res);
   }
-  if (solved && !sum.covariance_ok && (any_free || o.estimate_bias))
-    res.warnings.push_back(
+  if (Solved(sum) && !sum.covariance_ok && HasFreeParameters(*res, o))
+    res->warnings.push_back(
         "the covariance could not be computed (rank-deficient Jacobian); std and intervals are "
         "NaN");
-  res.correlation.setIdentity();
-  if (sum.covariance_ok) {
-    for (int i = 0; i < P; ++i)
-      for (int j = 0; j < P; ++j)
-        if (i != j && !res.fixed[i] && !res.fixed[j])
-          res.correlation(i, j) = C(i, j) / std::sqrt(C(i, i) * C(j, j));
-    for (int i = 0; i < P; ++i) {
-      if (res.fixed[i]) continue;
-      const double rel = res.std_dev[i] / res.theta[i];
-      if (rel > o.warn_relative_std) {
-        res.flag[i] = "poorly excited";
-        res.warnings.push_back(std::string(HullParams::kNames[i]) + ": relative std " + Num(rel) +
-                               " > " + Num(o.warn_relative_std) + " (poorly excited)");
-      }
-    }
-    for (int i = 0; i < P; ++i)
-      for (int j = i + 1; j < P; ++j)
-        if (std::abs(res.correlation(i, j)) > o.warn_correlation) {
-          res.warnings.push_back(std::string(HullParams::kNames[i]) + " and " +
-                                 std::string(HullParams::kNames[j]) + ": correlation " +
-                                 Num(res.correlation(i, j)) + " (|.| > " + Num(o.warn_correlation) +
-                                 ")");
-          for (int k : {i, j})
-            if (res.flag[k].empty()) res.flag[k] = "correlated";
-        }
-  }
+}
 
-  // 6. Simulated versus logged: a free run over each estimation part from
-  // the first segment's state, and over the hold-out from the state the
-  // last segment predicts at its start.
-  std::array<double, kIdentChannels> e_est{}, v_est{}, e_val{}, v_val{};
-  const auto accumulate = [&](const IdentificationLog& log, const LogPlan& plan, std::size_t i0,
-                              const std::vector<Vec6d>& x, std::size_t from,
-                              std::array<double, kIdentChannels>& ess,
-                              std::array<double, kIdentChannels>& vss, long& count) {
-    for (int c = 0; c < kIdentChannels; ++c) {
-      if (!plan.used[c]) continue;
-      double mean = 0;
-      for (std::size_t k = from; k < x.size(); ++k) mean += log.z[i0 + k][c];
-      mean /= double(x.size() - from);
-      for (std::size_t k = from; k < x.size(); ++k) {
-        const double e = x[k][c] - log.z[i0 + k][c], d = log.z[i0 + k][c] - mean;
-        ess[c] += e * e;
-        vss[c] += d * d;
-      }
+// Correlations of the free θ, and the warnings and flags for a large
+// relative std or |correlation|.
+void CorrelationsAndWarnings(const ParameterCovariance& cov, const HullIdentifierOptions& o,
+                             HullIdentificationResult* res) {
+  res->correlation.setIdentity();
+  if (!res->summary.covariance_ok) return;
+  const auto& C = cov.log_theta;
+  for (int i = 0; i < P; ++i)
+    for (int j = 0; j < P; ++j)
+      if (i != j && !res->fixed[i] && !res->fixed[j])
+        res->correlation(i, j) = C(i, j) / std::sqrt(C(i, i) * C(j, j));
+  for (int i = 0; i < P; ++i) {
+    if (res->fixed[i]) continue;
+    const double rel = res->std_dev[i] / res->theta[i];
+    if (rel > o.warn_relative_std) {
+      res->flag[i] = "poorly excited";
+      res->warnings.push_back(std::string(HullParams::kNames[i]) + ": relative std " + Num(rel) +
+                              " > " + Num(o.warn_relative_std) + " (poorly excited)");
     }
-    count += static_cast<long>(x.size() - from);
-  };
-  const HullParams theta = res.theta;
+  }
+  for (int i = 0; i < P; ++i)
+    for (int j = i + 1; j < P; ++j)
+      if (std::abs(res->correlation(i, j)) > o.warn_correlation) {
+        res->warnings.push_back(std::string(HullParams::kNames[i]) + " and " +
+                                std::string(HullParams::kNames[j]) + ": correlation " +
+                                Num(res->correlation(i, j)) + " (|.| > " + Num(o.warn_correlation) +
+                                ")");
+        for (int k : {i, j})
+          if (res->flag[k].empty()) res->flag[k] = "correlated";
+      }
+}
+
+// Σ (x̂ − z)² and Σ (z − z̄)² per channel, pooled over logs (equations.md §13
+// NRMSE), and the samples they cover.
+struct ErrorSums {
+  std::array<double, kIdentChannels> error{}, variation{};
+};
+
+// Adds the samples `from` … of a free run x that starts at sample i0.
+void Accumulate(const IdentificationLog& log, const LogPlan& plan, std::size_t i0,
+                const std::vector<Vec6d>& x, std::size_t from, ErrorSums* sums, long* count) {
+  for (int c = 0; c < kIdentChannels; ++c) {
+    if (!plan.used[c]) continue;
+    double mean = 0;
+    for (std::size_t k = from; k < x.size(); ++k) mean += log.z[i0 + k][c];
+    mean /= double(x.size() - from);
+    for (std::size_t k = from; k < x.size(); ++k) {
+      const double e = x[k][c] - log.z[i0 + k][c], d = log.z[i0 + k][c] - mean;
+      sums->error[c] += e * e;
+      sums->variation[c] += d * d;
+    }
+  }
+  *count += static_cast<long>(x.size() - from);
+}
+
+// 6. Simulated versus logged: a free run over each estimation part from
+// the first segment's state, and over the hold-out from the state the
+// last segment predicts at its start.
+void ComputeNrmse(const std::vector<IdentificationLog>& logs, const std::vector<LogPlan>& plans,
+                  const ShootingProblem& sp, const HullIdentifierOptions& o,
+                  HullIdentificationResult* res) {
+  ErrorSums est, val;
+  const HullParams theta = res->theta;
   for (std::size_t l = 0, s = 0; l < logs.size(); ++l) {
     const LogPlan& plan = plans[l];
     const SegmentRef& first = sp.segments()[s];
     const SegmentRef& last = sp.segments()[s + plan.starts.size() - 1];
     s += plan.starts.size();
     Vec6d x0 = Eigen::Map<const Vec6d>(first.state);
-    const std::vector<Vec6d> est =
-        SimulateSamples(logs[l], 0, plan.est_end, theta, res.bias, x0, o.substeps);
-    accumulate(logs[l], plan, 0, est, 0, e_est, v_est, res.samples_estimation);
+    const std::vector<Vec6d> x_est =
+        SimulateSamples(logs[l], 0, plan.est_end, theta, res->bias, x0, o.substeps);
+    Accumulate(logs[l], plan, 0, x_est, 0, &est, &res->samples_estimation);
     if (plan.est_end + 1 < logs[l].size()) {
       const Vec6d xl = Eigen::Map<const Vec6d>(last.state);
       const Vec6d xe =
-          SimulateSamples(logs[l], last.first, plan.est_end, theta, res.bias, xl, o.substeps)
+          SimulateSamples(logs[l], last.first, plan.est_end, theta, res->bias, xl, o.substeps)
               .back();
-      const std::vector<Vec6d> val = SimulateSamples(logs[l], plan.est_end, logs[l].size() - 1,
-                                                     theta, res.bias, xe, o.substeps);
-      accumulate(logs[l], plan, plan.est_end, val, 1, e_val, v_val, res.samples_validation);
+      const std::vector<Vec6d> x_val = SimulateSamples(logs[l], plan.est_end, logs[l].size() - 1,
+                                                       theta, res->bias, xe, o.substeps);
+      Accumulate(logs[l], plan, plan.est_end, x_val, 1, &val, &res->samples_validation);
     }
   }
+  const auto nrmse = [&](const ErrorSums& e, int c) {
+    return res->used[c] && e.variation[c] > 0 ? std::sqrt(e.error[c] / e.variation[c]) : kNaN;
+  };
   for (int c = 0; c < kIdentChannels; ++c) {
-    res.nrmse_estimation[c] = used_any[c] && v_est[c] > 0 ? std::sqrt(e_est[c] / v_est[c]) : kNaN;
-    res.nrmse_validation[c] = used_any[c] && v_val[c] > 0 ? std::sqrt(e_val[c] / v_val[c]) : kNaN;
+    res->nrmse_estimation[c] = nrmse(est, c);
+    res->nrmse_validation[c] = nrmse(val, c);
   }
-  sum.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+}
+
+}  // namespace
+
+HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs,
+                                      const HullIdentifierOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  Validate(logs, o);
+  const std::vector<LogPlan> plans = PlanLogs(logs, o);
+  HullIdentificationResult res;
+  res.used = UsedChannels(plans);
+
+  const std::vector<SmoothedLog> smoothed = SmoothLogs(logs, o);
+  const EquationErrorResult ee = EquationErrorStart(logs, smoothed, plans, o);
+  const HullParams start = StartingTheta(ee, o, &res);
+  res.initial = start;
+  ShootingProblem sp(logs, plans, smoothed, start, o);
+  if (o.estimate_bias) sp.set_bias(ee.bias);
+  res.has_bias = o.estimate_bias;
+
+  std::array<double, kIdentChannels> sigma = FirstNoiseStd(logs, plans, o, &res);
+  sp.SetNoiseStd(sigma, res.used);
+  const ceres::Solver::Summary cs = Fit(&sp, o, &sigma, &res);
+  TakeFit(cs, sp, o, sigma, &res);
+
+  const ParameterCovariance cov = ComputeCovariance(&sp, o, &res);
+  SetIntervals(cov, &res);
+  DiagnoseFailure(&sp, logs, o, &res);
+  CorrelationsAndWarnings(cov, o, &res);
+
+  ComputeNrmse(logs, plans, sp, o, &res);
+  res.summary.time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
 }
 
