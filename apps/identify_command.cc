@@ -3,7 +3,6 @@
 #include <glog/logging.h>
 
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,6 +12,7 @@
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
 #include "apps/stop_signals.h"
+#include "core/text/number_text.h"
 #include "io/atomic_file.h"
 #include "io/identification/hull_file.h"
 #include "io/identification/ident_config_reader.h"
@@ -24,12 +24,9 @@
 namespace usvtune::cli {
 namespace {
 
-std::string Num(double x, const char* fmt = "%.6g") {
-  if (!std::isfinite(x)) return "-";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, fmt, x);
-  return buf;
-}
+// A table cell: `digits` significant digits, "-" where there is no value
+// (no covariance, no hold-out).
+std::string Cell(double x, int digits = 6) { return std::isfinite(x) ? Num(x, digits) : "-"; }
 
 std::string Pad(const std::string& s, std::size_t w) {
   return s.size() >= w ? s + " " : s + std::string(w - s.size(), ' ');
@@ -45,16 +42,16 @@ std::string Table(const HullIdentificationResult& r, const std::vector<Identific
   o << Pad("parameter", 11) << Pad("estimate", 13) << Pad("std", 12) << Pad("95% interval", 27)
     << "flag\n";
   for (int i = 0; i < HullParams::kSize; ++i) {
-    o << Pad(std::string(HullParams::kNames[i]), 11) << Pad(Num(r.theta[i]), 13)
-      << Pad(Num(r.std_dev[i], "%.3g"), 12)
-      << Pad("[" + Num(r.lower95[i]) + ", " + Num(r.upper95[i]) + "]", 27) << r.flag[i] << "\n";
+    o << Pad(std::string(HullParams::kNames[i]), 11) << Pad(Cell(r.theta[i]), 13)
+      << Pad(Cell(r.std_dev[i], 3), 12)
+      << Pad("[" + Cell(r.lower95[i]) + ", " + Cell(r.upper95[i]) + "]", 27) << r.flag[i] << "\n";
   }
   if (r.has_bias) {
     const char* dof[3] = {"bias_x", "bias_y", "bias_n"};
     for (int i = 0; i < 3; ++i)
-      o << Pad(dof[i], 11) << Pad(Num(r.bias[i]), 13) << Pad(Num(r.bias_std[i], "%.3g"), 12)
-        << Pad("[" + Num(r.bias[i] - 1.959963984540054 * r.bias_std[i]) + ", " +
-                   Num(r.bias[i] + 1.959963984540054 * r.bias_std[i]) + "]",
+      o << Pad(dof[i], 11) << Pad(Cell(r.bias[i]), 13) << Pad(Cell(r.bias_std[i], 3), 12)
+        << Pad("[" + Cell(r.bias[i] - 1.959963984540054 * r.bias_std[i]) + ", " +
+                   Cell(r.bias[i] + 1.959963984540054 * r.bias_std[i]) + "]",
                27)
         << "\n";
   }
@@ -62,8 +59,8 @@ std::string Table(const HullIdentificationResult& r, const std::vector<Identific
   for (int c = 0; c < kIdentChannels; ++c) {
     if (!r.used[c]) continue;
     o << Pad(std::string(kIdentChannelNames[c]), 11)
-      << Pad(Num(r.noise_std[c], "%.3g") + (r.noise_estimated[c] ? " (est)" : ""), 14)
-      << Pad(Num(r.nrmse_estimation[c], "%.3g"), 12) << Num(r.nrmse_validation[c], "%.3g") << "\n";
+      << Pad(Cell(r.noise_std[c], 3) + (r.noise_estimated[c] ? " (est)" : ""), 14)
+      << Pad(Cell(r.nrmse_estimation[c], 3), 12) << Cell(r.nrmse_validation[c], 3) << "\n";
   }
   o << "\nceres: " << r.summary.BriefReport() << "\n";
   if (!r.warnings.empty()) {
