@@ -1,13 +1,19 @@
 // The identification log reader (io/identification/identification_log_reader.h): which
 // channels a log gives, column mapping, ψ unwrapping, and each bad-input
-// class of the issue failing with the file, the line and the column.
+// class of the issue failing with the file, the line and the column; and
+// the ident.json reader's ranges (io/identification/ident_config_reader.h).
 #include "io/identification/identification_log_reader.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <string>
+#include <vector>
+
+#include "io/identification/ident_config_reader.h"
+#include "io/json_path.h"
 
 namespace usvtune {
 namespace {
@@ -127,6 +133,59 @@ TEST(IdentificationLogReader, TooFewSamplesForTheSegment) {
   o.needs = "one 5 s segment";
   const std::string e = ErrorOf(Csv("t,x,y,psi,tau_x,tau_y,tau_n", 20, Regular), o);
   EXPECT_TRUE(Has(e, "log.csv:21: column 1 \"t\"") && Has(e, "at least 51")) << e;
+}
+
+// ---- ident.json: the ranges are HullIdentifierOptions::IsValid's ---------------
+
+// An out-of-range value in ident.json fails with IsValid's message for the
+// same options, the C++ field replaced by the config's key: one rule, two
+// spellings of its name.
+TEST(IdentConfigReader, RangeErrorsAreIsValidsUnderTheConfigKey) {
+  using Options = HullIdentifierOptions;
+  struct Case {
+    std::string set, key;
+    std::function<void(Options&)> apply;
+  };
+  const std::vector<Case> cases = {
+      {"segment_length=0", "segment_length", [](Options& o) { o.segment_length_s = 0; }},
+      {"holdout=-0.1", "holdout", [](Options& o) { o.holdout_fraction = -0.1; }},
+      {"holdout=0.95", "holdout", [](Options& o) { o.holdout_fraction = 0.95; }},
+      {"channels=[]", "channels", [](Options& o) { o.use.fill(false); }},
+      {"noise_std.psi=-2", "noise_std.psi", [](Options& o) { o.noise_std[2] = -2; }},
+      {"fixed.m33=-1", "fixed.m33", [](Options& o) { o.fixed[2] = -1; }},
+      {"initial.Nrr=0", "initial.Nrr", [](Options& o) { o.initial[8] = 0; }},
+      {"continuity_std_ratio=0", "continuity_std_ratio",
+       [](Options& o) { o.continuity_std_ratio = 0; }},
+      {"loss.scale=-3", "loss.scale", [](Options& o) { o.loss_scale = -3; }},
+      {"solver.function_tolerance=0", "solver.function_tolerance",
+       [](Options& o) { o.function_tolerance = 0; }},
+      {"solver.parameter_tolerance=-1", "solver.parameter_tolerance",
+       [](Options& o) { o.parameter_tolerance = -1; }},
+      {"solver.gradient_tolerance=0", "solver.gradient_tolerance",
+       [](Options& o) { o.gradient_tolerance = 0; }},
+      {"smoothing.window=0", "smoothing.window", [](Options& o) { o.smoothing.window_s = 0; }},
+      {"warnings.relative_std=0", "warnings.relative_std",
+       [](Options& o) { o.warn_relative_std = 0; }},
+      {"warnings.correlation=1.5", "warnings.correlation",
+       [](Options& o) { o.warn_correlation = 1.5; }},
+  };
+  for (const Case& c : cases) {
+    Options o;
+    c.apply(o);
+    std::string why;
+    ASSERT_FALSE(o.IsValid(&why)) << c.set;
+    const std::string rule = why.substr(why.find(':'));
+    std::string got;
+    try {
+      LoadIdentConfigText("{}", "i.json", std::vector<std::string>{c.set});
+    } catch (const ConfigError& e) {
+      got = e.what();
+    }
+    EXPECT_EQ(got, "i.json: " + c.key + rule) << c.set;
+  }
+  // The bounds themselves are accepted.
+  for (const std::string set : {"holdout=0", "holdout=0.9", "warnings.correlation=1"})
+    EXPECT_NO_THROW(LoadIdentConfigText("{}", "i.json", std::vector<std::string>{set})) << set;
 }
 
 }  // namespace
