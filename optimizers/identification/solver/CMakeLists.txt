@@ -2,4 +2,4 @@
 usvtune_library(usvtune_identification_solver EXPORT identification_solver
   SOURCES hull_identifier.cc
   HEADERS hull_identifier.h
-  LINKS usvtune_identification Ceres::ceres)
+  LINKS usvtune_identification usvtune_text Ceres::ceres)

@@ -480,8 +480,8 @@ EquationErrorResult EquationErrorStart(const std::vector<IdentificationLog>& log
 }
 
 // The start of the fit: `fixed`, else `initial`, else the equation-error
-// value. A non-positive one has no log θ and keeps its replacement, the
-// clamped equation-error θ, with a warning.
+// value. A non-positive equation-error value has no log θ: the start is
+// EquationErrorEstimate's replacement, with a warning.
 HullParams StartingTheta(const EquationErrorResult& ee, const HullIdentifierOptions& o,
                          HullIdentificationResult* res) {
   HullParams start = ee.theta;
@@ -551,7 +551,7 @@ void ReestimateNoiseStd(const ShootingProblem& sp, const HullIdentifierOptions& 
     }
 }
 
-// 2.–4. One fit with every σ given; else fit, estimate σ, refit. Returns
+// 3.–4. One fit with every σ given; else fit, estimate σ, refit. Returns
 // Ceres' summary of the last fit; `sigma` ends as the final weights' σ.
 ceres::Solver::Summary Fit(ShootingProblem* sp, const HullIdentifierOptions& o,
                            std::array<double, kIdentChannels>* sigma,
@@ -841,6 +841,7 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   HullIdentificationResult res;
   res.used = UsedChannels(plans);
 
+  // 1. Start; 2. the segments, in the problem.
   const std::vector<SmoothedLog> smoothed = SmoothLogs(logs, o);
   const EquationErrorResult ee = EquationErrorStart(logs, smoothed, plans, o);
   const HullParams start = StartingTheta(ee, o, &res);
@@ -849,16 +850,19 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   if (o.estimate_bias) sp.set_bias(ee.bias);
   res.has_bias = o.estimate_bias;
 
+  // 3.–4. Fit, with σ re-estimation.
   std::array<double, kIdentChannels> sigma = FirstNoiseStd(logs, plans, o, &res);
   sp.SetNoiseStd(sigma, res.used);
   const ceres::Solver::Summary cs = Fit(&sp, o, &sigma, &res);
   TakeFit(cs, sp, o, sigma, &res);
 
+  // 5. Covariance, then what it says about the fit.
   const ParameterCovariance cov = ComputeCovariance(&sp, o, &res);
   SetIntervals(cov, &res);
   DiagnoseFailure(&sp, logs, o, &res);
   CorrelationsAndWarnings(cov, o, &res);
 
+  // 6. NRMSE.
   ComputeNrmse(logs, plans, sp, o, &res);
   res.summary.time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
