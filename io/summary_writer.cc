@@ -5,6 +5,8 @@
 #include <span>
 #include <sstream>
 
+#include "core/text/number_text.h"
+
 namespace usvtune {
 namespace {
 
@@ -35,15 +37,9 @@ std::span<const Metric> MetricsOf(const LoadedConfig& config) {
   return IsOpenLoop(config) ? kOpenLoopMetrics : std::span<const Metric>(kMetrics);
 }
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
-  return buf;
-}
-
 // [10, 10, 10] rather than JSON's [10.0,10.0,10.0].
 std::string List(const json& v) {
-  if (v.is_number()) return Num(v.get<double>());
+  if (v.is_number()) return Num(v.get<double>(), 6);
   std::string out = "[";
   for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + List(v[i]);
   return out + "]";
@@ -92,8 +88,8 @@ std::string FormatSummaryTable(const RunSummary& summary, const LoadedConfig& co
   } else {
     out << "controller: open loop\n";
   }
-  out << "horizon: T = " << Num(s.sim.T) << " s, Ts = " << Num(s.sim.Ts)
-      << " s; steady window from t = " << Num(summary.steady_start) << " s\n\n";
+  out << "horizon: T = " << Num(s.sim.T, 6) << " s, Ts = " << Num(s.sim.Ts, 6)
+      << " s; steady window from t = " << Num(summary.steady_start, 6) << " s\n\n";
 
   constexpr int kNameWidth = 8, kWidth = 18;
   char cell[64];
@@ -133,7 +129,7 @@ std::string FormatSummaryTable(const RunSummary& summary, const LoadedConfig& co
   if (summary.status.stable) {
     out << "status: stable (" << summary.status.samples << " samples)\n";
   } else {
-    out << "status: UNSTABLE at t = " << Num(summary.status.t_fail) << " s ("
+    out << "status: UNSTABLE at t = " << Num(summary.status.t_fail, 6) << " s ("
         << RunFailureName(summary.status.failure) << ")\n";
   }
   return out.str();
