@@ -71,90 +71,11 @@ class TuneReader {
     r_.ExpectObject(node);
     r_.CheckKeys(node, kTuneKeys);
     ReadVariants(r_.Child(node, "variants"), out);
-    CostOptions& c = out->cost;
-    c.criterion = static_cast<ErrorCriterion>(
-        r_.Choice(r_.Child(node, "criterion"), kCriteria, static_cast<int>(c.criterion)));
-    const JsonNode w = r_.Child(node, "weights");
-    r_.ExpectObject(w);
-    r_.CheckKeys(w, kWeightKeys);
-    c.w_error = Weight(r_.Child(w, "error"), c.w_error);
-    c.w_effort = Weight(r_.Child(w, "effort"), c.w_effort);
-    c.w_rate = Weight(r_.Child(w, "rate"), c.w_rate);
-    c.Q = Weights(r_.Child(node, "Q"), c.Q);
-    c.R = Weights(r_.Child(node, "R"), c.R);
-    const JsonNode penalty = r_.Child(node, "penalty");
-    c.penalty = r_.Number(penalty, c.penalty, Bound::kPositive);
-    CheckAtMost(penalty.path, c.penalty, kMaxPenalty,
-                "1e30 (4 P, the largest cost, must be finite)");
-    c.min_bandwidth_ratio = r_.Number(r_.Child(node, "min_bandwidth_ratio"), c.min_bandwidth_ratio,
-                                      Bound::kNonNegative);
-
-    GainSpaceOptions& g = out->gains;
-    g.per_channel = r_.Bool(r_.Child(node, "per_channel"), g.per_channel);
-    const JsonNode b = r_.Child(node, "bounds");
-    r_.ExpectObject(b);
-    r_.CheckKeys(b, kBoundKeys);
-    g.omega0 = ReadBounds(r_.Child(b, "omega0"), g.omega0);
-    g.omegac = ReadBounds(r_.Child(b, "omegac"), g.omegac);
-    g.omegad = ReadBounds(r_.Child(b, "omegad"), g.omegad);
-
-    TunerOptions& t = out->tuner;
-    const JsonNode gl = r_.Child(node, "global");
-    r_.ExpectObject(gl);
-    r_.CheckKeys(gl, kGlobalKeys);
-    static const std::vector<std::string_view> global = Names(GlobalAlgorithms());
-    static const std::vector<std::string_view> local = Names(LocalAlgorithms());
-    t.global_algorithm = Algorithm(r_.Child(gl, "algorithm"), global, t.global_algorithm);
-    t.global_evaluations = static_cast<int>(
-        r_.Integer(r_.Child(gl, "evaluations"), t.global_evaluations, 0, kMaxEvaluations));
-    t.mlsl_local_algorithm =
-        Algorithm(r_.Child(gl, "local_algorithm"), local, t.mlsl_local_algorithm);
-    const JsonNode lo = r_.Child(node, "local");
-    r_.ExpectObject(lo);
-    r_.CheckKeys(lo, kLocalKeys);
-    t.local_algorithm = Algorithm(r_.Child(lo, "algorithm"), local, t.local_algorithm);
-    t.local_evaluations = static_cast<int>(
-        r_.Integer(r_.Child(lo, "evaluations"), t.local_evaluations, 0, kMaxEvaluations));
-    t.local_xtol_rel = r_.Number(r_.Child(lo, "xtol_rel"), t.local_xtol_rel, Bound::kPositive);
-    t.seed = r_.Seed(r_.Child(node, "seed"), t.seed);
-    t.max_time_s = r_.Number(r_.Child(node, "max_time"), t.max_time_s, Bound::kNonNegative);
-
-    RobustCostOptions& ro = out->robust;
-    ro.aggregate = static_cast<Aggregate>(
-        r_.Choice(r_.Child(node, "aggregate"), kAggregates, static_cast<int>(ro.aggregate)));
-    const JsonNode alpha = r_.Child(node, "cvar_alpha");
-    ro.cvar_alpha = r_.Number(alpha, ro.cvar_alpha, Bound::kNonNegative);
-    if (!(ro.cvar_alpha < 1.0))
-      r_.Fail(alpha.path, JsonReader::ShowNumber(ro.cvar_alpha) + " must be < 1");
-    ro.threads =
-        static_cast<int>(r_.Integer(r_.Child(node, "threads"), ro.threads, 0, kMaxThreads));
-
-    out->resolved_tune = {
-        {"variants", VariantNames(out->variants)},
-        {"criterion", ErrorCriterionName(c.criterion)},
-        {"weights", {{"error", c.w_error}, {"effort", c.w_effort}, {"rate", c.w_rate}}},
-        {"Q", Vec(c.Q)},
-        {"R", Vec(c.R)},
-        {"penalty", c.penalty},
-        {"min_bandwidth_ratio", c.min_bandwidth_ratio},
-        {"per_channel", g.per_channel},
-        {"bounds",
-         {{"omega0", {g.omega0.lo, g.omega0.hi}},
-          {"omegac", {g.omegac.lo, g.omegac.hi}},
-          {"omegad", {g.omegad.lo, g.omegad.hi}}}},
-        {"global",
-         {{"algorithm", t.global_algorithm},
-          {"evaluations", t.global_evaluations},
-          {"local_algorithm", t.mlsl_local_algorithm}}},
-        {"local",
-         {{"algorithm", t.local_algorithm},
-          {"evaluations", t.local_evaluations},
-          {"xtol_rel", t.local_xtol_rel}}},
-        {"seed", t.seed},
-        {"max_time", t.max_time_s},
-        {"aggregate", AggregateName(ro.aggregate)},
-        {"cvar_alpha", ro.cvar_alpha},
-        {"threads", ro.threads}};
+    ReadCost(node, &out->cost);
+    ReadGainSpace(node, &out->gains);
+    ReadTuner(node, &out->tuner);
+    ReadRobust(node, &out->robust);
+    out->resolved_tune = Resolved(*out);
   }
 
   // The scenario list: name and `set` assignments.
@@ -182,6 +103,109 @@ class TuneReader {
   const JsonReader& reader() const { return r_; }
 
  private:
+  // J's criterion, weights and penalty (equations.md §11).
+  void ReadCost(const JsonNode& node, CostOptions* out) const {
+    CostOptions& c = *out;
+    c.criterion = static_cast<ErrorCriterion>(
+        r_.Choice(r_.Child(node, "criterion"), kCriteria, static_cast<int>(c.criterion)));
+    const JsonNode w = r_.Child(node, "weights");
+    r_.ExpectObject(w);
+    r_.CheckKeys(w, kWeightKeys);
+    c.w_error = Weight(r_.Child(w, "error"), c.w_error);
+    c.w_effort = Weight(r_.Child(w, "effort"), c.w_effort);
+    c.w_rate = Weight(r_.Child(w, "rate"), c.w_rate);
+    c.Q = Weights(r_.Child(node, "Q"), c.Q);
+    c.R = Weights(r_.Child(node, "R"), c.R);
+    const JsonNode penalty = r_.Child(node, "penalty");
+    c.penalty = r_.Number(penalty, c.penalty, Bound::kPositive);
+    CheckAtMost(penalty.path, c.penalty, kMaxPenalty,
+                "1e30 (4 P, the largest cost, must be finite)");
+    c.min_bandwidth_ratio = r_.Number(r_.Child(node, "min_bandwidth_ratio"), c.min_bandwidth_ratio,
+                                      Bound::kNonNegative);
+  }
+
+  void ReadGainSpace(const JsonNode& node, GainSpaceOptions* out) {
+    GainSpaceOptions& g = *out;
+    g.per_channel = r_.Bool(r_.Child(node, "per_channel"), g.per_channel);
+    const JsonNode b = r_.Child(node, "bounds");
+    r_.ExpectObject(b);
+    r_.CheckKeys(b, kBoundKeys);
+    g.omega0 = ReadBounds(r_.Child(b, "omega0"), g.omega0);
+    g.omegac = ReadBounds(r_.Child(b, "omegac"), g.omegac);
+    g.omegad = ReadBounds(r_.Child(b, "omegad"), g.omegad);
+  }
+
+  // The global and local NLopt stages, the seed and the time budget.
+  void ReadTuner(const JsonNode& node, TunerOptions* out) {
+    TunerOptions& t = *out;
+    const JsonNode gl = r_.Child(node, "global");
+    r_.ExpectObject(gl);
+    r_.CheckKeys(gl, kGlobalKeys);
+    static const std::vector<std::string_view> global = Names(GlobalAlgorithms());
+    static const std::vector<std::string_view> local = Names(LocalAlgorithms());
+    t.global_algorithm = Algorithm(r_.Child(gl, "algorithm"), global, t.global_algorithm);
+    t.global_evaluations = static_cast<int>(
+        r_.Integer(r_.Child(gl, "evaluations"), t.global_evaluations, 0, kMaxEvaluations));
+    t.mlsl_local_algorithm =
+        Algorithm(r_.Child(gl, "local_algorithm"), local, t.mlsl_local_algorithm);
+    const JsonNode lo = r_.Child(node, "local");
+    r_.ExpectObject(lo);
+    r_.CheckKeys(lo, kLocalKeys);
+    t.local_algorithm = Algorithm(r_.Child(lo, "algorithm"), local, t.local_algorithm);
+    t.local_evaluations = static_cast<int>(
+        r_.Integer(r_.Child(lo, "evaluations"), t.local_evaluations, 0, kMaxEvaluations));
+    t.local_xtol_rel = r_.Number(r_.Child(lo, "xtol_rel"), t.local_xtol_rel, Bound::kPositive);
+    t.seed = r_.Seed(r_.Child(node, "seed"), t.seed);
+    t.max_time_s = r_.Number(r_.Child(node, "max_time"), t.max_time_s, Bound::kNonNegative);
+  }
+
+  // How the scenarios' costs combine, and the threads that run them.
+  void ReadRobust(const JsonNode& node, RobustCostOptions* out) {
+    RobustCostOptions& ro = *out;
+    ro.aggregate = static_cast<Aggregate>(
+        r_.Choice(r_.Child(node, "aggregate"), kAggregates, static_cast<int>(ro.aggregate)));
+    const JsonNode alpha = r_.Child(node, "cvar_alpha");
+    ro.cvar_alpha = r_.Number(alpha, ro.cvar_alpha, Bound::kNonNegative);
+    if (!(ro.cvar_alpha < 1.0))
+      r_.Fail(alpha.path, JsonReader::ShowNumber(ro.cvar_alpha) + " must be < 1");
+    ro.threads =
+        static_cast<int>(r_.Integer(r_.Child(node, "threads"), ro.threads, 0, kMaxThreads));
+  }
+
+  // The "tune" section with every default filled in (without "scenarios",
+  // which LoadTuneConfigText adds).
+  static json Resolved(const TuneConfig& config) {
+    const CostOptions& c = config.cost;
+    const GainSpaceOptions& g = config.gains;
+    const TunerOptions& t = config.tuner;
+    const RobustCostOptions& ro = config.robust;
+    return {{"variants", VariantNames(config.variants)},
+            {"criterion", ErrorCriterionName(c.criterion)},
+            {"weights", {{"error", c.w_error}, {"effort", c.w_effort}, {"rate", c.w_rate}}},
+            {"Q", Vec(c.Q)},
+            {"R", Vec(c.R)},
+            {"penalty", c.penalty},
+            {"min_bandwidth_ratio", c.min_bandwidth_ratio},
+            {"per_channel", g.per_channel},
+            {"bounds",
+             {{"omega0", {g.omega0.lo, g.omega0.hi}},
+              {"omegac", {g.omegac.lo, g.omegac.hi}},
+              {"omegad", {g.omegad.lo, g.omegad.hi}}}},
+            {"global",
+             {{"algorithm", t.global_algorithm},
+              {"evaluations", t.global_evaluations},
+              {"local_algorithm", t.mlsl_local_algorithm}}},
+            {"local",
+             {{"algorithm", t.local_algorithm},
+              {"evaluations", t.local_evaluations},
+              {"xtol_rel", t.local_xtol_rel}}},
+            {"seed", t.seed},
+            {"max_time", t.max_time_s},
+            {"aggregate", AggregateName(ro.aggregate)},
+            {"cvar_alpha", ro.cvar_alpha},
+            {"threads", ro.threads}};
+  }
+
   void CheckAtMost(const JsonPath& path, double x, double max, const std::string& why) const {
     if (x > max) r_.Fail(path, JsonReader::ShowNumber(x) + " must be <= " + why);
   }
