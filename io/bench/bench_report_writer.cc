@@ -226,6 +226,185 @@ nlohmann::ordered_json Manifest(const BenchConfig& c, std::span<const BenchResul
        {{"matrix_s", timing.matrix_s}, {"total_s", timing.total_s}, {"threads", timing.threads}}}};
 }
 
+// ---- report.md, one function per section --------------------------------
+
+template <typename T>
+void AddOnce(std::vector<T>* list, const T& x) {
+  if (std::find(list->begin(), list->end(), x) == list->end()) list->push_back(x);
+}
+
+void WriteReportIntro(const BenchConfig& c, const BenchTiming& timing, std::ostream& md) {
+  md << "# Observer benchmark\n\n"
+     << "Config: `" << Utf8(c.source) << "`; gains: "
+     << (c.gains == "shared" ? "shared (each scenario's controller gains)"
+                             : "tuned, from `" + Utf8(c.gains) + "`")
+     << ". " << c.runs.size() << " runs on " << timing.threads << " thread"
+     << (timing.threads == 1 ? "" : "s") << ": the main matrix in " << Short(timing.matrix_s)
+     << " s, everything in " << Short(timing.total_s) << " s.\n\n"
+     << "e = r − η per channel. **max |e|** is the paper's Table 3 metric, the largest |e| "
+        "over the steady window t ≥ steady_start. An unstable run (it left the error or "
+        "velocity bound) is marked; its steady-window metrics are undefined (`nan` in "
+        "results.csv).\n\n";
+}
+
+// Each variant runs with its own gains (tuned per observer, or set by the
+// variant), so they are listed per variant, not once.
+void WriteGainsTable(const BenchConfig& c, const BenchScenarioInfo& s, std::ostream& md) {
+  md << "Gains per variant [rad/s] (x / y / ψ where the channels differ):\n\n"
+     << "| variant | ω0 | ωc | ωd |\n|---|---|---|---|\n";
+  for (std::size_t v = 0; v < s.variants.size(); ++v) {
+    const AdrcOptions& g = c.runs[s.first_run + v].config.controller.adrc;
+    md << "| " << RowName(s.variants[v]) << " | " << PerChannel(g.omega0) << " | "
+       << PerChannel(g.omegac) << " | " << OmegadText(g) << " |\n";
+  }
+  md << "\n";
+}
+
+void WriteTable3(const BenchScenarioInfo& s, std::span<const BenchResult> results,
+                 std::ostream& md) {
+  md << "Max |e| over the steady window (Table 3 layout):\n\n| |";
+  for (const char* col : kErrorColumns) md << " " << col << " |";
+  md << "\n|---|---|---|---|\n";
+  for (std::size_t v = 0; v < s.variants.size(); ++v) {
+    const BenchResult& r = results[s.first_run + v];
+    md << "| " << RowName(s.variants[v]) << " |";
+    if (!r.status.stable) {
+      md << " " << StatusText(r.status) << " | – | – |\n";
+      continue;
+    }
+    for (int ch = 0; ch < 3; ++ch) md << " " << Short(r.channel[ch].max_steady_error) << " |";
+    md << "\n";
+  }
+}
+
+void WriteMetricsTable(const BenchScenarioInfo& s, std::span<const BenchResult> results,
+                       std::ostream& md) {
+  md << "\nAll metrics per channel (units: m or rad; f in m/s² or rad/s²; τ in N or N m):\n\n"
+     << "| variant | ch | max \\|e\\| | RMS e | IAE | RMS(f̂ − f) | effort ∫τ² | RMS(Δτ/Ts) | "
+        "noise gain | peak \\|τ\\| (t ≤ 1 s) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t v = 0; v < s.variants.size(); ++v) {
+    const BenchResult& r = results[s.first_run + v];
+    for (int ch = 0; ch < 3; ++ch) {
+      const ChannelBenchMetrics& m = r.channel[ch];
+      md << "| " << s.variants[v] << (r.status.stable ? "" : " (unstable)") << " | "
+         << kChannels[ch] << " | " << Short(m.max_steady_error) << " | " << Short(m.rms_error)
+         << " | " << Short(m.iae) << " | " << Short(m.fhat_error_rms) << " | " << Short(m.effort)
+         << " | " << Short(m.rate_rms) << " | " << Short(m.noise_gain) << " | "
+         << Short(m.peak_tau_1s) << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+void WriteScenarioSection(const BenchConfig& c, const BenchScenarioInfo& s,
+                          std::span<const BenchResult> results, std::ostream& md) {
+  const BenchRun& first = c.runs[s.first_run];
+  const AdrcOptions& a = first.config.controller.adrc;
+  md << "## Scenario `" << s.name << "`\n\n"
+     << "T = " << Param(first.config.sim.T) << " s, Ts = " << Param(s.Ts)
+     << " s, steady window t ≥ " << Param(s.steady_start) << " s, noise " << NoiseText(s.noise_std)
+     << ", observer form " << kFormNames[static_cast<int>(s.form)]
+     << (a.tau_max ? ", actuator limits on" : "") << ".\n\n";
+  WriteGainsTable(c, s, md);
+  WriteTable3(s, results, md);
+  WriteMetricsTable(s, results, md);
+}
+
+void WriteHarmonicSection(const BenchConfig& c, std::span<const BenchResult> results,
+                          std::ostream& md) {
+  md << "## Multi-harmonic HESO\n\n"
+     << "Max |e| over the steady window, e_x / e_y / e_ψ, of the harmonic study's variants "
+        "side by side. A HESO with `omegad` a list embeds one oscillator per frequency "
+        "(e.g. ωd and the 2ωd that |u|u damping and u·v coupling create); the plain HESO "
+        "embeds one.\n\n| variant |";
+  for (const std::string& s : c.harmonic_scenarios) md << " " << s << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < c.harmonic_scenarios.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string& v : c.harmonic_variants) {
+    md << "| " << v << " |";
+    for (const std::string& s : c.harmonic_scenarios) {
+      const BenchResult* r = FindMain(c, results, s, v);
+      md << " " << (r ? Triple(*r) : "–") << " |";
+    }
+    md << "\n";
+  }
+  md << "\n";
+}
+
+void WriteSweepSection(const BenchConfig& c, std::span<const BenchResult> results,
+                       std::ostream& md) {
+  std::vector<double> w;
+  std::vector<std::string> variants;
+  for (const Omega0SweepPoint& p : c.omega0_sweep) {
+    AddOnce(&w, p.omega0);
+    AddOnce(&variants, p.variant);
+  }
+  md << "## ω0 sweep (scenario `" << c.omega0_sweep_scenario << "`)\n\n"
+     << "Max |e| over the steady window, e_x / e_y / e_ψ, at ω0 [rad/s] (all three channels; "
+        "ωc and ωd as in the scenario). `omega0_sweep.csv` holds the full numbers.\n\n"
+     << "| variant |";
+  for (double x : w) md << " ω0 = " << Param(x) << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < w.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string& v : variants) {
+    md << "| " << RowName(v) << " |";
+    for (double x : w)
+      for (const Omega0SweepPoint& p : c.omega0_sweep)
+        if (p.variant == v && p.omega0 == x) md << " " << Triple(results[p.run]) << " |";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+void WriteDiscretizationSection(const BenchConfig& c, std::span<const BenchResult> results,
+                                std::ostream& md) {
+  std::vector<std::pair<ObserverForm, double>> cols;
+  std::vector<std::string> variants;
+  for (const DiscretizationPoint& p : c.discretization) {
+    AddOnce(&cols, {p.form, p.Ts});
+    AddOnce(&variants, p.variant);
+  }
+  md << "## Discretization: current vs predictive observer (scenario `" << c.discretization_scenario
+     << "`)\n\n"
+     << "Max |e| over the steady window, e_x / e_y / e_ψ, per observer form (equations.md §8) "
+        "and "
+        "period Ts [s]. `discretization.csv` holds the full numbers.\n\n| variant |";
+  for (const auto& [form, ts] : cols)
+    md << " " << kFormNames[static_cast<int>(form)] << ", Ts = " << Param(ts) << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < cols.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string& v : variants) {
+    md << "| " << RowName(v) << " |";
+    for (const auto& [form, ts] : cols)
+      for (const DiscretizationPoint& p : c.discretization)
+        if (p.variant == v && p.form == form && p.Ts == ts)
+          md << " " << Triple(results[p.run]) << " |";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+void WriteMetricDefinitions(std::ostream& md) {
+  md << "## Metric definitions\n\n"
+     << "- **max |e|**: max over t_k ≥ steady_start of |r − η| (the paper's periodic tracking "
+        "error, Table 3).\n"
+     << "- **RMS e**, **IAE** (Ts Σ_{k<K} |e_k|), **effort** (Ts Σ_{k<K} τ_k²): over the whole "
+        "run, as in `usvtune simulate --summary`.\n"
+     << "- **RMS(f̂ − f)**: over the steady window; f = η̈ − b0·U is the true total "
+        "disturbance, from the plant's own derivatives at t_k with τ_k applied, in the "
+        "earth-frame channel units of f̂.\n"
+     << "- **RMS(Δτ/Ts)**: sqrt of the mean over k = 1 … K of ((τ_k − τ_k−1)/Ts)², body frame.\n"
+     << "- **noise gain**: the std of p̂ − p over the steady window divided by the "
+        "channel's measurement noise σ (1 = the raw measurement's noise); it counts the whole "
+        "estimation error, so a periodic error the disturbance leaves in p̂ adds to it; "
+        "undefined without noise.\n"
+     << "- **peak |τ|**: max |τ_k| over t_k ≤ 1 s, which shows observer peaking.\n";
+}
+
 }  // namespace
 
 std::string BenchLogHeader() {
@@ -274,157 +453,12 @@ void PrepareBenchDirectory(const fs::path& dir, const BenchConfig& config) {
 std::string FormatBenchReport(const BenchConfig& c, std::span<const BenchResult> results,
                               const BenchTiming& timing) {
   std::ostringstream md;
-  md << "# Observer benchmark\n\n"
-     << "Config: `" << Utf8(c.source) << "`; gains: "
-     << (c.gains == "shared" ? "shared (each scenario's controller gains)"
-                             : "tuned, from `" + Utf8(c.gains) + "`")
-     << ". " << c.runs.size() << " runs on " << timing.threads << " thread"
-     << (timing.threads == 1 ? "" : "s") << ": the main matrix in " << Short(timing.matrix_s)
-     << " s, everything in " << Short(timing.total_s) << " s.\n\n"
-     << "e = r − η per channel. **max |e|** is the paper's Table 3 metric, the largest |e| "
-        "over the steady window t ≥ steady_start. An unstable run (it left the error or "
-        "velocity bound) is marked; its steady-window metrics are undefined (`nan` in "
-        "results.csv).\n\n";
-  for (const BenchScenarioInfo& s : c.scenarios) {
-    const BenchRun& first = c.runs[s.first_run];
-    const AdrcOptions& a = first.config.controller.adrc;
-    md << "## Scenario `" << s.name << "`\n\n"
-       << "T = " << Param(first.config.sim.T) << " s, Ts = " << Param(s.Ts)
-       << " s, steady window t ≥ " << Param(s.steady_start) << " s, noise "
-       << NoiseText(s.noise_std) << ", observer form " << kFormNames[static_cast<int>(s.form)]
-       << (a.tau_max ? ", actuator limits on" : "") << ".\n\n";
-    // Each variant runs with its own gains (tuned per observer, or set by
-    // the variant), so they are listed per variant, not once.
-    md << "Gains per variant [rad/s] (x / y / ψ where the channels differ):\n\n"
-       << "| variant | ω0 | ωc | ωd |\n|---|---|---|---|\n";
-    for (std::size_t v = 0; v < s.variants.size(); ++v) {
-      const AdrcOptions& g = c.runs[s.first_run + v].config.controller.adrc;
-      md << "| " << RowName(s.variants[v]) << " | " << PerChannel(g.omega0) << " | "
-         << PerChannel(g.omegac) << " | " << OmegadText(g) << " |\n";
-    }
-    md << "\n";
-    md << "Max |e| over the steady window (Table 3 layout):\n\n| |";
-    for (const char* col : kErrorColumns) md << " " << col << " |";
-    md << "\n|---|---|---|---|\n";
-    for (std::size_t v = 0; v < s.variants.size(); ++v) {
-      const BenchResult& r = results[s.first_run + v];
-      md << "| " << RowName(s.variants[v]) << " |";
-      if (!r.status.stable) {
-        md << " " << StatusText(r.status) << " | – | – |\n";
-        continue;
-      }
-      for (int ch = 0; ch < 3; ++ch) md << " " << Short(r.channel[ch].max_steady_error) << " |";
-      md << "\n";
-    }
-    md << "\nAll metrics per channel (units: m or rad; f in m/s² or rad/s²; τ in N or N m):\n\n"
-       << "| variant | ch | max \\|e\\| | RMS e | IAE | RMS(f̂ − f) | effort ∫τ² | RMS(Δτ/Ts) | "
-          "noise gain | peak \\|τ\\| (t ≤ 1 s) |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|\n";
-    for (std::size_t v = 0; v < s.variants.size(); ++v) {
-      const BenchResult& r = results[s.first_run + v];
-      for (int ch = 0; ch < 3; ++ch) {
-        const ChannelBenchMetrics& m = r.channel[ch];
-        md << "| " << s.variants[v] << (r.status.stable ? "" : " (unstable)") << " | "
-           << kChannels[ch] << " | " << Short(m.max_steady_error) << " | " << Short(m.rms_error)
-           << " | " << Short(m.iae) << " | " << Short(m.fhat_error_rms) << " | " << Short(m.effort)
-           << " | " << Short(m.rate_rms) << " | " << Short(m.noise_gain) << " | "
-           << Short(m.peak_tau_1s) << " |\n";
-      }
-    }
-    md << "\n";
-  }
-
-  if (!c.harmonic_variants.empty()) {
-    md << "## Multi-harmonic HESO\n\n"
-       << "Max |e| over the steady window, e_x / e_y / e_ψ, of the harmonic study's variants "
-          "side by side. A HESO with `omegad` a list embeds one oscillator per frequency "
-          "(e.g. ωd and the 2ωd that |u|u damping and u·v coupling create); the plain HESO "
-          "embeds one.\n\n| variant |";
-    for (const std::string& s : c.harmonic_scenarios) md << " " << s << " |";
-    md << "\n|---|";
-    for (std::size_t i = 0; i < c.harmonic_scenarios.size(); ++i) md << "---|";
-    md << "\n";
-    for (const std::string& v : c.harmonic_variants) {
-      md << "| " << v << " |";
-      for (const std::string& s : c.harmonic_scenarios) {
-        const BenchResult* r = FindMain(c, results, s, v);
-        md << " " << (r ? Triple(*r) : "–") << " |";
-      }
-      md << "\n";
-    }
-    md << "\n";
-  }
-
-  if (!c.omega0_sweep.empty()) {
-    std::vector<double> w;
-    std::vector<std::string> variants;
-    for (const Omega0SweepPoint& p : c.omega0_sweep) {
-      if (std::find(w.begin(), w.end(), p.omega0) == w.end()) w.push_back(p.omega0);
-      if (std::find(variants.begin(), variants.end(), p.variant) == variants.end())
-        variants.push_back(p.variant);
-    }
-    md << "## ω0 sweep (scenario `" << c.omega0_sweep_scenario << "`)\n\n"
-       << "Max |e| over the steady window, e_x / e_y / e_ψ, at ω0 [rad/s] (all three channels; "
-          "ωc and ωd as in the scenario). `omega0_sweep.csv` holds the full numbers.\n\n"
-       << "| variant |";
-    for (double x : w) md << " ω0 = " << Param(x) << " |";
-    md << "\n|---|";
-    for (std::size_t i = 0; i < w.size(); ++i) md << "---|";
-    md << "\n";
-    for (const std::string& v : variants) {
-      md << "| " << RowName(v) << " |";
-      for (double x : w)
-        for (const Omega0SweepPoint& p : c.omega0_sweep)
-          if (p.variant == v && p.omega0 == x) md << " " << Triple(results[p.run]) << " |";
-      md << "\n";
-    }
-    md << "\n";
-  }
-
-  if (!c.discretization.empty()) {
-    std::vector<std::pair<ObserverForm, double>> cols;
-    std::vector<std::string> variants;
-    for (const DiscretizationPoint& p : c.discretization) {
-      const std::pair<ObserverForm, double> key{p.form, p.Ts};
-      if (std::find(cols.begin(), cols.end(), key) == cols.end()) cols.push_back(key);
-      if (std::find(variants.begin(), variants.end(), p.variant) == variants.end())
-        variants.push_back(p.variant);
-    }
-    md << "## Discretization: current vs predictive observer (scenario `"
-       << c.discretization_scenario << "`)\n\n"
-       << "Max |e| over the steady window, e_x / e_y / e_ψ, per observer form (equations.md §8) "
-          "and "
-          "period Ts [s]. `discretization.csv` holds the full numbers.\n\n| variant |";
-    for (const auto& [form, ts] : cols)
-      md << " " << kFormNames[static_cast<int>(form)] << ", Ts = " << Param(ts) << " |";
-    md << "\n|---|";
-    for (std::size_t i = 0; i < cols.size(); ++i) md << "---|";
-    md << "\n";
-    for (const std::string& v : variants) {
-      md << "| " << RowName(v) << " |";
-      for (const auto& [form, ts] : cols)
-        for (const DiscretizationPoint& p : c.discretization)
-          if (p.variant == v && p.form == form && p.Ts == ts)
-            md << " " << Triple(results[p.run]) << " |";
-      md << "\n";
-    }
-    md << "\n";
-  }
-
-  md << "## Metric definitions\n\n"
-     << "- **max |e|**: max over t_k ≥ steady_start of |r − η| (the paper's periodic tracking "
-        "error, Table 3).\n"
-     << "- **RMS e**, **IAE** (Ts Σ_{k<K} |e_k|), **effort** (Ts Σ_{k<K} τ_k²): over the whole "
-        "run, as in `usvtune simulate --summary`.\n"
-     << "- **RMS(f̂ − f)**: over the steady window; f = η̈ − b0·U is the true total "
-        "disturbance, from the plant's own derivatives at t_k with τ_k applied, in the "
-        "earth-frame channel units of f̂.\n"
-     << "- **RMS(Δτ/Ts)**: sqrt of the mean over k = 1 … K of ((τ_k − τ_k−1)/Ts)², body frame.\n"
-     << "- **noise gain**: the std of p̂ − p over the steady window divided by the "
-        "channel's measurement noise σ (1 = the raw measurement's noise); it counts the whole "
-        "estimation error, so a periodic error the disturbance leaves in p̂ adds to it; "
-        "undefined without noise.\n"
-     << "- **peak |τ|**: max |τ_k| over t_k ≤ 1 s, which shows observer peaking.\n";
+  WriteReportIntro(c, timing, md);
+  for (const BenchScenarioInfo& s : c.scenarios) WriteScenarioSection(c, s, results, md);
+  if (!c.harmonic_variants.empty()) WriteHarmonicSection(c, results, md);
+  if (!c.omega0_sweep.empty()) WriteSweepSection(c, results, md);
+  if (!c.discretization.empty()) WriteDiscretizationSection(c, results, md);
+  WriteMetricDefinitions(md);
   return md.str();
 }
 
