@@ -35,8 +35,6 @@ json ToJson(const std::array<double, 3>& v) {
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
 
-std::string Quoted(std::string_view s) { return std::string("\"").append(s).append("\""); }
-
 bool Contains(Keys keys, std::string_view key) {
   return std::find(keys.begin(), keys.end(), key) != keys.end();
 }
@@ -98,15 +96,15 @@ constexpr long long kMaxComponents = 100000;
 constexpr std::array<std::string_view, 7> kSimKeys = {
     "T", "Ts", "substeps", "error_bound", "velocity_bound", "initial_state", "steady_start"};
 
-// `t`, the table's "t" column, must increase strictly: the time base of
-// both the open-loop input_csv and the csv reference.
+// `t`, the table's "t" column, is the time base of both the open-loop
+// input_csv and the csv reference. The rule is the core's
+// (FirstNonIncreasing); the reader only knows the file line to name.
 void CheckStrictlyIncreasing(const CsvTable& table, const std::vector<double>& t) {
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (!(t[i] > t[i - 1]))
-      throw CsvError(table.source() + ":" + std::to_string(table.line(i)) +
-                     ": t = " + JsonReader::ShowNumber(t[i]) +
-                     " is not greater than the previous t = " + JsonReader::ShowNumber(t[i - 1]) +
-                     " (t must be strictly increasing)");
+  if (const std::optional<std::size_t> i = FirstNonIncreasing(t))
+    throw CsvError(table.source() + ":" + std::to_string(table.line(*i)) +
+                   ": t = " + JsonReader::ShowNumber(t[*i]) +
+                   " is not greater than the previous t = " + JsonReader::ShowNumber(t[*i - 1]) +
+                   " (t must be strictly increasing)");
 }
 
 // A key that belongs to another variant of the same object (another
@@ -122,6 +120,81 @@ std::function<std::optional<std::string>(std::string_view)> MisplacedKey(
                " (it takes: " + JoinNames(variants[chosen]) + ")";
     return std::nullopt;
   };
+}
+
+// Reads the keys of one object (a disturbance) and records each value,
+// given or default, in the object's resolved form.
+struct ResolvingReader {
+  const JsonReader& r;
+  const JsonNode& node;
+  json& resolved;
+
+  Eigen::Vector3d Vector3(std::string_view key, const Eigen::Vector3d& fallback, Bound bound,
+                          bool scalar_ok) const {
+    const Eigen::Vector3d x = r.Vector3(r.Child(node, key), fallback, bound, scalar_ok);
+    resolved[std::string(key)] = ToJson(x);
+    return x;
+  }
+  double Number(std::string_view key, double fallback, Bound bound) const {
+    const double x = r.Number(r.Child(node, key), fallback, bound);
+    resolved[std::string(key)] = x;
+    return x;
+  }
+};
+
+BiasDisturbance ReadBias(const ResolvingReader& f) {
+  f.r.Require(f.node, "value");
+  return BiasDisturbance{f.Vector3("value", Eigen::Vector3d::Zero(), Bound::kAny, false)};
+}
+
+SinusoidDisturbance ReadSinusoid(const ResolvingReader& f) {
+  f.r.Require(f.node, "amplitude");
+  SinusoidDisturbance s;
+  s.amplitude = f.Vector3("amplitude", Eigen::Vector3d::Zero(), Bound::kAny, false);
+  s.omega = f.Vector3("omega", s.omega, Bound::kPositive, true);
+  s.phase = f.Vector3("phase", s.phase, Bound::kAny, true);
+  return s;
+}
+
+PolynomialDisturbance ReadPolynomial(const ResolvingReader& f) {
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  PolynomialDisturbance p;
+  p.d0 = f.Vector3("d0", zero, Bound::kAny, false);
+  p.d1 = f.Vector3("d1", zero, Bound::kAny, false);
+  p.d2 = f.Vector3("d2", zero, Bound::kAny, false);
+  return p;
+}
+
+WindOptions ReadWind(const ResolvingReader& f) {
+  WindOptions w;
+  w.speed_m_s = f.Number("speed", w.speed_m_s, Bound::kNonNegative);
+  w.direction_rad = f.Number("direction", w.direction_rad, Bound::kAny);
+  w.rho_air = f.Number("rho", w.rho_air, Bound::kPositive);
+  w.cx = f.Number("cx", w.cx, Bound::kNonNegative);
+  w.cy = f.Number("cy", w.cy, Bound::kNonNegative);
+  w.cn = f.Number("cn", w.cn, Bound::kNonNegative);
+  w.length_m = f.Number("length", w.length_m, Bound::kPositive);
+  w.frontal_area_m2 = f.Number("frontal_area", w.frontal_area_m2, Bound::kPositive);
+  w.lateral_area_m2 = f.Number("lateral_area", w.lateral_area_m2, Bound::kPositive);
+  return w;
+}
+
+WaveOptions ReadWaves(const ResolvingReader& f) {
+  WaveOptions w;
+  w.hs_m = f.Number("hs", w.hs_m, Bound::kNonNegative);
+  w.tp_s = f.Number("tp", w.tp_s, Bound::kPositive);
+  w.gamma = f.Number("gamma", w.gamma, Bound::kPositive);
+  // γ < 1 would carve a dip at the peak: not a JONSWAP spectrum.
+  if (w.gamma < 1.0)
+    f.r.Fail(f.node.path.Key("gamma"), JsonReader::Show(f.resolved["gamma"]) + " must be >= 1");
+  w.direction_rad = f.Number("direction", w.direction_rad, Bound::kAny);
+  w.gain = f.Vector3("gain", w.gain, Bound::kAny, false);
+  w.components = static_cast<int>(
+      f.r.Integer(f.r.Child(f.node, "components"), w.components, 1, kMaxComponents));
+  f.resolved["components"] = w.components;
+  w.seed = f.r.Seed(f.r.Child(f.node, "seed"), w.seed);
+  f.resolved["seed"] = w.seed;
+  return w;
 }
 
 class ConfigReader {
@@ -151,51 +224,17 @@ class ConfigReader {
     r_.CheckKeys(node, kVesselKeys);
     const int preset = r_.Choice(r_.Child(node, "preset"), kPresets, 0);
     HullParams nominal = *HullPreset(kPresets[preset]);
-
     // A hull.json from `usvtune identify`: its "params" replace the preset's
     // coefficients, and explicit `params` keys override them in turn.
     const JsonNode params_file = r_.Child(node, "params_file");
-    if (params_file.present()) {
-      const fs::path file = FilePath(params_file);
-      try {
-        out_.input_files.push_back({"the vessel.params_file", file.string()});
-        const json hull = ParseJsonStrict(ReadConfigFileText(file.string(), "hull"), file.string());
-        const JsonReader h(file.string());
-        const JsonNode root = h.Root(hull);
-        h.ExpectObject(root, "an object (a hull.json written by usvtune identify)");
-        h.Require(root, "params");
-        const JsonNode hp = h.Child(root, "params");
-        h.ExpectObject(hp, "an object of hull coefficients (m11, …, Nrr)");
-        h.CheckKeys(hp, HullParams::kNames);
-        for (int i = 0; i < HullParams::kSize; ++i)
-          nominal[i] = h.Number(h.Child(hp, HullParams::kNames[i]), nominal[i], Bound::kPositive);
-      } catch (const ConfigError& e) {
-        r_.Fail(params_file.path, e.what());
-      }
-    }
-
+    if (params_file.present()) ReadHullFile(params_file, &nominal);
     const JsonNode params = r_.Child(node, "params");
     r_.ExpectObject(params, "an object of hull coefficients (m11, …, Nrr)");
     r_.CheckKeys(params, HullParams::kNames);
     for (int i = 0; i < HullParams::kSize; ++i)
       nominal[i] = r_.Number(r_.Child(params, HullParams::kNames[i]), nominal[i], Bound::kPositive);
-
-    // The plant is the nominal vessel with its true parameters scaled
-    // (equations.md §2.6, model uncertainty); a single number scales the masses, as
-    // the paper's "m = m + 0.2 m" does.
-    std::array<double, HullParams::kSize> factor;
-    factor.fill(1.0);
-    const JsonNode scale = r_.Child(node, "plant_scale");
-    if (scale.present() && scale.value->is_number()) {
-      const double s = r_.Number(scale, 1.0, Bound::kPositive);
-      factor[0] = factor[1] = factor[2] = s;
-    } else if (scale.present()) {
-      r_.ExpectObject(
-          scale, "a number > 0 (scaling m11, m22, m33) or an object of per-coefficient factors");
-      r_.CheckKeys(scale, HullParams::kNames);
-      for (int i = 0; i < HullParams::kSize; ++i)
-        factor[i] = r_.Number(r_.Child(scale, HullParams::kNames[i]), 1.0, Bound::kPositive);
-    }
+    const std::array<double, HullParams::kSize> factor =
+        ReadPlantScale(r_.Child(node, "plant_scale"));
     HullParams plant = nominal;
     for (int i = 0; i < HullParams::kSize; ++i) plant[i] = nominal[i] * factor[i];
 
@@ -210,89 +249,83 @@ class ConfigReader {
     }
   }
 
+  // The "params" of a hull.json over `nominal`; a problem in that file is
+  // reported at vessel.params_file.
+  void ReadHullFile(const JsonNode& params_file, HullParams* nominal) {
+    const fs::path file = FilePath(params_file);
+    try {
+      out_.input_files.push_back({"the vessel.params_file", file.string()});
+      const json hull = ParseJsonStrict(ReadConfigFileText(file.string(), "hull"), file.string());
+      const JsonReader h(file.string());
+      const JsonNode root = h.Root(hull);
+      h.ExpectObject(root, "an object (a hull.json written by usvtune identify)");
+      h.Require(root, "params");
+      const JsonNode hp = h.Child(root, "params");
+      h.ExpectObject(hp, "an object of hull coefficients (m11, …, Nrr)");
+      h.CheckKeys(hp, HullParams::kNames);
+      for (int i = 0; i < HullParams::kSize; ++i)
+        (*nominal)[i] =
+            h.Number(h.Child(hp, HullParams::kNames[i]), (*nominal)[i], Bound::kPositive);
+    } catch (const ConfigError& e) {
+      r_.Fail(params_file.path, e.what());
+    }
+  }
+
+  // The plant is the nominal vessel with its true parameters scaled
+  // (equations.md §2.6, model uncertainty); a single number scales the masses, as
+  // the paper's "m = m + 0.2 m" does.
+  std::array<double, HullParams::kSize> ReadPlantScale(const JsonNode& scale) const {
+    std::array<double, HullParams::kSize> factor;
+    factor.fill(1.0);
+    if (scale.present() && scale.value->is_number()) {
+      const double s = r_.Number(scale, 1.0, Bound::kPositive);
+      factor[0] = factor[1] = factor[2] = s;
+    } else if (scale.present()) {
+      r_.ExpectObject(
+          scale, "a number > 0 (scaling m11, m22, m33) or an object of per-coefficient factors");
+      r_.CheckKeys(scale, HullParams::kNames);
+      for (int i = 0; i < HullParams::kSize; ++i)
+        factor[i] = r_.Number(r_.Child(scale, HullParams::kNames[i]), 1.0, Bound::kPositive);
+    }
+    return factor;
+  }
+
   void ReadDisturbances(const JsonNode& node) {
     r_.ExpectArray(node, "an array of disturbance objects");
     json& list = out_.resolved["disturbance"] = json::array();
     if (!node.present()) return;
-    for (std::size_t i = 0; i < node.value->size(); ++i) {
-      const JsonNode d{&(*node.value)[i], node.path.Index(i)};
-      if (!d.value->is_object()) r_.Fail(d.path, JsonReader::Show(*d.value) + " must be an object");
-      r_.Require(d, "type");
-      const int type = r_.Choice(r_.Child(d, "type"), kDisturbanceTypes, 0);
-      r_.CheckKeys(d, kDisturbanceKeys[type],
-                   MisplacedKey(kDisturbanceKeys, kDisturbanceTypes, type, "a disturbance"));
-      json resolved = {{"type", kDisturbanceTypes[type]}};
-      const auto vec = [&](std::string_view key, const Eigen::Vector3d& fallback, Bound bound,
-                           bool scalar_ok) {
-        const Eigen::Vector3d x = r_.Vector3(r_.Child(d, key), fallback, bound, scalar_ok);
-        resolved[std::string(key)] = ToJson(x);
-        return x;
-      };
-      const auto num = [&](std::string_view key, double fallback, Bound bound) {
-        const double x = r_.Number(r_.Child(d, key), fallback, bound);
-        resolved[std::string(key)] = x;
-        return x;
-      };
-      const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-      switch (type) {
-        case 0: {
-          r_.Require(d, "value");
-          out_.scenario.disturbances.push_back(
-              BiasDisturbance{vec("value", zero, Bound::kAny, false)});
-          break;
-        }
-        case 1: {
-          r_.Require(d, "amplitude");
-          SinusoidDisturbance s;
-          s.amplitude = vec("amplitude", zero, Bound::kAny, false);
-          s.omega = vec("omega", s.omega, Bound::kPositive, true);
-          s.phase = vec("phase", s.phase, Bound::kAny, true);
-          out_.scenario.disturbances.push_back(s);
-          break;
-        }
-        case 2: {
-          PolynomialDisturbance p;
-          p.d0 = vec("d0", zero, Bound::kAny, false);
-          p.d1 = vec("d1", zero, Bound::kAny, false);
-          p.d2 = vec("d2", zero, Bound::kAny, false);
-          out_.scenario.disturbances.push_back(p);
-          break;
-        }
-        case 3: {
-          WindOptions w;
-          w.speed_m_s = num("speed", w.speed_m_s, Bound::kNonNegative);
-          w.direction_rad = num("direction", w.direction_rad, Bound::kAny);
-          w.rho_air = num("rho", w.rho_air, Bound::kPositive);
-          w.cx = num("cx", w.cx, Bound::kNonNegative);
-          w.cy = num("cy", w.cy, Bound::kNonNegative);
-          w.cn = num("cn", w.cn, Bound::kNonNegative);
-          w.length_m = num("length", w.length_m, Bound::kPositive);
-          w.frontal_area_m2 = num("frontal_area", w.frontal_area_m2, Bound::kPositive);
-          w.lateral_area_m2 = num("lateral_area", w.lateral_area_m2, Bound::kPositive);
-          out_.scenario.disturbances.push_back(w);
-          break;
-        }
-        case 4: {
-          WaveOptions w;
-          w.hs_m = num("hs", w.hs_m, Bound::kNonNegative);
-          w.tp_s = num("tp", w.tp_s, Bound::kPositive);
-          w.gamma = num("gamma", w.gamma, Bound::kPositive);
-          // γ < 1 would carve a dip at the peak: not a JONSWAP spectrum.
-          if (w.gamma < 1.0)
-            r_.Fail(d.path.Key("gamma"), JsonReader::Show(resolved["gamma"]) + " must be >= 1");
-          w.direction_rad = num("direction", w.direction_rad, Bound::kAny);
-          w.gain = vec("gain", w.gain, Bound::kAny, false);
-          w.components = static_cast<int>(
-              r_.Integer(r_.Child(d, "components"), w.components, 1, kMaxComponents));
-          resolved["components"] = w.components;
-          w.seed = r_.Seed(r_.Child(d, "seed"), w.seed);
-          resolved["seed"] = w.seed;
-          out_.scenario.disturbances.push_back(w);
-          break;
-        }
-      }
-      list.push_back(std::move(resolved));
+    for (std::size_t i = 0; i < node.value->size(); ++i)
+      list.push_back(ReadDisturbance({&(*node.value)[i], node.path.Index(i)}));
+  }
+
+  // One disturbance object, added to the scenario; returns it resolved.
+  json ReadDisturbance(const JsonNode& d) {
+    if (!d.value->is_object()) r_.Fail(d.path, JsonReader::Show(*d.value) + " must be an object");
+    r_.Require(d, "type");
+    const int type = r_.Choice(r_.Child(d, "type"), kDisturbanceTypes, 0);
+    r_.CheckKeys(d, kDisturbanceKeys[type],
+                 MisplacedKey(kDisturbanceKeys, kDisturbanceTypes, type, "a disturbance"));
+    json resolved = {{"type", kDisturbanceTypes[type]}};
+    const ResolvingReader f{r_, d, resolved};
+    std::vector<DisturbanceTerm>& list = out_.scenario.disturbances;
+    switch (type) {
+      case 0:
+        list.push_back(ReadBias(f));
+        break;
+      case 1:
+        list.push_back(ReadSinusoid(f));
+        break;
+      case 2:
+        list.push_back(ReadPolynomial(f));
+        break;
+      case 3:
+        list.push_back(ReadWind(f));
+        break;
+      case 4:
+        list.push_back(ReadWaves(f));
+        break;
     }
+    return resolved;
   }
 
   void ReadNoise(const JsonNode& node) {
@@ -387,7 +420,6 @@ class ConfigReader {
 
   void ReadAdrc(const JsonNode& node) {
     AdrcOptions& a = out_.scenario.controller.adrc;
-    json& out = out_.resolved["controller"] = {{"type", "adrc"}};
     a.observer = static_cast<ObserverKind>(
         r_.Choice(r_.Child(node, "observer"), kObservers, static_cast<int>(a.observer)));
     // geso_order and omegad are read (and checked) whatever the observer,
@@ -413,19 +445,28 @@ class ConfigReader {
       a.tau_max = r_.Vector3(tau_max, Eigen::Vector3d::Zero(), Bound::kPositive, true);
     a.b0 = r_.Number(r_.Child(node, "b0"), a.b0, Bound::kPositive);
 
-    // The runtime is compiled for at most kMaxObserverStates states; say
-    // which key pushed the observer past it.
+    CheckObserverStates(a, order.path, omegad.path);
+    out_.resolved["controller"] = ResolvedAdrc(a);
+  }
+
+  // The runtime is compiled for at most kMaxObserverStates states; say
+  // which key pushed the observer past it.
+  void CheckObserverStates(const AdrcOptions& a, const JsonPath& order,
+                           const JsonPath& omegad) const {
     const int states = StateCount(a.ChannelSpec(0));
     if (states > kMaxObserverStates) {
       const bool poly = IsPolynomialVariant(a.observer);
-      const JsonPath where = poly ? order.path : omegad.path;
+      const JsonPath where = poly ? order : omegad;
       r_.Fail(where,
               std::string(poly ? "geso_order " + std::to_string(a.geso_order)
                                : std::to_string(a.omegad[0].size()) + " frequencies per channel") +
                   " give " + ObserverName(a.observer) + " " + std::to_string(states) +
                   " states; at most " + std::to_string(kMaxObserverStates) + " are supported");
     }
+  }
 
+  static json ResolvedAdrc(const AdrcOptions& a) {
+    json out = {{"type", "adrc"}};
     out["observer"] = kObservers[static_cast<int>(a.observer)];
     out["geso_order"] = a.geso_order;
     out["omega0"] = ToJson(a.omega0);
@@ -437,6 +478,7 @@ class ConfigReader {
     out["feedforward"] = a.feedforward;
     out["tau_max"] = a.tau_max ? ToJson(*a.tau_max) : json(nullptr);
     out["b0"] = a.b0;
+    return out;
   }
 
   // omegad: a number (one frequency, all channels); an array of 3 numbers

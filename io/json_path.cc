@@ -41,6 +41,8 @@ std::string EscapeControl(std::string_view text) {
   return out;
 }
 
+std::string Quoted(std::string_view s) { return std::string("\"").append(s).append("\""); }
+
 ConfigError ConfigError::At(std::string_view source, const JsonPath& path, std::string_view what) {
   std::string msg(source);
   msg += ": ";

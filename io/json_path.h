@@ -41,6 +41,10 @@ class JsonPath {
 // JSON escape (\n, \t, \u0000, …); other bytes unchanged.
 std::string EscapeControl(std::string_view text);
 
+// `s` between double quotes, as messages show a user's name or label (not
+// JSON-escaped: ConfigError escapes control characters for the whole line).
+std::string Quoted(std::string_view s);
+
 // A problem with user-supplied configuration: bad JSON, a bad key or
 // value, a bad --set, or an input file the config refers to. The CLI maps
 // it to exit status 2.

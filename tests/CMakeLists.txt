@@ -38,6 +38,7 @@ usvtune_test(bench_true_disturbance_test LINKS usvtune_sim)
 usvtune_test(conformance_test LINKS usvtune_sim)
 usvtune_test(rk4_test LINKS usvtune_sim)
 usvtune_test(run_metrics_test LINKS usvtune_sim)
+usvtune_test(scenario_test LINKS usvtune_sim)
 # analysis, optimizers
 usvtune_test(bench_metrics_test LINKS usvtune_analysis)
 usvtune_test(cost_penalty_test LINKS usvtune_analysis)

@@ -699,6 +699,17 @@ TEST(ConfigOverrides, MalformedAssignment) {
 
 // ---- small pieces ----------------------------------------------------------------------
 
+TEST(Quoted, WrapsTheTextUnchangedInDoubleQuotes) {
+  // Messages quote names as given; escaping is ConfigError's, for the line.
+  for (const std::string s : {"", "LESO", "a \"b\" c", "x,y/z"}) {
+    const std::string q = Quoted(s);
+    ASSERT_EQ(q.size(), s.size() + 2) << q;
+    EXPECT_EQ(q.front(), '"');
+    EXPECT_EQ(q.back(), '"');
+    EXPECT_EQ(q.substr(1, s.size()), s);
+  }
+}
+
 TEST(ClosestMatch, EditDistanceCountsTranspositionsAsOne) {
   EXPECT_EQ(EditDistance("omgea0", "omega0"), 1);
   EXPECT_EQ(EditDistance("controler", "controller"), 1);

@@ -33,6 +33,12 @@ const char* kChannel[3] = {"x", "y", "psi"};
 
 }  // namespace
 
+std::optional<std::size_t> FirstNonIncreasing(std::span<const double> t) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] > t[i - 1])) return i;
+  return std::nullopt;
+}
+
 long SimOptions::steps() const { return std::lround(T / Ts); }
 
 bool SimOptions::IsValid(std::string* error) const {
@@ -131,10 +137,9 @@ bool Scenario::IsValid(std::string* error) const {
   } else if (const auto& sch = controller.open_loop.schedule) {
     if (sch->t.size() != sch->tau_b.size() || sch->t.empty())
       return Fail(error, "controller.input_csv: needs as many forces as times, and at least one");
-    for (std::size_t i = 1; i < sch->t.size(); ++i)
-      if (!(sch->t[i] > sch->t[i - 1]))
-        return Fail(error,
-                    "controller.input_csv: t must increase strictly (row " + Str(i + 1) + ")");
+    if (const std::optional<std::size_t> i = FirstNonIncreasing(sch->t))
+      return Fail(error,
+                  "controller.input_csv: t must increase strictly (row " + Str(*i + 1) + ")");
   } else {
     std::string why;
     if (!controller.open_loop.excitation.IsValid(&why))

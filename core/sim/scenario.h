@@ -5,9 +5,11 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,6 +77,12 @@ struct ControllerOptions {
   AdrcOptions adrc;
   OpenLoopOptions open_loop;
 };
+
+// The first i with t[i] not greater than t[i - 1], if any. A time base (an
+// input schedule, a reference table) must increase strictly; the one test
+// of that rule, for the scenario's check and for the reader that can name
+// the file line.
+std::optional<std::size_t> FirstNonIncreasing(std::span<const double> t);
 
 struct Scenario {
   HullParams nominal = PaperHull();  // the controller's model M̂

@@ -73,8 +73,6 @@ fs::path AnchorOf(std::span<const PathAnchor> anchors, const JsonPath& key, fs::
   return fallback;
 }
 
-std::string Quoted(std::string_view s) { return std::string("\"").append(s).append("\""); }
-
 class BenchReader {
  public:
   // `command_line` anchors the paths that --set wrote into the bench
@@ -95,11 +93,7 @@ class BenchReader {
     BenchConfig out;
     out.source = source_;
     r_.Choice(r_.Child(root, "gains"), kGainModes, 0);
-    if (tuned_) {
-      out.gains = tuned_->source;
-    } else {
-      out.gains = "shared";
-    }
+    out.gains = tuned_ ? tuned_->source : "shared";
     out.threads = static_cast<int>(r_.Integer(r_.Child(root, "threads"), 0, 0, kMaxThreads));
 
     r_.Require(root, "base");
@@ -107,69 +101,15 @@ class BenchReader {
     const JsonNode variants_node = r_.Child(root, "variants");
     const std::vector<VariantDef> variants =
         variants_node.present() ? ReadVariants(variants_node) : DefaultVariants();
-
-    r_.Require(root, "scenarios");
-    const JsonNode list = r_.Child(root, "scenarios");
-    r_.ExpectArray(list, "an array of scenario objects");
-    if (list.value->empty()) r_.Fail(list.path, "needs at least one scenario");
-    std::vector<ScenarioDef> scenarios;
-    for (std::size_t i = 0; i < list.value->size(); ++i) {
-      const JsonNode s{&(*list.value)[i], list.path.Index(i)};
-      if (!s.value->is_object()) r_.Fail(s.path, JsonReader::Show(*s.value) + " must be an object");
-      r_.CheckKeys(s, kScenarioKeys);
-      r_.Require(s, "name");
-      ScenarioDef def;
-      def.name = r_.String(r_.Child(s, "name"), "");
-      CheckLabel(r_.Child(s, "name"), def.name);
-      for (const ScenarioDef& other : scenarios)
-        if (other.name == def.name)
-          r_.Fail(s.path.Key("name"), Quoted(def.name) + " is used twice");
-      def.document = base;
-      const JsonNode config = r_.Child(s, "config");
-      r_.ExpectObject(config, "an object merged over the base config");
-      if (config.present()) def.document.merge_patch(*config.value);
-      const JsonNode set = r_.Child(s, "set");
-      r_.ExpectArray(set, "an array of \"path=value\" strings");
-      if (set.present())
-        for (std::size_t j = 0; j < set.value->size(); ++j) {
-          const JsonNode a{&(*set.value)[j], set.path.Index(j)};
-          const std::string text = r_.String(a, "");
-          try {
-            ApplyOverride(ParseOverride(text), &def.document);
-          } catch (const ConfigError& e) {
-            r_.Fail(a.path, e.what());
-          }
-        }
-      def.anchors = ScenarioAnchors(config, set);
-      const JsonNode own = r_.Child(s, "variants");
-      def.variants = own.present() ? ReadVariants(own) : variants;
-      scenarios.push_back(std::move(def));
-    }
+    std::vector<ScenarioDef> scenarios = ReadScenarios(root, base, variants);
 
     const JsonNode studies = r_.Child(root, "studies");
     r_.ExpectObject(studies);
     r_.CheckKeys(studies, kStudyKeys);
+    // The harmonic study adds its variants to its scenarios' main matrix.
     const JsonNode harmonic = r_.Child(studies, "harmonic");
     if (harmonic.present()) ReadHarmonic(harmonic, &scenarios, &out);
-
-    // The main matrix, scenario by scenario.
-    for (const ScenarioDef& s : scenarios) {
-      BenchScenarioInfo info;
-      info.name = s.name;
-      info.first_run = out.runs.size();
-      for (const VariantDef& v : s.variants) {
-        out.runs.push_back(MakeRun(s, v, nullptr, ""));
-        out.runs.back().log = true;
-        info.variants.push_back(v.name);
-      }
-      const BenchRun& first = out.runs[info.first_run];
-      info.steady_start = first.steady_start;
-      info.Ts = first.config.sim.Ts;
-      info.noise_std = first.config.noise.std;
-      info.form = first.config.controller.adrc.form;
-      out.scenarios.push_back(std::move(info));
-    }
-
+    AddMainMatrix(scenarios, &out);
     const JsonNode sweep = r_.Child(studies, "omega0_sweep");
     if (sweep.present()) ReadSweep(sweep, scenarios, variants, &out);
     const JsonNode disc = r_.Child(studies, "discretization");
@@ -179,6 +119,77 @@ class BenchReader {
   }
 
  private:
+  std::vector<ScenarioDef> ReadScenarios(const JsonNode& root, const json& base,
+                                         const std::vector<VariantDef>& variants) {
+    r_.Require(root, "scenarios");
+    const JsonNode list = r_.Child(root, "scenarios");
+    r_.ExpectArray(list, "an array of scenario objects");
+    if (list.value->empty()) r_.Fail(list.path, "needs at least one scenario");
+    std::vector<ScenarioDef> scenarios;
+    for (std::size_t i = 0; i < list.value->size(); ++i)
+      scenarios.push_back(
+          ReadScenario({&(*list.value)[i], list.path.Index(i)}, base, variants, scenarios));
+    return scenarios;
+  }
+
+  // One entry of "scenarios": its name, base ⊕ config ⊕ set, and its variants.
+  ScenarioDef ReadScenario(const JsonNode& s, const json& base,
+                           const std::vector<VariantDef>& variants,
+                           const std::vector<ScenarioDef>& before) {
+    if (!s.value->is_object()) r_.Fail(s.path, JsonReader::Show(*s.value) + " must be an object");
+    r_.CheckKeys(s, kScenarioKeys);
+    r_.Require(s, "name");
+    ScenarioDef def;
+    def.name = r_.String(r_.Child(s, "name"), "");
+    CheckLabel(r_.Child(s, "name"), def.name);
+    for (const ScenarioDef& other : before)
+      if (other.name == def.name) r_.Fail(s.path.Key("name"), Quoted(def.name) + " is used twice");
+    def.document = base;
+    const JsonNode config = r_.Child(s, "config");
+    r_.ExpectObject(config, "an object merged over the base config");
+    if (config.present()) def.document.merge_patch(*config.value);
+    const JsonNode set = r_.Child(s, "set");
+    r_.ExpectArray(set, "an array of \"path=value\" strings");
+    if (set.present()) ApplySets(set, &def.document);
+    def.anchors = ScenarioAnchors(config, set);
+    const JsonNode own = r_.Child(s, "variants");
+    def.variants = own.present() ? ReadVariants(own) : variants;
+    return def;
+  }
+
+  // A scenario's "set" entries, applied in order; an error names the entry.
+  void ApplySets(const JsonNode& set, json* document) const {
+    for (std::size_t j = 0; j < set.value->size(); ++j) {
+      const JsonNode a{&(*set.value)[j], set.path.Index(j)};
+      const std::string text = r_.String(a, "");
+      try {
+        ApplyOverride(ParseOverride(text), document);
+      } catch (const ConfigError& e) {
+        r_.Fail(a.path, e.what());
+      }
+    }
+  }
+
+  // The main matrix, scenario by scenario; each run writes its log.
+  void AddMainMatrix(const std::vector<ScenarioDef>& scenarios, BenchConfig* out) {
+    for (const ScenarioDef& s : scenarios) {
+      BenchScenarioInfo info;
+      info.name = s.name;
+      info.first_run = out->runs.size();
+      for (const VariantDef& v : s.variants) {
+        out->runs.push_back(MakeRun(s, v, nullptr, ""));
+        out->runs.back().log = true;
+        info.variants.push_back(v.name);
+      }
+      const BenchRun& first = out->runs[info.first_run];
+      info.steady_start = first.steady_start;
+      info.Ts = first.config.sim.Ts;
+      info.noise_std = first.config.noise.std;
+      info.form = first.config.controller.adrc.form;
+      out->scenarios.push_back(std::move(info));
+    }
+  }
+
   // For each file key: the folder of the file that last wrote it, in merge
   // order: the base (its own file, or the bench file when inline), the
   // scenario's config and set (the bench file), and --set (the working
@@ -388,20 +399,7 @@ class BenchReader {
     json& ctl = doc["controller"];
     if (!ctl.is_object() && !ctl.is_null())
       throw ConfigError(label + ": controller: " + JsonReader::Show(ctl) + " must be an object");
-    if (tuned_) {
-      const auto it = tuned_->by_variant.find(v.observer);
-      if (it == tuned_->by_variant.end()) {
-        std::vector<std::string_view> have;
-        for (const auto& [kind, g] : tuned_->by_variant) have.push_back(ObserverName(kind));
-        throw ConfigError(tuned_->source + ": no tuned gains for " + ObserverName(v.observer) +
-                          " (needed by variant " + Quoted(v.name) + "); the file holds " +
-                          JoinNames(have));
-      }
-      const Gains& g = it->second;
-      ctl["omega0"] = g.omega0;
-      ctl["omegac"] = g.omegac;
-      if (IsHarmonicVariant(v.observer)) ctl["omegad"] = g.omegad;
-    }
+    if (tuned_) ApplyTunedGains(v, &ctl);
     ctl["observer"] = ObserverName(v.observer);
     ctl.merge_patch(v.controller);
     if (study) {
@@ -414,8 +412,39 @@ class BenchReader {
     if (Writes(json{{"controller", v.controller}}, "controller", "input_csv"))
       anchors.push_back({KeyPath("controller", "input_csv"), base_dir_});
     const LoadedConfig cfg = ReadConfig(doc, label, base_dir_, anchors);
-    // ReadConfig resolves these paths as FilePath does; the hull file is
-    // not part of the resolved config, so it is resolved here the same way.
+    AddRunInputs(doc, anchors, cfg.resolved);
+    if (cfg.scenario.controller.type != ControllerOptions::Type::kAdrc)
+      throw ConfigError(label +
+                        ": controller.type: the bench compares observers; it needs \"adrc\"");
+    BenchRun run;
+    run.scenario = s.name;
+    run.variant = v.name;
+    run.config = cfg.scenario;
+    run.steady_start = cfg.steady_start;
+    return run;
+  }
+
+  // The variant's tuned ω0, ωc (and ωd for a harmonic observer) into the
+  // run's controller.
+  void ApplyTunedGains(const VariantDef& v, json* ctl) const {
+    const auto it = tuned_->by_variant.find(v.observer);
+    if (it == tuned_->by_variant.end()) {
+      std::vector<std::string_view> have;
+      for (const auto& [kind, g] : tuned_->by_variant) have.push_back(ObserverName(kind));
+      throw ConfigError(tuned_->source + ": no tuned gains for " + ObserverName(v.observer) +
+                        " (needed by variant " + Quoted(v.name) + "); the file holds " +
+                        JoinNames(have));
+    }
+    const Gains& g = it->second;
+    (*ctl)["omega0"] = g.omega0;
+    (*ctl)["omegac"] = g.omegac;
+    if (IsHarmonicVariant(v.observer)) (*ctl)["omegad"] = g.omegad;
+  }
+
+  // The files a run reads. ReadConfig resolves these paths as FilePath
+  // does; the hull file is not part of the resolved config, so it is
+  // resolved here the same way.
+  void AddRunInputs(const json& doc, std::span<const PathAnchor> anchors, const json& r) {
     const json* hull =
         doc.contains("vessel") && doc["vessel"].is_object() && doc["vessel"].contains("params_file")
             ? &doc["vessel"]["params_file"]
@@ -426,20 +455,10 @@ class BenchReader {
       AddInput("vessel.params_file",
                fs::absolute(given.is_absolute() ? given : dir / given).lexically_normal().string());
     }
-    const json& r = cfg.resolved;
     if (r.contains("controller") && r["controller"].contains("input_csv"))
       AddInput("controller.input_csv", r["controller"]["input_csv"].get<std::string>());
     if (r.contains("reference") && r["reference"].contains("file"))
       AddInput("reference.file", r["reference"]["file"].get<std::string>());
-    if (cfg.scenario.controller.type != ControllerOptions::Type::kAdrc)
-      throw ConfigError(label +
-                        ": controller.type: the bench compares observers; it needs \"adrc\"");
-    BenchRun run;
-    run.scenario = s.name;
-    run.variant = v.name;
-    run.config = cfg.scenario;
-    run.steady_start = cfg.steady_start;
-    return run;
   }
 
   void AddInput(const std::string& role, const std::string& path) {
