@@ -67,7 +67,8 @@ std::vector<Variant> AllVariants() {
 const double kOmega0[] = {2.0, 10.0, 30.0};
 const double kTs[] = {0.001, 0.01, 0.05};
 
-std::string Num(double x) {
+// 0.01 → "0p01": a short label for traces and case names.
+std::string NameNum(double x) {
   std::string s = std::to_string(x);
   s.erase(s.find_last_not_of('0') + 1);
   for (char& c : s)
@@ -87,7 +88,7 @@ TEST_P(ContinuousDesign, CharacteristicPolynomialIsBinomial) {
   const int n = static_cast<int>(m.A.rows());
   ASSERT_EQ(n, StateCount(variant.spec));
   for (double omega0 : kOmega0) {
-    SCOPED_TRACE("ω0=" + Num(omega0));
+    SCOPED_TRACE("ω0=" + NameNum(omega0));
     const VecX<double> L = ContinuousEsoGain<double>(variant.spec, omega0);
     MatX<long double> closed = m.A.cast<long double>();
     closed.col(0) -= L.cast<long double>();  // A − L C with C = e₀ᵀ
@@ -105,7 +106,7 @@ TEST_P(ContinuousDesign, CharacteristicPolynomialIsBinomial) {
 TEST_P(ContinuousDesign, GainAgreesWithLongDouble) {
   const Variant& variant = GetParam();
   for (double omega0 : kOmega0) {
-    SCOPED_TRACE("ω0=" + Num(omega0));
+    SCOPED_TRACE("ω0=" + NameNum(omega0));
     const VecX<double> L = ContinuousEsoGain<double>(variant.spec, omega0);
     const VecX<long double> Ll = ContinuousEsoGain<long double>(variant.spec, omega0);
     constexpr long double kTol = 1e-12L;  // equations.md §8: Ackermann gives ≈ 1e-12 relative
@@ -216,7 +217,7 @@ struct DesignPoint {
   int n;
   long double beta;  // e^{−ω0 Ts}
   std::string Name() const {
-    return "ω0=" + Num(omega0) + " Ts=" + Num(Ts) +
+    return "ω0=" + NameNum(omega0) + " Ts=" + NameNum(Ts) +
            (form == ObserverForm::kCurrent ? " current" : " predictive");
   }
 };
