@@ -106,12 +106,14 @@ TEST(DisturbanceSum, IncludesWindAndWaves) {
   }
 }
 
-TEST(DisturbanceSum, StagePhasorsMatchDirectSinusoids) {
-  // The simulator's RK4 stages read sin/cos of every sinusoid group from
-  // StagePhasors (angle addition by ωh/2 per stage, chained from one step to
-  // the next) instead of calling sin/cos. Each rotation by (cos, sin) of
-  // ωh/2 adds ≤ 2 ε of relative error, so after N chained steps (3N
-  // rotations) the error is ≤ 6 N ε of the amplitude: 1e-12 for N = 1000.
+TEST(DisturbanceSum, AdvancedPhasorsMatchDirectSinusoids) {
+  // The plant stepper reads sin/cos of every sinusoid group from Phasors at
+  // the RK4 stage times t0, t0 + h/2, t0 + h, each advanced from the one
+  // before by angle addition (Advance by FillPhasors at h/2) and chained
+  // from one step to the next, instead of calling sin/cos. Each rotation
+  // adds ≤ 2 ε of relative error, so after N chained steps (2N rotations)
+  // the error is ≤ 4 N ε of the amplitude; 6 N ε leaves room for the
+  // direct evaluation's own rounding: 1.5e-12 for N = 1000.
   SinusoidDisturbance s1;
   s1.amplitude = {3.0, 3.0, 1.0};
   s1.omega = {1.0, 1.0, 1.0};
@@ -121,30 +123,42 @@ TEST(DisturbanceSum, StagePhasorsMatchDirectSinusoids) {
   s2.omega = {7.0, 0.3, 12.0};
   s2.phase = {1.0, 0.0, -0.5};
   const BiasDisturbance bias{{0.0, 0.0, 3.0}};
-  for (bool prepared : {false, true}) {
-    DisturbanceSum d({s1, s2, bias});
-    ASSERT_TRUE(d.phasable());
-    const double h = 0.01;
-    if (prepared) d.PrepareStep(h);  // the cached half-step rotations
-    DisturbanceSum::StagePhasors ph;
+  const DisturbanceSum d({s1, s2, bias});
+  ASSERT_TRUE(d.phasable());
+  for (double h : {0.01, 1.0 / 30.0}) {
+    DisturbanceSum::Phasors half, stage[3];
+    d.FillPhasors(0.5 * h, &half);
     const double amp = 3.0 + 0.5 + 2.0 + 3.0;
     const int steps = 1000;
     const double tol = 6.0 * steps * 2.2e-16 * amp;
     double worst = 0;
     for (int k = 0; k < steps; ++k) {
       const double t0 = 5.0 + k * h;
-      d.FillStagePhasors(t0, h, &ph, k == 0 ? nullptr : &ph);
+      if (k == 0) {
+        d.FillPhasors(t0, &stage[0]);
+      } else {
+        stage[0] = stage[2];
+      }
+      d.Advance(stage[0], half, &stage[1]);
+      d.Advance(stage[1], half, &stage[2]);
       const double stage_t[3] = {t0, t0 + h / 2, t0 + h};
-      for (int stage = 0; stage < 3; ++stage) {
+      for (int i = 0; i < 3; ++i) {
         const Eigen::Vector3d fast =
-            d.Evaluate(stage_t[stage], 1.0, 0.0, Eigen::Vector3d::Zero(), &ph, stage);
-        const Eigen::Vector3d direct = d.Evaluate(stage_t[stage], 0.0, Eigen::Vector3d::Zero());
+            d.Evaluate(stage_t[i], 1.0, 0.0, Eigen::Vector3d::Zero(), &stage[i]);
+        const Eigen::Vector3d direct = d.Evaluate(stage_t[i], 0.0, Eigen::Vector3d::Zero());
         worst = std::max(worst, (fast - direct).cwiseAbs().maxCoeff());
-        ASSERT_LE((fast - direct).cwiseAbs().maxCoeff(), tol) << "step " << k << " stage " << stage;
+        ASSERT_LE((fast - direct).cwiseAbs().maxCoeff(), tol) << "step " << k << " stage " << i;
       }
     }
-    std::printf("phasors (%s): worst |Δτ| over 1000 chained steps %.2e (bound %.2e)\n",
-                prepared ? "prepared" : "unprepared", worst, tol);
+    // Advancing in place (`to` is `from`) is the same operation.
+    DisturbanceSum::Phasors in_place = stage[1];
+    d.Advance(in_place, half, &in_place);
+    for (int g = 0; g < 4; ++g) {  // the groups ω = 1, 7, 0.3, 12
+      EXPECT_EQ(in_place.sin[g], stage[2].sin[g]) << "group " << g;
+      EXPECT_EQ(in_place.cos[g], stage[2].cos[g]) << "group " << g;
+    }
+    std::printf("phasors (h = %.4f): worst |Δτ| over 1000 chained steps %.2e (bound %.2e)\n", h,
+                worst, tol);
   }
 }
 

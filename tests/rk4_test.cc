@@ -11,8 +11,10 @@
 #include <cstdio>
 #include <functional>
 
+#include "core/model/disturbance.h"
 #include "core/model/vessel_model.h"
-#include "core/sim/simulator.h"
+#include "core/sim/plant_stepper.h"
+#include "core/sim/scenario.h"
 
 namespace usvtune {
 namespace {
@@ -128,10 +130,10 @@ TEST(Rk4, FullVesselAgainstFineReference) {
   ExpectFourthOrder("vessel", err(0.04), err(0.02), err(0.01));
 }
 
-TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
-  // Simulator::StepPlant avoids sin/cos in the RK4 stages (phasors for the
+TEST(Rk4, PlantStepperIsRk4OfTheModel) {
+  // PlantStepper avoids sin/cos in the RK4 stages (phasors for the
   // sinusoids, a Taylor rotation for the stage headings, values carried
-  // between steps). It must still be equations.md §2's RK4 on [η, ν] with τ held and
+  // between steps). It must still be equations.md §9.1's RK4 on [η, ν] with τ held and
   // τ_w evaluated at every stage time and state: here against Rk4Step on
   // VesselDerivative and the plain DisturbanceSum evaluation.
   Scenario s;
@@ -157,17 +159,18 @@ TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
   s.sim.T = 20.0;
   for (int substeps : {1, 3}) {
     s.sim.substeps = substeps;
-    const Simulator sim(s);
+    const DisturbanceSum disturbance(s.disturbances);
     const double h = s.sim.Ts / substeps;
     auto reference_step = [&](double t, const Vec6<double>& x, const Vec3<double>& tau) {
       auto f = [&](double ts, const Vec6<double>& xs) {
-        return VesselDerivative<double>(s.plant, xs, Vec3<double>(tau + sim.Disturbance(ts, xs)));
+        const Vec3<double> tau_w = disturbance.Evaluate(ts, xs[2], xs.tail<3>());
+        return VesselDerivative<double>(s.plant, xs, Vec3<double>(tau + tau_w));
       };
       Vec6<double> out = x;
       for (int i = 0; i < substeps; ++i) out = Rk4Step(f, t + i * h, out, h);
       return out;
     };
-    Simulator::TrigCarry carry;
+    PlantStepper stepper(s.plant, disturbance, s.sim.Ts, substeps);
     Vec6<double> x;
     x << 0.0, 10.0, 0.1, 0.5, 0.0, 0.0;
     Vec6<double> x_ref = x;
@@ -176,7 +179,7 @@ TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
       const double t = k * s.sim.Ts;
       // A varying force that turns the vessel (|r| up to ≈ 1 rad/s).
       const Vec3<double> tau(20.0 * std::sin(0.3 * t), 5.0 * std::cos(t), 1.5 * std::sin(0.7 * t));
-      const Vec6<double> next = sim.StepPlant(t, x, tau, &carry);
+      const Vec6<double> next = stepper.Step(t, x, tau);
       // One step from the same state: only the rounding of the shortcuts
       // (≈ 1e-15 relative per evaluation; the carry is refreshed every 32
       // steps) separates the two, times a step's Lipschitz factor ≈ 1.
@@ -189,12 +192,13 @@ TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
     }
     // Over 20 s the two trajectories stay together (damped, not chaotic).
     EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-10 * (1.0 + x_ref.cwiseAbs().maxCoeff()));
-    // Without a carry the step is the same to rounding.
-    const Vec6<double> no_carry = sim.StepPlant(1.0, x, Vec3<double>(1, 2, 3));
+    // A fresh stepper (nothing carried) gives the same step to rounding.
+    const Vec6<double> no_carry =
+        PlantStepper(s.plant, disturbance, s.sim.Ts, substeps).Step(1.0, x, Vec3<double>(1, 2, 3));
     const Vec6<double> want = reference_step(1.0, x, Vec3<double>(1, 2, 3));
     EXPECT_LT((no_carry - want).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + want.cwiseAbs().maxCoeff()));
     std::printf(
-        "StepPlant vs Rk4Step, substeps %d: worst relative step difference %.2e, "
+        "PlantStepper vs Rk4Step, substeps %d: worst relative step difference %.2e, "
         "after 20 s %.2e\n",
         substeps, worst_step, (x - x_ref).cwiseAbs().maxCoeff());
   }

@@ -23,8 +23,7 @@ DisturbanceSum::DisturbanceSum(const std::vector<DisturbanceTerm>& terms) {
               for (SineGroup& g : sines_)
                 if (g.omega == d.omega[i]) group = &g;
               if (group == nullptr) {
-                sines_.push_back(
-                    {d.omega[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 1.0});
+                sines_.push_back({d.omega[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
                 group = &sines_.back();
               }
               group->sin_coeff[i] += d.amplitude[i] * std::cos(d.phase[i]);

@@ -39,15 +39,13 @@ using DisturbanceTerm = std::variant<BiasDisturbance, SinusoidDisturbance, Polyn
 
 class DisturbanceSum {
  public:
-  // Sinusoid groups whose phasors the RK4 stages can share; more groups
-  // than this are evaluated directly.
+  // Sinusoid groups that Phasors can hold; more groups than this are
+  // evaluated directly.
   static constexpr int kMaxPhasedGroups = 8;
 
-  // sin(ω_g t) and cos(ω_g t) of every group at the RK4 stage times
-  // t0, t0 + h/2 and t0 + h of one step; slot 3 holds t0 + h again, kept
-  // apart so that a step can start from the previous step's end in place.
-  struct StagePhasors {
-    std::array<std::array<double, kMaxPhasedGroups>, 4> sin, cos;
+  // sin(ω_g t) and cos(ω_g t) of every sinusoid group g at one time t.
+  struct Phasors {
+    std::array<double, kMaxPhasedGroups> sin, cos;
   };
 
   DisturbanceSum() = default;
@@ -55,13 +53,14 @@ class DisturbanceSum {
 
   // τ_w at time t for heading ψ and body velocity ν.
   Eigen::Vector3d Evaluate(double t, double psi, const Eigen::Vector3d& nu_b) const {
-    return Evaluate(t, std::cos(psi), std::sin(psi), nu_b, nullptr, 0);
+    return Evaluate(t, std::cos(psi), std::sin(psi), nu_b, nullptr);
   }
 
   // Same, with cos ψ, sin ψ given and, when `phasors` is not null, the
-  // sinusoids read from stage `stage` of it instead of calling sin/cos.
+  // sinusoids read from it (which must hold the phasors at t) instead of
+  // calling sin/cos.
   Eigen::Vector3d Evaluate(double t, double cos_psi, double sin_psi, const Eigen::Vector3d& nu_b,
-                           const StagePhasors* phasors, int stage) const {
+                           const Phasors* phasors) const {
     Eigen::Vector3d tau = poly_d0_ + t * (poly_d1_ + t * poly_d2_);
     // A sin(ωt + φ) = (A cos φ) sin ωt + (A sin φ) cos ωt: one sin/cos
     // pair per distinct frequency, however many DOFs and terms share it.
@@ -69,8 +68,8 @@ class DisturbanceSum {
       const SineGroup& grp = sines_[g];
       double sn, cs;
       if (phasors) {
-        sn = phasors->sin[stage][g];
-        cs = phasors->cos[stage][g];
+        sn = phasors->sin[g];
+        cs = phasors->cos[g];
       } else {
         sn = std::sin(grp.omega * t);
         cs = std::cos(grp.omega * t);
@@ -82,50 +81,28 @@ class DisturbanceSum {
     return tau;
   }
 
-  // Whether StagePhasors can hold every group.
+  // Whether Phasors can hold every group.
   bool phasable() const { return sines_.size() <= kMaxPhasedGroups; }
 
-  // Phasors for one RK4 step from t0 of length h: one sin/cos per group at
-  // t0 (or, when `previous` is given, the last stage of the step that ended
-  // at t0), then rotations by ωh/2 (angle addition) for the later stages.
-  void FillStagePhasors(double t0, double h, StagePhasors* out,
-                        const StagePhasors* previous = nullptr) const {
+  // The phasors at time t: one sin/cos per group. At t = Δt they are the
+  // rotation that Advance applies for a time step Δt.
+  void FillPhasors(double t, Phasors* out) const {
     for (std::size_t g = 0; g < sines_.size(); ++g) {
-      const SineGroup& grp = sines_[g];
-      double sn, cs;
-      if (previous) {
-        sn = previous->sin[3][g];
-        cs = previous->cos[3][g];
-      } else {
-        sn = std::sin(grp.omega * t0);
-        cs = std::cos(grp.omega * t0);
-      }
-      double rs, rc;
-      if (h == half_step_cache_h_) {
-        rs = grp.half_sin;
-        rc = grp.half_cos;
-      } else {
-        rs = std::sin(0.5 * grp.omega * h);
-        rc = std::cos(0.5 * grp.omega * h);
-      }
-      for (int stage = 0; stage < 3; ++stage) {
-        out->sin[stage][g] = sn;
-        out->cos[stage][g] = cs;
-        const double s2 = sn * rc + cs * rs;
-        cs = cs * rc - sn * rs;
-        sn = s2;
-      }
-      out->sin[3][g] = out->sin[2][g];
-      out->cos[3][g] = out->cos[2][g];
+      out->sin[g] = std::sin(sines_[g].omega * t);
+      out->cos[g] = std::cos(sines_[g].omega * t);
     }
   }
 
-  // Caches the half-step rotations for steps of length h.
-  void PrepareStep(double h) {
-    half_step_cache_h_ = h;
-    for (SineGroup& g : sines_) {
-      g.half_sin = std::sin(0.5 * g.omega * h);
-      g.half_cos = std::cos(0.5 * g.omega * h);
+  // The phasors at t + Δt from those at t (`from`) and the rotation `by`
+  // (FillPhasors at Δt), by angle addition, sin(a + b) = sin a cos b +
+  // cos a sin b and cos(a + b) = cos a cos b − sin a sin b: exact but for
+  // ≤ 2 ε of rounding per call, and no sin/cos. `to` may be `from`.
+  void Advance(const Phasors& from, const Phasors& by, Phasors* to) const {
+    for (std::size_t g = 0; g < sines_.size(); ++g) {
+      const double sn = from.sin[g], cs = from.cos[g];
+      const double rs = by.sin[g], rc = by.cos[g];
+      to->sin[g] = sn * rc + cs * rs;
+      to->cos[g] = cs * rc - sn * rs;
     }
   }
 
@@ -133,7 +110,6 @@ class DisturbanceSum {
   struct SineGroup {
     double omega;
     Eigen::Vector3d sin_coeff, cos_coeff;
-    double half_sin = 0.0, half_cos = 1.0;
   };
   Eigen::Vector3d poly_d0_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d poly_d1_ = Eigen::Vector3d::Zero();
@@ -141,7 +117,6 @@ class DisturbanceSum {
   std::vector<SineGroup> sines_;
   std::vector<WindOptions> winds_;
   std::vector<WaveTrain> waves_;
-  double half_step_cache_h_ = -1.0;
 };
 
 }  // namespace usvtune

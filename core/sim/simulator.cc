@@ -20,7 +20,6 @@ Simulator::Simulator(const Scenario& scenario) : s_(scenario) {
   std::string error;
   if (!s_.IsValid(&error)) throw std::invalid_argument(error);
   disturbance_ = DisturbanceSum(s_.disturbances);
-  disturbance_.PrepareStep(s_.sim.Ts / s_.sim.substeps);
   if (s_.controller.type != ControllerOptions::Type::kAdrc) return;
   const AdrcOptions& o = s_.controller.adrc;
   for (int i = 0; i < 3; ++i) {

@@ -25,8 +25,8 @@
 #include "core/model/disturbance.h"
 #include "core/model/random.h"
 #include "core/model/reference.h"
-#include "core/model/rk4.h"
 #include "core/model/vessel_model.h"
+#include "core/sim/plant_stepper.h"
 #include "core/sim/scenario.h"
 
 namespace usvtune {
@@ -91,93 +91,12 @@ class Simulator {
   template <typename Sink>
   RunStatus Run(Sink&& sink) const;
 
-  // Trigonometric values carried from one plant step to the next, so that
-  // a step needs no sin/cos call for the heading or the sinusoid
-  // disturbances (JONSWAP waves and wind still evaluate their own): cos/sin
-  // of the heading and the sinusoid phasors where the previous step ended.
-  // Each carried step adds a rounding or two, so they are recomputed exactly every
-  // kRefreshSteps steps: the drift stays within ~1e-14.
-  struct TrigCarry {
-    static constexpr int kRefreshSteps = 32;
-    int age = kRefreshSteps;  // steps since the exact values; ≥ kRefresh: none
-    double t_end = 0.0, psi = 0.0, cos_psi = 1.0, sin_psi = 0.0;
-    DisturbanceSum::StagePhasors phasors;
-    bool valid_for(double t, double heading) const {
-      // k Ts and (k−1) Ts + Ts may differ in the last bit; phasors 1 ulp of
-      // t apart are the same to rounding.
-      return age < kRefreshSteps && heading == psi && std::abs(t - t_end) <= 4e-16 * std::abs(t);
-    }
-  };
-
-  // Plant step over one period with τ held (step 4): `substeps` RK4 steps.
-  //
-  // Trigonometry dominates the step, so an RK4 step calls no sin/cos: the
-  // disturbance sinusoids come from StagePhasors (exact angle addition), and
-  // the stage headings ψ0 + δ from cos ψ0, sin ψ0 rotated by the small δ,
-  // whose sin/cos a short Taylor series gives to full double precision
-  // (truncation below 1e-18 for |δ| < 0.01). `carry` (optional) holds the
-  // values at the end of the previous step.
-  State6 StepPlant(double t, const State6& x, const Eigen::Vector3d& tau_b,
-                   TrigCarry* carry = nullptr) const {
-    const double h = s_.sim.Ts / s_.sim.substeps;
-    const HullParams& p = s_.plant;
-    const bool phased = disturbance_.phasable();
-    TrigCarry local;
-    TrigCarry& c = carry ? *carry : local;
-    DisturbanceSum::StagePhasors& phasors = c.phasors;
-    State6 out = x;
-    for (int i = 0; i < s_.sim.substeps; ++i) {
-      const double t0 = t + i * h;
-      const double psi0 = out[2];
-      const bool reuse = c.valid_for(t0, psi0);
-      if (!reuse) c.age = 0;
-      if (phased) disturbance_.FillStagePhasors(t0, h, &phasors, reuse ? &phasors : nullptr);
-      const double c0 = reuse ? c.cos_psi : std::cos(psi0);
-      const double s0 = reuse ? c.sin_psi : std::sin(psi0);
-      // Rk4Step evaluates f at t0, t0 + h/2, t0 + h/2, t0 + h, in that order.
-      int call = 0;
-      auto f = [&](double ts, const State6& xs) -> State6 {
-        static constexpr int kStageOfCall[4] = {0, 1, 1, 2};
-        double cs, sn;
-        RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
-        const int stage = kStageOfCall[call++ & 3];
-        const Eigen::Vector3d nu = xs.tail<3>();
-        const Eigen::Vector3d tw =
-            disturbance_.Evaluate(ts, cs, sn, nu, phased && stage >= 0 ? &phasors : nullptr, stage);
-        return VesselDerivative<double>(p, cs, sn, nu, tau_b + tw);
-      };
-      out = Rk4Step(f, t0, out, h);
-      ++c.age;
-      c.t_end = t0 + h;
-      c.psi = out[2];
-      RotateHeading(c0, s0, out[2] - psi0, out[2], &c.cos_psi, &c.sin_psi);
-    }
-    return out;
-  }
-
-  // cos and sin of ψ = ψ0 + δ from those of ψ0.
-  static void RotateHeading(double c0, double s0, double delta, double psi, double* c, double* s) {
-    if (delta == 0.0) {
-      *c = c0;
-      *s = s0;
-    } else if (std::abs(delta) < 1e-2) {
-      constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
-      constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
-      const double d2 = delta * delta;
-      const double sd = delta * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42)));
-      const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56)));
-      *c = c0 * cd - s0 * sd;
-      *s = s0 * cd + c0 * sd;
-    } else {
-      *c = std::cos(psi);
-      *s = std::sin(psi);
-    }
-  }
-
+  // τ_w(t, x) as the plant sees it (equations.md §3.1), evaluated directly.
   Eigen::Vector3d Disturbance(double t, const State6& x) const {
     return disturbance_.Evaluate(t, x[2], x.tail<3>());
   }
 
+ private:
   // f = η̈ − b0 U_applied (StepSample::f) at state x under the total force
   // τ + τ_w.
   Eigen::Vector3d TrueDisturbance(const State6& x, const Eigen::Vector3d& tau_total_b,
@@ -187,7 +106,14 @@ class Simulator {
            b0 * u_applied;
   }
 
- private:
+  // Step 1 (equations.md §4.1, (4.1)): y_k = η(t_k) + n_k, the noise drawn
+  // from `rng` when the scenario has any.
+  Eigen::Vector3d Measure(const State6& x, bool noisy, Rng& rng) const {
+    Eigen::Vector3d y = x.head<3>();
+    if (noisy)
+      for (int i = 0; i < 3; ++i) y[i] += s_.noise.std[i] * rng.Normal();
+    return y;
+  }
   template <int N, typename Sink>
   RunStatus RunAdrc(Sink& sink) const;
   template <typename Sink>
@@ -245,7 +171,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
   Rng rng(s_.noise.seed);
 
   EsoBank<N> eso(designs_, PositionIndex(o.observer));
-  TrigCarry trig;
+  PlantStepper plant(s_.plant, disturbance_, Ts, s_.sim.substeps);
   StepSample smp;
   smp.x = s_.sim.initial_state;
   Eigen::Vector3d y_prev = Eigen::Vector3d::Zero(), y_int = Eigen::Vector3d::Zero();
@@ -255,9 +181,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     smp.k = k;
     smp.t = t;
     // 1. Measure.
-    smp.y = smp.x.template head<3>();
-    if (noisy)
-      for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
+    smp.y = Measure(smp.x, noisy, rng);
     if (integral && k > 0) y_int += 0.5 * Ts * (smp.y + y_prev);  // trapezoid, equations.md §8
     const Eigen::Vector3d& y_obs = integral ? y_int : smp.y;
     // 2. Measurement update.
@@ -277,9 +201,10 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
                                    smp.v_hat[i], smp.f_hat[i]);
     }
     // Noise-free, ψ_meas is ψ, whose sin/cos the plant step carried over.
-    const bool carried = trig.valid_for(t, smp.y[2]);
-    const MappedInput in =
-        carried ? mapper.Map(u, trig.cos_psi, trig.sin_psi) : mapper.Map(u, smp.y[2]);
+    double cos_psi, sin_psi;
+    const MappedInput in = plant.CarriedHeading(t, smp.y[2], &cos_psi, &sin_psi)
+                               ? mapper.Map(u, cos_psi, sin_psi)
+                               : mapper.Map(u, smp.y[2]);
     smp.tau_b = in.tau_b;
     smp.u_applied = in.u_applied;
     using SinkType = std::remove_cvref_t<Sink>;
@@ -297,7 +222,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     }
     if (k == K) break;
     // 4. Plant over [t_k, t_k+1).
-    smp.x = StepPlant(t, smp.x, smp.tau_b, &trig);
+    smp.x = plant.Step(t, smp.x, smp.tau_b);
     // 5. Time update.
     eso.Advance(smp.u_applied, y_obs);
     y_prev = smp.y;
@@ -318,14 +243,12 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
   StepSample smp;
   smp.x = s_.sim.initial_state;
   RunStatus status;
-  TrigCarry trig;
+  PlantStepper plant(s_.plant, disturbance_, Ts, s_.sim.substeps);
   for (long k = 0; k <= K; ++k) {
     const double t = static_cast<double>(k) * Ts;
     smp.k = k;
     smp.t = t;
-    smp.y = smp.x.template head<3>();
-    if (noisy)
-      for (int i = 0; i < 3; ++i) smp.y[i] += s_.noise.std[i] * rng.Normal();
+    smp.y = Measure(smp.x, noisy, rng);
     smp.ref = reference.Evaluate(t);
     smp.tau_b = input.Evaluate(t);
     using SinkType = std::remove_cvref_t<Sink>;
@@ -345,7 +268,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
       return status;
     }
     if (k == K) break;
-    smp.x = StepPlant(t, smp.x, smp.tau_b, &trig);
+    smp.x = plant.Step(t, smp.x, smp.tau_b);
   }
   return status;
 }

@@ -1,0 +1,140 @@
+// The plant over one controller period with τ held (equations.md §9.1):
+// `substeps` classic RK4 steps (9.1) of h = Ts / substeps on x = [η; ν],
+// with the right-hand side (9.2),
+//
+//   F(t, x) = [J(ψ) ν;  M⁻¹ (τ_k + τ_w(t, ψ, ν) − C(ν) ν − D(ν) ν)],
+//
+// τ_w evaluated at every stage's time and state (§3.1).
+//
+// Trigonometry dominates the step, so an RK4 step calls no sin/cos
+// (equations.md §3.1 and §9.1, "Code choice"): the disturbance sinusoids
+// come from phasors at the stage times t0, t0 + h/2, t0 + h, advanced by
+// exact angle addition, and the stage headings ψ0 + δ from cos ψ0, sin ψ0
+// rotated by the small δ, whose sin/cos a short Taylor series gives to full
+// double precision (truncation below 1e-18 for |δ| < 0.01). The values where
+// a step ends start the next one; since each carried step adds a rounding
+// or two, they are recomputed exactly every kRefreshSteps steps, so the
+// drift stays within ~1e-14.
+//
+// One PlantStepper serves one run: it lives on the stack of the run loop,
+// holds references to the hull and the disturbance (which must outlive it),
+// and allocates nothing and makes no virtual call.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "core/model/disturbance.h"
+#include "core/model/rk4.h"
+#include "core/model/vessel_model.h"
+
+namespace usvtune {
+
+class PlantStepper {
+ public:
+  using State6 = Eigen::Matrix<double, 6, 1>;
+
+  // h = Ts / substeps; substeps ≥ 1 (the scenario checks it).
+  PlantStepper(const HullParams& plant, const DisturbanceSum& disturbance, double Ts, int substeps)
+      : plant_(plant),
+        disturbance_(disturbance),
+        h_(Ts / substeps),
+        substeps_(substeps),
+        phased_(disturbance.phasable()) {
+    if (phased_) disturbance_.FillPhasors(0.5 * h_, &half_step_);
+  }
+
+  // x(t + Ts) from x(t) under τ_b held over [t, t + Ts).
+  State6 Step(double t, const State6& x, const Eigen::Vector3d& tau_b) {
+    State6 out = x;
+    for (int i = 0; i < substeps_; ++i) {
+      const double t0 = t + i * h_;
+      const double psi0 = out[2];
+      const bool reuse = CarriedAt(t0, psi0);
+      if (!reuse) age_ = 0;
+      if (phased_) {
+        // The stage phasors at t0, t0 + h/2, t0 + h: the first is where the
+        // previous step ended, or exact.
+        if (reuse) {
+          stage_[0] = stage_[2];
+        } else {
+          disturbance_.FillPhasors(t0, &stage_[0]);
+        }
+        disturbance_.Advance(stage_[0], half_step_, &stage_[1]);
+        disturbance_.Advance(stage_[1], half_step_, &stage_[2]);
+      }
+      const double c0 = reuse ? cos_psi_ : std::cos(psi0);
+      const double s0 = reuse ? sin_psi_ : std::sin(psi0);
+      // Rk4Step evaluates f at t0, t0 + h/2, t0 + h/2, t0 + h, in that order.
+      int call = 0;
+      auto f = [&](double ts, const State6& xs) -> State6 {
+        static constexpr int kStageOfCall[4] = {0, 1, 1, 2};
+        double cs, sn;
+        RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
+        const int stage = kStageOfCall[call++ & 3];
+        const Eigen::Vector3d nu = xs.tail<3>();
+        const Eigen::Vector3d tw =
+            disturbance_.Evaluate(ts, cs, sn, nu, phased_ ? &stage_[stage] : nullptr);
+        return VesselDerivative<double>(plant_, cs, sn, nu, tau_b + tw);
+      };
+      out = Rk4Step(f, t0, out, h_);
+      ++age_;
+      t_end_ = t0 + h_;
+      psi_end_ = out[2];
+      RotateHeading(c0, s0, out[2] - psi0, out[2], &cos_psi_, &sin_psi_);
+    }
+    return out;
+  }
+
+  // cos ψ and sin ψ of the heading ψ at time t, when the last step ended
+  // there with that heading (to rounding, without a sin/cos call); false,
+  // and the outputs untouched, otherwise.
+  bool CarriedHeading(double t, double psi, double* cos_psi, double* sin_psi) const {
+    if (!CarriedAt(t, psi)) return false;
+    *cos_psi = cos_psi_;
+    *sin_psi = sin_psi_;
+    return true;
+  }
+
+ private:
+  static constexpr int kRefreshSteps = 32;
+
+  // Whether the values carried from the last step hold at (t, ψ). k Ts and
+  // (k−1) Ts + Ts may differ in the last bit; phasors 1 ulp of t apart are
+  // the same to rounding.
+  bool CarriedAt(double t, double psi) const {
+    return age_ < kRefreshSteps && psi == psi_end_ && std::abs(t - t_end_) <= 4e-16 * std::abs(t);
+  }
+
+  // cos and sin of ψ = ψ0 + δ from those of ψ0.
+  static void RotateHeading(double c0, double s0, double delta, double psi, double* c, double* s) {
+    if (delta == 0.0) {
+      *c = c0;
+      *s = s0;
+    } else if (std::abs(delta) < 1e-2) {
+      constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
+      constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
+      const double d2 = delta * delta;
+      const double sd = delta * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42)));
+      const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56)));
+      *c = c0 * cd - s0 * sd;
+      *s = s0 * cd + c0 * sd;
+    } else {
+      *c = std::cos(psi);
+      *s = std::sin(psi);
+    }
+  }
+
+  const HullParams& plant_;
+  const DisturbanceSum& disturbance_;
+  double h_;
+  int substeps_;
+  bool phased_;
+  DisturbanceSum::Phasors half_step_;  // the rotation by ω h/2
+  DisturbanceSum::Phasors stage_[3];   // at t0, t0 + h/2, t0 + h of the current step
+  // Where the last step ended; age_ ≥ kRefreshSteps: nothing carried.
+  int age_ = kRefreshSteps;
+  double t_end_ = 0.0, psi_end_ = 0.0, cos_psi_ = 1.0, sin_psi_ = 0.0;
+};
+
+}  // namespace usvtune
