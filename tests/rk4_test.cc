@@ -204,5 +204,55 @@ TEST(Rk4, PlantStepperIsRk4OfTheModel) {
   }
 }
 
+TEST(Rk4, PlantStepperCarriesTheHeadingAndFallsBackBeyondThePhasors) {
+  // Two properties the RK4 comparison above does not reach: the heading's
+  // cos/sin handed on to the input mapping are those of the heading where
+  // the last step ended, and only there; and a disturbance with more
+  // sinusoid groups than Phasors holds (evaluated directly, sin/cos per
+  // stage) is still RK4 of the model.
+  Scenario s;
+  SinusoidDisturbance low, high, more;
+  low.amplitude = high.amplitude = more.amplitude = {1.0, 0.5, 0.2};
+  low.omega = {0.5, 1.0, 1.5};
+  high.omega = {2.0, 2.5, 3.0};
+  more.omega = {3.5, 4.0, 4.5};
+  s.disturbances = {low, high, more};  // nine groups
+  const DisturbanceSum disturbance(s.disturbances);
+  ASSERT_FALSE(disturbance.phasable());
+  const double Ts = 0.05;
+  PlantStepper stepper(s.plant, disturbance, Ts, 1);
+  Vec6<double> x;
+  x << 1.0, 2.0, 0.3, 0.4, 0.1, 0.2;
+  const Vec3<double> tau(5.0, 1.0, 2.0);
+  double c = 2.0, sn = 2.0;
+  EXPECT_FALSE(stepper.CarriedHeading(0.0, x[2], &c, &sn)) << "nothing carried yet";
+  EXPECT_EQ(c, 2.0);  // untouched
+  auto f = [&](double ts, const Vec6<double>& xs) {
+    const Vec3<double> tau_w = disturbance.Evaluate(ts, xs[2], xs.tail<3>());
+    return VesselDerivative<double>(s.plant, xs, Vec3<double>(tau + tau_w));
+  };
+  int carried = 0;
+  for (int k = 0; k < 100; ++k) {
+    const double t = k * Ts;
+    const Vec6<double> next = stepper.Step(t, x, tau);
+    const Vec6<double> want = Rk4Step(f, t, x, Ts);
+    ASSERT_LT((next - want).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + want.cwiseAbs().maxCoeff()))
+        << "step " << k;
+    x = next;
+    // The carried values drift by a rounding or two per step until they are
+    // refreshed (equations.md §9.1): within 1e-14 of the exact ones. They
+    // are withheld only when due for the exact refresh, every 32 steps.
+    const double t_next = (k + 1) * Ts;
+    if (stepper.CarriedHeading(t_next, x[2], &c, &sn)) {
+      ++carried;
+      EXPECT_NEAR(c, std::cos(x[2]), 1e-14) << "step " << k;
+      EXPECT_NEAR(sn, std::sin(x[2]), 1e-14) << "step " << k;
+    }
+    EXPECT_FALSE(stepper.CarriedHeading(t_next + Ts, x[2], &c, &sn)) << "another time";
+    EXPECT_FALSE(stepper.CarriedHeading(t_next, x[2] + 1e-3, &c, &sn)) << "another heading";
+  }
+  EXPECT_GE(carried, 100 - 100 / 32);
+}
+
 }  // namespace
 }  // namespace usvtune
