@@ -11,8 +11,10 @@
 #include <cstdio>
 #include <functional>
 
+#include "core/model/disturbance.h"
 #include "core/model/vessel_model.h"
-#include "core/sim/simulator.h"
+#include "core/sim/plant_stepper.h"
+#include "core/sim/scenario.h"
 
 namespace usvtune {
 namespace {
@@ -128,10 +130,10 @@ TEST(Rk4, FullVesselAgainstFineReference) {
   ExpectFourthOrder("vessel", err(0.04), err(0.02), err(0.01));
 }
 
-TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
-  // Simulator::StepPlant avoids sin/cos in the RK4 stages (phasors for the
+TEST(Rk4, PlantStepperIsRk4OfTheModel) {
+  // PlantStepper avoids sin/cos in the RK4 stages (phasors for the
   // sinusoids, a Taylor rotation for the stage headings, values carried
-  // between steps). It must still be equations.md §2's RK4 on [η, ν] with τ held and
+  // between steps). It must still be equations.md §9.1's RK4 on [η, ν] with τ held and
   // τ_w evaluated at every stage time and state: here against Rk4Step on
   // VesselDerivative and the plain DisturbanceSum evaluation.
   Scenario s;
@@ -157,17 +159,18 @@ TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
   s.sim.T = 20.0;
   for (int substeps : {1, 3}) {
     s.sim.substeps = substeps;
-    const Simulator sim(s);
+    const DisturbanceSum disturbance(s.disturbances);
     const double h = s.sim.Ts / substeps;
     auto reference_step = [&](double t, const Vec6<double>& x, const Vec3<double>& tau) {
       auto f = [&](double ts, const Vec6<double>& xs) {
-        return VesselDerivative<double>(s.plant, xs, Vec3<double>(tau + sim.Disturbance(ts, xs)));
+        const Vec3<double> tau_w = disturbance.Evaluate(ts, xs[2], xs.tail<3>());
+        return VesselDerivative<double>(s.plant, xs, Vec3<double>(tau + tau_w));
       };
       Vec6<double> out = x;
       for (int i = 0; i < substeps; ++i) out = Rk4Step(f, t + i * h, out, h);
       return out;
     };
-    Simulator::TrigCarry carry;
+    PlantStepper stepper(s.plant, disturbance, s.sim.Ts, substeps);
     Vec6<double> x;
     x << 0.0, 10.0, 0.1, 0.5, 0.0, 0.0;
     Vec6<double> x_ref = x;
@@ -176,7 +179,7 @@ TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
       const double t = k * s.sim.Ts;
       // A varying force that turns the vessel (|r| up to ≈ 1 rad/s).
       const Vec3<double> tau(20.0 * std::sin(0.3 * t), 5.0 * std::cos(t), 1.5 * std::sin(0.7 * t));
-      const Vec6<double> next = sim.StepPlant(t, x, tau, &carry);
+      const Vec6<double> next = stepper.Step(t, x, tau);
       // One step from the same state: only the rounding of the shortcuts
       // (≈ 1e-15 relative per evaluation; the carry is refreshed every 32
       // steps) separates the two, times a step's Lipschitz factor ≈ 1.
@@ -189,15 +192,66 @@ TEST(Rk4, SimulatorPlantStepIsRk4OfTheModel) {
     }
     // Over 20 s the two trajectories stay together (damped, not chaotic).
     EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-10 * (1.0 + x_ref.cwiseAbs().maxCoeff()));
-    // Without a carry the step is the same to rounding.
-    const Vec6<double> no_carry = sim.StepPlant(1.0, x, Vec3<double>(1, 2, 3));
+    // A fresh stepper (nothing carried) gives the same step to rounding.
+    const Vec6<double> no_carry =
+        PlantStepper(s.plant, disturbance, s.sim.Ts, substeps).Step(1.0, x, Vec3<double>(1, 2, 3));
     const Vec6<double> want = reference_step(1.0, x, Vec3<double>(1, 2, 3));
     EXPECT_LT((no_carry - want).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + want.cwiseAbs().maxCoeff()));
     std::printf(
-        "StepPlant vs Rk4Step, substeps %d: worst relative step difference %.2e, "
+        "PlantStepper vs Rk4Step, substeps %d: worst relative step difference %.2e, "
         "after 20 s %.2e\n",
         substeps, worst_step, (x - x_ref).cwiseAbs().maxCoeff());
   }
+}
+
+TEST(Rk4, PlantStepperCarriesTheHeadingAndFallsBackBeyondThePhasors) {
+  // Two properties the RK4 comparison above does not reach: the heading's
+  // cos/sin handed on to the input mapping are those of the heading where
+  // the last step ended, and only there; and a disturbance with more
+  // sinusoid groups than Phasors holds (evaluated directly, sin/cos per
+  // stage) is still RK4 of the model.
+  Scenario s;
+  SinusoidDisturbance low, high, more;
+  low.amplitude = high.amplitude = more.amplitude = {1.0, 0.5, 0.2};
+  low.omega = {0.5, 1.0, 1.5};
+  high.omega = {2.0, 2.5, 3.0};
+  more.omega = {3.5, 4.0, 4.5};
+  s.disturbances = {low, high, more};  // nine groups
+  const DisturbanceSum disturbance(s.disturbances);
+  ASSERT_FALSE(disturbance.phasable());
+  const double Ts = 0.05;
+  PlantStepper stepper(s.plant, disturbance, Ts, 1);
+  Vec6<double> x;
+  x << 1.0, 2.0, 0.3, 0.4, 0.1, 0.2;
+  const Vec3<double> tau(5.0, 1.0, 2.0);
+  double c = 2.0, sn = 2.0;
+  EXPECT_FALSE(stepper.CarriedHeading(0.0, x[2], &c, &sn)) << "nothing carried yet";
+  EXPECT_EQ(c, 2.0);  // untouched
+  auto f = [&](double ts, const Vec6<double>& xs) {
+    const Vec3<double> tau_w = disturbance.Evaluate(ts, xs[2], xs.tail<3>());
+    return VesselDerivative<double>(s.plant, xs, Vec3<double>(tau + tau_w));
+  };
+  int carried = 0;
+  for (int k = 0; k < 100; ++k) {
+    const double t = k * Ts;
+    const Vec6<double> next = stepper.Step(t, x, tau);
+    const Vec6<double> want = Rk4Step(f, t, x, Ts);
+    ASSERT_LT((next - want).cwiseAbs().maxCoeff(), 1e-13 * (1.0 + want.cwiseAbs().maxCoeff()))
+        << "step " << k;
+    x = next;
+    // The carried values drift by a rounding or two per step until they are
+    // refreshed (equations.md §9.1): within 1e-14 of the exact ones. They
+    // are withheld only when due for the exact refresh, every 32 steps.
+    const double t_next = (k + 1) * Ts;
+    if (stepper.CarriedHeading(t_next, x[2], &c, &sn)) {
+      ++carried;
+      EXPECT_NEAR(c, std::cos(x[2]), 1e-14) << "step " << k;
+      EXPECT_NEAR(sn, std::sin(x[2]), 1e-14) << "step " << k;
+    }
+    EXPECT_FALSE(stepper.CarriedHeading(t_next + Ts, x[2], &c, &sn)) << "another time";
+    EXPECT_FALSE(stepper.CarriedHeading(t_next, x[2] + 1e-3, &c, &sn)) << "another heading";
+  }
+  EXPECT_GE(carried, 100 - 100 / 32);
 }
 
 }  // namespace
