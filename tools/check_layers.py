@@ -4,6 +4,9 @@ prints it as a list of arrows.
 
     tools/check_layers.py SOURCE_DIR [--arrows]
 
+With --arrows it prints the list; without, it also checks that README.md's
+layout section holds that same list, so the README cannot go stale.
+
 Configures SOURCE_DIR in a scratch directory with `cmake --graphviz` (so a
 build tree in use is left alone) and, over the usvtune library targets,
 checks what each reaches through its links (transitively): no io, core,
@@ -63,10 +66,17 @@ def main():
     for n in libs:
         if "usvtune" in reach(edges, n):
             errors.append(f"{n} links the usvtune executable")
+    lines = []
+    for lib in libs:
+        own = sorted(part.get(d, d) for d in edges.get(lib, ()))
+        lines.append(f"- {part[lib]} → {', '.join(own) or '(header only, nothing)'}")
     if "--arrows" in sys.argv:
-        for lib in libs:
-            own = sorted(part.get(d, d) for d in edges.get(lib, ()))
-            print(f"- {part[lib]} → {', '.join(own)}")
+        print("\n".join(lines))
+    else:
+        readme = open(os.path.join(sys.argv[1], "README.md"), encoding="utf-8").read()
+        if "\n".join(lines) not in readme:
+            errors.append("README.md's target graph differs from this one (update it with --arrows):\n"
+                          + "\n".join(lines))
     for e in errors:
         print("check_layers: " + e, file=sys.stderr)
     return 1 if errors else 0
