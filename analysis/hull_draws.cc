@@ -14,6 +14,23 @@ constexpr int P = HullParams::kSize;
 
 std::string Name(int i) { return std::string(HullParams::kNames[i]); }
 
+// The θ indices with variance > 0 (the drawn ones), and Σ over them.
+struct FreeBlock {
+  std::array<int, P> index{};
+  int n = 0;
+  Eigen::MatrixXd covariance;
+};
+
+FreeBlock DrawnBlock(const HullCovariance& covariance) {
+  FreeBlock b;
+  for (int i = 0; i < P; ++i)
+    if (covariance(i, i) > 0) b.index[b.n++] = i;
+  b.covariance.resize(b.n, b.n);
+  for (int a = 0; a < b.n; ++a)
+    for (int c = 0; c < b.n; ++c) b.covariance(a, c) = covariance(b.index[a], b.index[c]);
+  return b;
+}
+
 }  // namespace
 
 HullDistribution HullDistribution::FromStdAndCorrelation(
@@ -48,16 +65,10 @@ bool HullDistribution::IsValid(std::string* error) const {
                     " covary although one has zero variance");
     }
   }
-  std::array<int, P> free{};
-  int n = 0;
-  for (int i = 0; i < P; ++i)
-    if (covariance(i, i) > 0) free[n++] = i;
-  Eigen::MatrixXd block(n, n);
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) block(a, b) = covariance(free[a], free[b]);
-  if (n > 0 && Eigen::LLT<Eigen::MatrixXd>(block).info() != Eigen::Success) {
+  const FreeBlock b = DrawnBlock(covariance);
+  if (b.n > 0 && Eigen::LLT<Eigen::MatrixXd>(b.covariance).info() != Eigen::Success) {
     std::string names;
-    for (int a = 0; a < n; ++a) names += (a ? ", " : "") + Name(free[a]);
+    for (int a = 0; a < b.n; ++a) names += (a ? ", " : "") + Name(b.index[a]);
     return fail("covariance: not positive definite over the drawn parameters (" + names + ")");
   }
   return true;
@@ -66,12 +77,10 @@ bool HullDistribution::IsValid(std::string* error) const {
 HullSampler::HullSampler(const HullDistribution& distribution) : d_(distribution) {
   std::string error;
   if (!d_.IsValid(&error)) throw std::invalid_argument("hull distribution: " + error);
-  for (int i = 0; i < P; ++i)
-    if (d_.covariance(i, i) > 0) free_[n_free_++] = i;
-  Eigen::MatrixXd block(n_free_, n_free_);
-  for (int a = 0; a < n_free_; ++a)
-    for (int b = 0; b < n_free_; ++b) block(a, b) = d_.covariance(free_[a], free_[b]);
-  if (n_free_ > 0) lower_.topLeftCorner(n_free_, n_free_) = block.llt().matrixL();
+  const FreeBlock b = DrawnBlock(d_.covariance);
+  free_ = b.index;
+  n_free_ = b.n;
+  if (n_free_ > 0) lower_.topLeftCorner(n_free_, n_free_) = b.covariance.llt().matrixL();
 }
 
 HullDraw HullSampler::Draw(std::uint64_t seed, std::uint64_t index) const {
