@@ -163,10 +163,12 @@ LoopMargins AnalyzeChannelLoop(const DiscreteEso<double>& eso, const ObserverSpe
   const double w_hi = std::numbers::pi / Ts * (1.0 - 1e-9), w_lo = 1e-4 * w_hi;
   const int N = std::max(options.grid_points, 16);
   std::vector<double> w(N);
-  std::vector<cd> l(N);
+  std::vector<cd> cz(N), l(N);  // C and L on the grid
   for (int i = 0; i < N; ++i) {
     w[i] = w_lo * std::pow(w_hi / w_lo, double(i) / (N - 1));
-    l[i] = L(w[i]);
+    const cd z = std::polar(1.0, w[i] * Ts);
+    cz[i] = c.At(z);
+    l[i] = cz[i] * Plant(g, Ts, z);
   }
   m.gain_margin_db = kInf;
   m.gain_reduction_margin_db = -kInf;
@@ -203,11 +205,9 @@ LoopMargins AnalyzeChannelLoop(const DiscreteEso<double>& eso, const ObserverSpe
     }
   }
   for (int i = 0; i < N; ++i) {
-    const cd z = std::polar(1.0, w[i] * Ts);
-    const cd ci = c.At(z);
     m.ms = std::max(m.ms, std::abs(1.0 / (1.0 + l[i])));
     m.mt = std::max(m.mt, std::abs(l[i] / (1.0 + l[i])));
-    m.noise_hinf = std::max(m.noise_hinf, std::abs(ci / (1.0 + l[i])));
+    m.noise_hinf = std::max(m.noise_hinf, std::abs(cz[i] / (1.0 + l[i])));
   }
   m.noise_h2 = m.closed_loop_stable ? H2Norm(Close(c, g, Ts)) : kInf;
   return m;
