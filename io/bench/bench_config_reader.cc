@@ -5,6 +5,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <utility>
 
 #include "io/closest_match.h"
@@ -321,15 +322,28 @@ class BenchReader {
     for (const VariantDef& v : variants) out->harmonic_variants.push_back(v.name);
   }
 
-  void ReadSweep(const JsonNode& node, const std::vector<ScenarioDef>& scenarios,
-                 const std::vector<VariantDef>& defaults, BenchConfig* out) {
+  // What the ω0 sweep and the discretization study share: an object with
+  // `keys`, one "scenario" by name, the required list `values`, and
+  // "variants" of its own or the bench's.
+  struct StudyHead {
+    const ScenarioDef& scenario;
+    std::vector<VariantDef> variants;
+  };
+  StudyHead ReadStudyHead(const JsonNode& node, std::span<const std::string_view> keys,
+                          std::string_view values, const std::vector<ScenarioDef>& scenarios,
+                          const std::vector<VariantDef>& defaults) {
     r_.ExpectObject(node);
-    r_.CheckKeys(node, kSweepKeys);
+    r_.CheckKeys(node, keys);
     r_.Require(node, "scenario");
-    r_.Require(node, "omega0");
+    r_.Require(node, values);
     const ScenarioDef& s = FindScenario(r_.Child(node, "scenario"), scenarios);
     const JsonNode own = r_.Child(node, "variants");
-    const std::vector<VariantDef> variants = own.present() ? ReadVariants(own) : defaults;
+    return {s, own.present() ? ReadVariants(own) : defaults};
+  }
+
+  void ReadSweep(const JsonNode& node, const std::vector<ScenarioDef>& scenarios,
+                 const std::vector<VariantDef>& defaults, BenchConfig* out) {
+    const auto [s, variants] = ReadStudyHead(node, kSweepKeys, "omega0", scenarios, defaults);
     const std::vector<double> omega0 = PositiveList(r_.Child(node, "omega0"));
     out->omega0_sweep_scenario = s.name;
     for (const VariantDef& v : variants)
@@ -343,13 +357,7 @@ class BenchReader {
 
   void ReadDiscretization(const JsonNode& node, const std::vector<ScenarioDef>& scenarios,
                           const std::vector<VariantDef>& defaults, BenchConfig* out) {
-    r_.ExpectObject(node);
-    r_.CheckKeys(node, kDiscretizationKeys);
-    r_.Require(node, "scenario");
-    r_.Require(node, "Ts");
-    const ScenarioDef& s = FindScenario(r_.Child(node, "scenario"), scenarios);
-    const JsonNode own = r_.Child(node, "variants");
-    const std::vector<VariantDef> variants = own.present() ? ReadVariants(own) : defaults;
+    const auto [s, variants] = ReadStudyHead(node, kDiscretizationKeys, "Ts", scenarios, defaults);
     const std::vector<double> Ts = PositiveList(r_.Child(node, "Ts"));
     std::vector<ObserverForm> forms = {ObserverForm::kCurrent, ObserverForm::kPredictive};
     const JsonNode f = r_.Child(node, "forms");
