@@ -74,9 +74,9 @@ const std::array<Keys, 4> kReferenceKeys = {Keys(kPaperRefKeys), Keys(kCircleKey
                                             Keys(kCsvRefKeys)};
 
 constexpr std::array<std::string_view, 2> kControllerTypes = {"adrc", "open_loop"};
-constexpr std::array<std::string_view, 11> kAdrcKeys = {
-    "type",          "observer", "geso_order",  "omega0",  "omegac", "omegad",
-    "observer_form", "mapping",  "feedforward", "tau_max", "b0"};
+constexpr std::array<std::string_view, 12> kAdrcKeys = {
+    "type",          "observer", "geso_order",  "omega0",  "omegac",       "omegad",
+    "observer_form", "mapping",  "feedforward", "tau_max", "tau_rate_max", "b0"};
 constexpr std::array<std::string_view, 3> kOpenLoopKeys = {"type", "input_csv", "excitation"};
 // Same order as ObserverKind, ObserverForm, InputMapping, ExcitationOptions::Type.
 constexpr std::array<std::string_view, 6> kObservers = {"LESO",  "GESO",  "HESO",
@@ -437,16 +437,28 @@ class ConfigReader {
     if (omegad.present()) a.omegad = ReadOmegad(omegad);
     a.form = static_cast<ObserverForm>(
         r_.Choice(r_.Child(node, "observer_form"), kForms, static_cast<int>(a.form)));
-    a.mapping = static_cast<InputMapping>(
-        r_.Choice(r_.Child(node, "mapping"), kMappings, static_cast<int>(a.mapping)));
-    a.feedforward = r_.Bool(r_.Child(node, "feedforward"), a.feedforward);
-    const JsonNode tau_max = r_.Child(node, "tau_max");
-    if (tau_max.present())
-      a.tau_max = r_.Vector3(tau_max, Eigen::Vector3d::Zero(), Bound::kPositive, true);
     a.b0 = r_.Number(r_.Child(node, "b0"), a.b0, Bound::kPositive);
-
     CheckObserverStates(a, order.path, omegad.path);
-    out_.resolved["controller"] = ResolvedAdrc(a);
+    json& resolved = out_.resolved["controller"] = ResolvedAdrc(a);
+    ReadActuation(node, &resolved);
+  }
+
+  // What every closed-loop controller shares: the mapping, the feedforward
+  // and the actuator limits (equations.md §6, §14).
+  void ReadActuation(const JsonNode& node, json* resolved) {
+    ControllerOptions& c = out_.scenario.controller;
+    c.mapping = static_cast<InputMapping>(
+        r_.Choice(r_.Child(node, "mapping"), kMappings, static_cast<int>(c.mapping)));
+    c.feedforward = r_.Bool(r_.Child(node, "feedforward"), c.feedforward);
+    const auto limit = [&](std::string_view key, std::optional<Eigen::Vector3d>* out) {
+      const JsonNode n = r_.Child(node, key);
+      if (n.present()) *out = r_.Vector3(n, Eigen::Vector3d::Zero(), Bound::kPositive, true);
+      (*resolved)[std::string(key)] = *out ? ToJson(**out) : json(nullptr);
+    };
+    limit("tau_max", &c.tau_max);
+    limit("tau_rate_max", &c.tau_rate_max);
+    (*resolved)["mapping"] = kMappings[static_cast<int>(c.mapping)];
+    (*resolved)["feedforward"] = c.feedforward;
   }
 
   // The runtime is compiled for at most kMaxObserverStates states; say
@@ -474,9 +486,6 @@ class ConfigReader {
     out["omegad"] = json::array();
     for (const std::vector<double>& w : a.omegad) out["omegad"].push_back(w);
     out["observer_form"] = kForms[static_cast<int>(a.form)];
-    out["mapping"] = kMappings[static_cast<int>(a.mapping)];
-    out["feedforward"] = a.feedforward;
-    out["tau_max"] = a.tau_max ? ToJson(*a.tau_max) : json(nullptr);
     out["b0"] = a.b0;
     return out;
   }

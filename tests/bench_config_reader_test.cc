@@ -185,7 +185,7 @@ TEST(BenchConfigReader, ShippedBenchPaperConfig) {
     EXPECT_EQ(s.steady_start, 50.0);
   }
   EXPECT_EQ(c.runs[c.scenarios[1].first_run].config.noise.std, Eigen::Vector3d(0.01, 0.01, 0.001));
-  EXPECT_TRUE(c.runs[c.scenarios[4].first_run].config.controller.adrc.tau_max.has_value());
+  EXPECT_TRUE(c.runs[c.scenarios[4].first_run].config.controller.tau_max.has_value());
   EXPECT_EQ(c.harmonic_scenarios, (std::vector<std::string>{"paper", "waves"}));
   EXPECT_FALSE(c.omega0_sweep.empty());
   std::vector<double> ts;

@@ -130,10 +130,13 @@ void ExpectScenarioEq(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(ca.omegac, cb.omegac);
   EXPECT_EQ(ca.omegad, cb.omegad);
   EXPECT_EQ(ca.b0, cb.b0);
-  EXPECT_EQ(ca.mapping, cb.mapping);
-  EXPECT_EQ(ca.feedforward, cb.feedforward);
-  ASSERT_EQ(ca.tau_max.has_value(), cb.tau_max.has_value());
-  if (ca.tau_max) ExpectVecEq(*ca.tau_max, *cb.tau_max, "tau_max");
+  const ControllerOptions &xa = a.controller, &xb = b.controller;
+  EXPECT_EQ(xa.mapping, xb.mapping);
+  EXPECT_EQ(xa.feedforward, xb.feedforward);
+  ASSERT_EQ(xa.tau_max.has_value(), xb.tau_max.has_value());
+  if (xa.tau_max) ExpectVecEq(*xa.tau_max, *xb.tau_max, "tau_max");
+  ASSERT_EQ(xa.tau_rate_max.has_value(), xb.tau_rate_max.has_value());
+  if (xa.tau_rate_max) ExpectVecEq(*xa.tau_rate_max, *xb.tau_rate_max, "tau_rate_max");
   const OpenLoopOptions &oa = a.controller.open_loop, &ob = b.controller.open_loop;
   ASSERT_EQ(oa.schedule.has_value(), ob.schedule.has_value());
   if (oa.schedule) {
@@ -178,9 +181,10 @@ Scenario ExpectedPaperScenario() {
   a.omega0 = {10.0, 10.0, 10.0};
   a.omegac = {2.0, 2.0, 2.0};
   a.omegad = {{{1.0}, {1.0}, {1.0}}};
-  a.mapping = InputMapping::kRotated;
-  a.feedforward = true;
-  a.tau_max.reset();
+  s.controller.mapping = InputMapping::kRotated;
+  s.controller.feedforward = true;
+  s.controller.tau_max.reset();
+  s.controller.tau_rate_max.reset();
   a.b0 = 1.0;
   s.sim.T = 100.0;
   s.sim.Ts = 0.01;
@@ -256,7 +260,7 @@ TEST(ConfigReader, NullMeansTheDefault) {
   const LoadedConfig c =
       Load(R"({"sim": {"T": null}, "controller": {"tau_max": null}, "noise": null})");
   EXPECT_EQ(c.scenario.sim.T, 100.0);
-  EXPECT_FALSE(c.scenario.controller.adrc.tau_max.has_value());
+  EXPECT_FALSE(c.scenario.controller.tau_max.has_value());
 }
 
 TEST(ConfigReader, VesselParamsAndPlantScale) {
@@ -322,17 +326,20 @@ TEST(ConfigReader, OmegadForms) {
 TEST(ConfigReader, ControllerScalarsAndVectors) {
   const LoadedConfig c = Load(R"({"controller": {"observer": "NGESO", "geso_order": 4,
       "omega0": [5, 6, 7], "omegac": 3, "observer_form": "predictive", "mapping": "diagonal",
-      "feedforward": false, "tau_max": 100, "b0": 2}})");
+      "feedforward": false, "tau_max": 100, "tau_rate_max": [40, 40, 10], "b0": 2}})");
   const AdrcOptions& a = c.scenario.controller.adrc;
+  const ControllerOptions& ctl = c.scenario.controller;
   EXPECT_EQ(a.observer, ObserverKind::kNgeso);
   EXPECT_EQ(a.geso_order, 4);
   EXPECT_EQ(a.omega0, (std::array<double, 3>{5, 6, 7}));
   EXPECT_EQ(a.omegac, (std::array<double, 3>{3, 3, 3}));
   EXPECT_EQ(a.form, ObserverForm::kPredictive);
-  EXPECT_EQ(a.mapping, InputMapping::kDiagonal);
-  EXPECT_FALSE(a.feedforward);
-  ASSERT_TRUE(a.tau_max.has_value());
-  ExpectVecEq(*a.tau_max, Eigen::Vector3d::Constant(100), "tau_max");
+  EXPECT_EQ(ctl.mapping, InputMapping::kDiagonal);
+  EXPECT_FALSE(ctl.feedforward);
+  ASSERT_TRUE(ctl.tau_max.has_value());
+  ExpectVecEq(*ctl.tau_max, Eigen::Vector3d::Constant(100), "tau_max");
+  ASSERT_TRUE(ctl.tau_rate_max.has_value());
+  ExpectVecEq(*ctl.tau_rate_max, Eigen::Vector3d(40, 40, 10), "tau_rate_max");
   EXPECT_EQ(a.b0, 2.0);
   EXPECT_TRUE(Contains(ErrorOf(R"({"controller": {"observer": "GESO", "geso_order": 9}})"),
                        "controller.geso_order: geso_order 9 give GESO 11 states"));

@@ -53,7 +53,7 @@ TEST(Cost, TauMaxIsTheEffortScale) {
   CostOptions o;
   const CostBreakdown unscaled = EvaluateCost(s, o);
   // Limits far above any force used: the run is unchanged, only the scale.
-  s.controller.adrc.tau_max = Eigen::Vector3d(1e6, 1e6, 1e6);
+  s.controller.tau_max = Eigen::Vector3d(1e6, 1e6, 1e6);
   const CostBreakdown scaled = EvaluateCost(s, o);
   ASSERT_EQ(scaled.status, CostStatus::kStable);
   // Σ τ²/m̂² vs Σ τ²/1e12: the ratio lies between the extreme mass ratios.

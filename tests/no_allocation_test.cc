@@ -220,13 +220,15 @@ TEST_P(NoAllocation, CountIndependentOfHorizon) {
 }
 
 TEST_P(NoAllocation, NoiseAndSaturationPathsAllocateNothing) {
-  // The measurement-noise generator and the clipping branch of the mapping.
+  // The measurement-noise generator and the clipping branch of the mapping
+  // (magnitude and rate limits).
   const Config cfg = GetParam();
   Scenario s = PaperWithWavesAndWind(cfg.kind, cfg.form, 100.0);
   s.noise.std = {0.001, 0.001, 0.0005};
   s.noise.seed = 5;
   const Eigen::Vector3d tau_max(8.0, 8.0, 5.0);  // |τ_w| reaches ≈ 8 N, 4.5 N m
-  s.controller.adrc.tau_max = tau_max;
+  s.controller.tau_max = tau_max;
+  s.controller.tau_rate_max = Eigen::Vector3d(80.0, 80.0, 50.0);
   RunStatus st;
   const Counts c = RunMetrics(s, &st);
   ASSERT_EQ(st.samples, s.sim.steps() + 1) << RunFailureName(st.failure) << " at " << st.t_fail;

@@ -225,9 +225,13 @@ TEST_F(CliTune, BadFlagValuesExitTwo) {
 // max_steady_error is undefined, nan in the table and null in the JSON,
 // not the 0 of a perfect run.
 TEST_F(CliTune, UnstableVariantHasNoMaxSteadyError) {
-  const Result r = Run({"tune", "--config", kTunePaper, "--quiet", "--variants", "GESO", "--set",
-                        "sim.T=10", "--set", "tune.global.evaluations=0", "--set",
-                        "tune.local.evaluations=0", "--out", "t.json"});
+  // Without actuator limits GESO at the start gains leaves the error bound
+  // from the 10 m offset (tests/paper_closed_loop_test.cc); the shipped
+  // limits keep it stable, so they are taken off here.
+  const Result r =
+      Run({"tune", "--config", kTunePaper, "--quiet", "--variants", "GESO", "--set", "sim.T=10",
+           "--set", "tune.global.evaluations=0", "--set", "tune.local.evaluations=0", "--set",
+           "controller.tau_max=null", "--set", "controller.tau_rate_max=null", "--out", "t.json"});
   ASSERT_EQ(r.status, 0) << r.err;
   const json v = json::parse(Slurp(Work("t.json")))["variants"][0];
   EXPECT_FALSE(v["stable"].get<bool>());

@@ -71,8 +71,7 @@ CostAccumulator::CostAccumulator(const CostOptions& options, double Ts, long K,
       K_(K) {}
 
 Eigen::Vector3d EffortScale(const Scenario& scenario) {
-  const AdrcOptions& o = scenario.controller.adrc;
-  if (o.tau_max) return *o.tau_max;
+  if (scenario.controller.tau_max) return *scenario.controller.tau_max;
   // 1 m/s² (1 rad/s²) on the nominal hull.
   return {scenario.nominal.m11, scenario.nominal.m22, scenario.nominal.m33};
 }
@@ -86,7 +85,8 @@ double LinearSpectralRadius(const Scenario& scenario) {
     const double kappa = scenario.nominal[i] / scenario.plant[i];
     const ObserverSpec spec = o.ChannelSpec(i);
     const DiscreteEso<double> eso = DesignDiscreteEso<double>(spec, o.omega0[i], Ts, o.form);
-    const ChannelLaw law = ChannelLaw::FromBandwidth(o.omegac[i], o.b0, o.feedforward);
+    const ChannelLaw law =
+        ChannelLaw::FromBandwidth(o.omegac[i], o.b0, scenario.controller.feedforward);
     const double r = SpectralRadius(ChannelClosedLoop(eso, spec, law, kappa, Ts));
     if (!std::isfinite(r)) return std::numeric_limits<double>::infinity();
     rho = std::max(rho, r);

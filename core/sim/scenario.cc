@@ -88,12 +88,20 @@ bool AdrcOptions::IsValid(std::string* error) const {
     for (int i = 1; i < 3; ++i)
       if (omegad[i].size() != omegad[0].size())
         return Fail(error, "controller.omegad: every channel needs the same number of frequencies");
-  if (tau_max)
-    for (int i = 0; i < 3; ++i)
-      if (!((*tau_max)[i] > 0.0))
-        return Fail(error, std::string("controller.tau_max (") + kChannel[i] +
-                               "): " + Str((*tau_max)[i]) + " must be > 0");
   return true;
+}
+
+bool ControllerOptions::IsValid(std::string* error) const {
+  const auto positive = [&](const std::optional<Eigen::Vector3d>& limit, const char* key) {
+    if (limit)
+      for (int i = 0; i < 3; ++i)
+        if (!((*limit)[i] > 0.0))
+          return Fail(error, std::string("controller.") + key + " (" + kChannel[i] +
+                                 "): " + Str((*limit)[i]) + " must be > 0");
+    return true;
+  };
+  if (!positive(tau_max, "tau_max") || !positive(tau_rate_max, "tau_rate_max")) return false;
+  return type != Type::kAdrc || adrc.IsValid(error);
 }
 
 bool Scenario::IsValid(std::string* error) const {
@@ -132,9 +140,9 @@ bool Scenario::IsValid(std::string* error) const {
         return Fail(error, at + ": rho, length and the areas must be > 0");
     }
   }
-  if (controller.type == ControllerOptions::Type::kAdrc) {
-    if (!controller.adrc.IsValid(error)) return false;
-  } else if (const auto& sch = controller.open_loop.schedule) {
+  if (!controller.IsValid(error)) return false;
+  if (controller.type != ControllerOptions::Type::kOpenLoop) return true;
+  if (const auto& sch = controller.open_loop.schedule) {
     if (sch->t.size() != sch->tau_b.size() || sch->t.empty())
       return Fail(error, "controller.input_csv: needs as many forces as times, and at least one");
     if (const std::optional<std::size_t> i = FirstNonIncreasing(sch->t))

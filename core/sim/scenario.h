@@ -58,9 +58,6 @@ struct AdrcOptions {
   // Embedded disturbance frequencies per channel (HESO/NHESO) [rad/s].
   std::array<std::vector<double>, 3> omegad{{{1.0}, {1.0}, {1.0}}};
   double b0 = 1.0;
-  InputMapping mapping = InputMapping::kRotated;
-  bool feedforward = true;
-  std::optional<Eigen::Vector3d> tau_max;  // body-frame limits [N, N, N m]
 
   ObserverSpec ChannelSpec(int channel) const;
   bool IsValid(std::string* error) const;
@@ -74,8 +71,17 @@ struct OpenLoopOptions {
 struct ControllerOptions {
   enum class Type { kAdrc, kOpenLoop };
   Type type = Type::kAdrc;
+  // How a closed-loop controller's virtual inputs reach the vessel
+  // (equations.md §6) and the actuator limits (§6.4, §14), body frame.
+  InputMapping mapping = InputMapping::kRotated;
+  bool feedforward = true;
+  std::optional<Eigen::Vector3d> tau_max;       // |τ_i| limit [N, N, N m]
+  std::optional<Eigen::Vector3d> tau_rate_max;  // |dτ_i/dt| limit [N/s, N/s, N m/s]
   AdrcOptions adrc;
   OpenLoopOptions open_loop;
+
+  ActuatorLimits Limits() const { return {tau_max, tau_rate_max}; }
+  bool IsValid(std::string* error) const;
 };
 
 // The first i with t[i] not greater than t[i - 1], if any. A time base (an

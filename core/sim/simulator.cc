@@ -24,7 +24,7 @@ Simulator::Simulator(const Scenario& scenario) : s_(scenario) {
   const AdrcOptions& o = s_.controller.adrc;
   for (int i = 0; i < 3; ++i) {
     designs_[i] = DesignDiscreteEso<double>(o.ChannelSpec(i), o.omega0[i], s_.sim.Ts, o.form);
-    laws_[i] = ChannelLaw::FromBandwidth(o.omegac[i], o.b0, o.feedforward);
+    laws_[i] = ChannelLaw::FromBandwidth(o.omegac[i], o.b0, s_.controller.feedforward);
   }
   n_ = static_cast<int>(designs_[0].Ad.rows());
 }

@@ -165,8 +165,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
   const bool integral = IsIntegralVariant(o.observer);
   const Reference reference(s_.reference);
   const Eigen::Vector3d mass(s_.nominal.m11, s_.nominal.m22, s_.nominal.m33);
-  const InputMapper mapper(o.mapping, mass, o.tau_max.has_value(),
-                           o.tau_max.value_or(Eigen::Vector3d::Zero()));
+  const InputMapper mapper(s_.controller.mapping, mass, s_.controller.Limits(), Ts);
   const bool noisy = s_.noise.enabled();
   Rng rng(s_.noise.seed);
 
@@ -202,9 +201,11 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     }
     // Noise-free, ψ_meas is ψ, whose sin/cos the plant step carried over.
     double cos_psi, sin_psi;
+    // smp.tau_b still holds τ_k−1 (zero at k = 0), what the rate limit
+    // steps from (equations.md §14).
     const MappedInput in = plant.CarriedHeading(t, smp.y[2], &cos_psi, &sin_psi)
-                               ? mapper.Map(u, cos_psi, sin_psi)
-                               : mapper.Map(u, smp.y[2]);
+                               ? mapper.Map(u, cos_psi, sin_psi, smp.tau_b)
+                               : mapper.Map(u, smp.y[2], smp.tau_b);
     smp.tau_b = in.tau_b;
     smp.u_applied = in.u_applied;
     using SinkType = std::remove_cvref_t<Sink>;

@@ -300,12 +300,11 @@ void WriteMetricsTable(const BenchScenarioInfo& s, std::span<const BenchResult> 
 void WriteScenarioSection(const BenchConfig& c, const BenchScenarioInfo& s,
                           std::span<const BenchResult> results, std::ostream& md) {
   const BenchRun& first = c.runs[s.first_run];
-  const AdrcOptions& a = first.config.controller.adrc;
   md << "## Scenario `" << s.name << "`\n\n"
      << "T = " << Param(first.config.sim.T) << " s, Ts = " << Param(s.Ts)
      << " s, steady window t ≥ " << Param(s.steady_start) << " s, noise " << NoiseText(s.noise_std)
      << ", observer form " << kFormNames[static_cast<int>(s.form)]
-     << (a.tau_max ? ", actuator limits on" : "") << ".\n\n";
+     << (first.config.controller.tau_max ? ", actuator limits on" : "") << ".\n\n";
   WriteGainsTable(c, s, md);
   WriteTable3(s, results, md);
   WriteMetricsTable(s, results, md);
