@@ -1,0 +1,161 @@
+#include "analysis/monte_carlo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "core/sim/simulator.h"
+
+namespace usvtune {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The force limit of the scenario's controller, if it has one: the only
+// place that knows where τ_max lives.
+std::optional<Eigen::Vector3d> ForceLimit(const Scenario& s) {
+  if (s.controller.type != ControllerOptions::Type::kAdrc) return std::nullopt;
+  return s.controller.adrc.tau_max;
+}
+
+// MetricsAccumulator plus the figures it does not keep.
+class CampaignSink {
+ public:
+  CampaignSink(const Scenario& s, double steady_start)
+      : metrics_(s.sim.Ts, s.sim.steps(), steady_start), limit_(ForceLimit(s)) {}
+
+  void operator()(const StepSample& smp) {
+    metrics_(smp);
+    ++samples_;
+    bool at_limit = false;
+    for (int i = 0; i < 3; ++i) {
+      max_e_[i] = std::max(max_e_[i], std::abs(smp.ref.r[i] - smp.x[i]));
+      peak_tau_[i] = std::max(peak_tau_[i], std::abs(smp.tau_b[i]));
+      // The mapper clamps to exactly ±τ_max; the margin absorbs rounding.
+      if (limit_) at_limit |= std::abs(smp.tau_b[i]) >= (*limit_)[i] * (1.0 - 1e-12);
+    }
+    saturated_ += at_limit;
+  }
+
+  MonteCarloRun Finish(const RunStatus& status, const Eigen::Vector3d& error_bound) const {
+    MonteCarloRun r;
+    r.status = status;
+    r.summary = metrics_.Finish(status);
+    r.max_error = max_e_;
+    r.peak_tau = peak_tau_;
+    r.saturated_fraction = samples_ ? static_cast<double>(saturated_) / samples_ : 0.0;
+    for (int i = 0; i < 3; ++i) r.severity = std::max(r.severity, max_e_[i] / error_bound[i]);
+    return r;
+  }
+
+ private:
+  MetricsAccumulator metrics_;
+  std::optional<Eigen::Vector3d> limit_;
+  std::array<double, 3> max_e_{}, peak_tau_{};
+  long samples_ = 0, saturated_ = 0;
+};
+
+MetricPercentiles Percentiles(const MonteCarloMetric& m, std::span<const MonteCarloRun> runs) {
+  std::vector<double> x;
+  for (const MonteCarloRun& r : runs)
+    if (r.status.stable) x.push_back(m.value(r, m.channel));
+  MetricPercentiles p{m.name, m.channel, kNaN, kNaN, kNaN, kNaN};
+  if (x.empty()) return p;
+  std::sort(x.begin(), x.end());
+  p.p50 = Percentile(x, 0.50);
+  p.p95 = Percentile(x, 0.95);
+  p.p99 = Percentile(x, 0.99);
+  p.max = x.back();
+  return p;
+}
+
+long WorstRun(std::span<const MonteCarloRun> runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!runs[i].status.stable) return static_cast<long>(i);
+  long worst = 0;
+  for (std::size_t i = 1; i < runs.size(); ++i)
+    if (runs[i].severity > runs[worst].severity) worst = static_cast<long>(i);
+  return worst;
+}
+
+}  // namespace
+
+MonteCarloRun RunMonteCarloCase(const Scenario& scenario, double steady_start) {
+  const Simulator sim(scenario);
+  CampaignSink sink(scenario, steady_start);
+  const RunStatus status = sim.Run(sink);
+  return sink.Finish(status, scenario.sim.error_bound);
+}
+
+std::vector<MonteCarloRun> RunMonteCarlo(std::span<const Scenario> scenarios,
+                                         const MonteCarloOptions& options) {
+  std::vector<MonteCarloRun> runs(scenarios.size());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, std::max<int>(1, static_cast<int>(scenarios.size())));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr first_error;
+  std::mutex error_mutex;
+  const auto worker = [&] {
+    const auto stopped = [&] { return options.stop && options.stop->load(); };
+    for (std::size_t i; !failed.load() && !stopped() && (i = next.fetch_add(1)) < runs.size();) {
+      try {
+        runs[i] = RunMonteCarloCase(scenarios[i], options.steady_start);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = std::current_exception();
+        failed.store(true);
+      }
+    }
+  };
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int w = 0; w < threads; ++w) pool.emplace_back(worker);
+    for (std::thread& th : pool) th.join();
+  }
+  if (first_error) std::rethrow_exception(first_error);
+  return runs;
+}
+
+const std::vector<MonteCarloMetric>& MonteCarloMetrics() {
+  static const std::vector<MonteCarloMetric> metrics = [] {
+    std::vector<MonteCarloMetric> m;
+    for (int c = 0; c < 3; ++c)
+      m.push_back({"max_error", c, [](const MonteCarloRun& r, int i) { return r.max_error[i]; }});
+    for (int c = 0; c < 3; ++c)
+      m.push_back({"max_steady_error", c, [](const MonteCarloRun& r, int i) {
+                     return r.summary.channel[i].max_steady_error;
+                   }});
+    for (int c = 0; c < 3; ++c)
+      m.push_back({"rms_error", c,
+                   [](const MonteCarloRun& r, int i) { return r.summary.channel[i].rms_error; }});
+    for (int c = 0; c < 3; ++c)
+      m.push_back({"peak_tau", c, [](const MonteCarloRun& r, int i) { return r.peak_tau[i]; }});
+    m.push_back({"saturated_fraction", -1,
+                 [](const MonteCarloRun& r, int) { return r.saturated_fraction; }});
+    return m;
+  }();
+  return metrics;
+}
+
+MonteCarloSummary SummarizeMonteCarlo(std::span<const MonteCarloRun> runs) {
+  if (runs.empty()) throw std::invalid_argument("Monte Carlo summary: no runs");
+  MonteCarloSummary s;
+  long stable = 0;
+  for (const MonteCarloRun& r : runs) stable += r.status.stable;
+  s.stable = WilsonInterval(stable, static_cast<long>(runs.size()));
+  s.unstable = static_cast<long>(runs.size()) - stable;
+  s.worst = WorstRun(runs);
+  for (const MonteCarloMetric& m : MonteCarloMetrics()) s.metrics.push_back(Percentiles(m, runs));
+  return s;
+}
+
+}  // namespace usvtune
