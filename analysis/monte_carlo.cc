@@ -49,7 +49,10 @@ class CampaignSink {
     r.max_error = max_e_;
     r.peak_tau = peak_tau_;
     r.saturated_fraction = samples_ ? static_cast<double>(saturated_) / samples_ : 0.0;
-    for (int i = 0; i < 3; ++i) r.severity = std::max(r.severity, max_e_[i] / error_bound[i]);
+    // Over the steady window: the whole run's max |e| is often the initial
+    // offset, the same for every draw.
+    for (int i = 0; i < 3; ++i)
+      r.severity = std::max(r.severity, r.summary.channel[i].max_steady_error / error_bound[i]);
     return r;
   }
 

@@ -28,8 +28,9 @@ struct MonteCarloRun {
   std::array<double, 3> max_error{};  // max |e| over all the samples [m, m, rad]
   std::array<double, 3> peak_tau{};   // max |τ| [N, N, N m]
   double saturated_fraction = 0.0;    // samples with some |τ_i| ≥ τ_max,i, / samples
-  // max_i max_error_i / error_bound_i: how close the run came to failing,
-  // comparable across channels of different units (the worst-draw rule).
+  // max_i max_steady_error_i / error_bound_i: how close the run came to
+  // failing in its steady window, comparable across channels of different
+  // units (the worst-draw rule); not used for an unstable run.
   double severity = 0.0;
 };
 

@@ -96,8 +96,13 @@ Scenario Build(const Scenario& base, const UncertaintySpec& spec, const HullSamp
   Scenario s = base;
   HullParams theta = base.plant;
   if (sampler) {
+    // The config's own plant/model ratio (vessel.plant_scale) stays on top
+    // of the drawn hull.
+    // The config's own plant/model ratio (vessel.plant_scale) stays on top
+    // of the drawn hull.
     const HullDraw d = sampler->Draw(StreamSeed(seed, kHullStream), i);
-    theta = d.theta;
+    for (int j = 0; j < HullParams::kSize; ++j)
+      theta[j] = d.theta[j] * (base.plant[j] / base.nominal[j]);
     *rejected += d.rejected;
     *hull_rejected += d.rejected;
   }

@@ -35,7 +35,9 @@ struct UncertaintySpec {
   // (kNominal, equations.md §17) or takes the drawn plant too (kDrawn).
   enum class ControllerModel { kNominal, kDrawn };
 
-  std::optional<HullDistribution> hull;               // the plant's θ ~ N(θ̂, Σ)
+  // The plant's θ ~ N(θ̂, Σ), times the base's plant/nominal ratio per
+  // parameter (a config's vessel.plant_scale stays applied).
+  std::optional<HullDistribution> hull;
   std::optional<Distribution> plant_scale;            // × every mass and damping of the plant
   std::optional<Distribution> disturbance_amplitude;  // × every disturbance force
   std::optional<Distribution> disturbance_frequency;  // × sinusoid ω and wave peak frequency

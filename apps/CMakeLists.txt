@@ -6,8 +6,9 @@ add_executable(usvtune
   tune_command.cc
   identify_command.cc
   bench_command.cc
+  verify_command.cc
   stop_signals.cc)
-target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench
+target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench usvtune_io_verification
                                       usvtune_identification_solver CLI11::CLI11)
 target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
 # tools/plot_bench.py is installed beside the binary's tree, in
@@ -21,10 +22,15 @@ cmake_path(ABSOLUTE_PATH USVTUNE_PLOT_SCRIPT_RELATIVE BASE_DIRECTORY ${CMAKE_CUR
 add_custom_command(OUTPUT ${usvtune_plot_copy}
   COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${usvtune_plot_copy}
   DEPENDS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py)
-add_custom_target(usvtune_plot_script ALL DEPENDS ${usvtune_plot_copy})
+# tools/plot_verify.py goes beside it (verify finds it there).
+cmake_path(GET usvtune_plot_copy PARENT_PATH usvtune_plot_dir)
+add_custom_command(OUTPUT ${usvtune_plot_dir}/plot_verify.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/plot_verify.py ${usvtune_plot_dir}/plot_verify.py
+  DEPENDS ${PROJECT_SOURCE_DIR}/tools/plot_verify.py)
+add_custom_target(usvtune_plot_script ALL DEPENDS ${usvtune_plot_copy} ${usvtune_plot_dir}/plot_verify.py)
 add_dependencies(usvtune usvtune_plot_script)
 target_compile_definitions(usvtune PRIVATE
   USVTUNE_PLOT_SCRIPT_RELATIVE="${USVTUNE_PLOT_SCRIPT_RELATIVE}")
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usvtune)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${PROJECT_SOURCE_DIR}/tools/plot_verify.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usvtune)
 usvtune_warnings(usvtune)
 install(TARGETS usvtune EXPORT usvtuneTargets)

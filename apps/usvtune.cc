@@ -11,6 +11,7 @@
 #include "apps/simulate_command.h"
 #include "apps/subcommand.h"
 #include "apps/tune_command.h"
+#include "apps/verify_command.h"
 
 #ifndef USVTUNE_VERSION
 #define USVTUNE_VERSION "unknown"
@@ -32,7 +33,8 @@ int main(int argc, char** argv) {
       "143 SIGTERM; no temporary left).");
 
   std::vector<Subcommand> commands = {AddSimulateCommand(app), AddTuneCommand(app),
-                                      AddIdentifyCommand(app), AddBenchCommand(app)};
+                                      AddIdentifyCommand(app), AddBenchCommand(app),
+                                      AddVerifyCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -11,3 +11,4 @@ usvtune_library(usvtune_io EXPORT io
 add_subdirectory(tuning)
 add_subdirectory(identification)
 add_subdirectory(bench)
+add_subdirectory(verification)
