@@ -41,10 +41,11 @@ bool Contains(Keys keys, std::string_view key) {
 
 // ---- key sets, in the order docs/config_reference.md lists them ----------
 
-// "tune" is read by io/tuning/tune_config_reader.h (strictly); a scenario reader
-// lets it through so that a tune config also simulates as is.
-constexpr std::array<std::string_view, 7> kTopKeys = {
-    "vessel", "disturbance", "noise", "reference", "controller", "sim", "tune"};
+// "tune" is read by io/tuning/tune_config_reader.h and "uncertainty" by
+// io/verification/verify_config_reader.h (strictly); a scenario reader lets
+// them through so that a tune or verify config also simulates as is.
+constexpr std::array<std::string_view, 8> kTopKeys = {
+    "vessel", "disturbance", "noise", "reference", "controller", "sim", "tune", "uncertainty"};
 constexpr std::array<std::string_view, 4> kVesselKeys = {"preset", "params", "plant_scale",
                                                          "params_file"};
 constexpr std::array<std::string_view, 2> kPresets = {"paper", "cybership2"};
