@@ -193,5 +193,30 @@ TEST_F(CliVerify, ShippedConfigRuns) {
   EXPECT_EQ(v["uncertainty"]["controller_model"], "nominal");
 }
 
+// tune.uncertainty: the robust set is the draws, named draw_0 … draw_N−1.
+TEST_F(CliVerify, TuneDrawsItsRobustSetFromTheUncertainty) {
+  json tune = Config();
+  tune["tune"] = json::parse(R"({"variants": ["LESO"], "global": {"evaluations": 4},
+    "local": {"evaluations": 4},
+    "uncertainty": {"samples": 3, "seed": 2, "plant_scale": {"type": "uniform", "range": [0.8, 1.2]}}})");
+  tune.erase("uncertainty");
+  WriteWork("tune.json", tune.dump());
+  const Result r = RunLine("tune -c tune.json --out tuned.json --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json t = json::parse(Slurp(Work("tuned.json")));
+  std::vector<std::string> names;
+  for (const json& b : t["variants"][0]["breakdown"]) names.push_back(b["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"draw_0", "draw_1", "draw_2"}));
+  EXPECT_EQ(t["tune"]["uncertainty"]["samples"], 3);
+  tune["tune"]["scenarios"] = json::parse(R"([{"name": "a", "set": ["sim.T=2"]}])");
+  WriteWork("both.json", tune.dump());
+  const Result both = RunLine("tune -c both.json --out both_tuned.json --quiet");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("tune.uncertainty: give tune.scenarios or tune.uncertainty, not both"),
+            std::string::npos)
+      << both.err;
+  EXPECT_FALSE(fs::exists(Work("both_tuned.json")));
+}
+
 }  // namespace
 }  // namespace usvtune

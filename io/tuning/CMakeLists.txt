@@ -3,4 +3,4 @@
 usvtune_library(usvtune_io_tuning EXPORT io_tuning
   SOURCES tune_config_reader.cc tune_results_writer.cc tuned_gains_reader.cc
   HEADERS tune_config_reader.h tune_results_writer.h tuned_gains_reader.h
-  LINKS usvtune_io usvtune_tuning)
+  LINKS usvtune_io usvtune_io_verification usvtune_tuning)

@@ -8,6 +8,7 @@
 #include "io/config_overrides.h"
 #include "io/integer_limits.h"
 #include "io/json_reader.h"
+#include "io/verification/verify_config_reader.h"
 #include "optimizers/tuning/nlopt_algorithms.h"
 
 namespace usvtune {
@@ -16,10 +17,24 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 17> kTuneKeys = {
-    "variants",    "criterion", "weights",  "Q",     "R",    "penalty",  "min_bandwidth_ratio",
-    "per_channel", "bounds",    "global",   "local", "seed", "max_time", "aggregate",
-    "cvar_alpha",  "threads",   "scenarios"};
+constexpr std::array<std::string_view, 18> kTuneKeys = {"variants",
+                                                        "criterion",
+                                                        "weights",
+                                                        "Q",
+                                                        "R",
+                                                        "penalty",
+                                                        "min_bandwidth_ratio",
+                                                        "per_channel",
+                                                        "bounds",
+                                                        "global",
+                                                        "local",
+                                                        "seed",
+                                                        "max_time",
+                                                        "aggregate",
+                                                        "cvar_alpha",
+                                                        "threads",
+                                                        "scenarios",
+                                                        "uncertainty"};
 constexpr std::array<std::string_view, 3> kWeightKeys = {"error", "effort", "rate"};
 constexpr std::array<std::string_view, 3> kBoundKeys = {"omega0", "omegac", "omegad"};
 constexpr std::array<std::string_view, 3> kGlobalKeys = {"algorithm", "evaluations",
@@ -293,6 +308,33 @@ std::vector<ObserverKind> ParseVariantList(const std::string& list) {
   return out;
 }
 
+namespace {
+
+// tune.uncertainty: the robust set is N draws of the base
+// (analysis/uncertainty.h) instead of a hand-listed one. Returns the
+// section resolved; the hull file, if any, goes to `inputs`.
+json AddDrawnScenarios(const JsonReader& r, const JsonNode& node, const fs::path& base_dir,
+                       TuneConfig* out, std::vector<NamedPath>* inputs) {
+  UncertaintySection u = ReadUncertaintySection(r, node, base_dir);
+  std::vector<Scenario> draws;
+  try {
+    draws = DrawScenarios(out->base.scenario, u.spec, nullptr);
+  } catch (const std::invalid_argument& e) {
+    r.Fail(node.path, e.what());
+  }
+  for (std::size_t i = 0; i < draws.size(); ++i) {
+    LoadedConfig c = out->base;
+    c.scenario = draws[i];
+    c.resolved = DrawnScenarioConfig(out->base, draws[i]);
+    out->scenario_names.push_back("draw_" + std::to_string(i));
+    out->scenarios.push_back(std::move(c));
+  }
+  *inputs = u.input_files;
+  return u.resolved;
+}
+
+}  // namespace
+
 TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
                               const fs::path& base_dir, std::span<const std::string> overrides) {
   std::vector<ConfigOverride> parsed;
@@ -313,7 +355,14 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
   reader.Read(tune, &out);
   const auto list = reader.ReadScenarioList(reader.reader().Child(tune, "scenarios"));
   json names = json::array();
-  if (list.empty()) {
+  const JsonNode drawn = reader.reader().Child(tune, "uncertainty");
+  std::vector<NamedPath> drawn_inputs;
+  if (drawn.present()) {
+    if (!list.empty())
+      reader.reader().Fail(drawn.path, "give tune.scenarios or tune.uncertainty, not both");
+    out.resolved_tune["uncertainty"] =
+        AddDrawnScenarios(reader.reader(), drawn, base_dir, &out, &drawn_inputs);
+  } else if (list.empty()) {
     out.scenario_names = {"base"};
     out.scenarios = {out.base};
   }
@@ -345,6 +394,7 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
   }
   out.resolved_tune["scenarios"] = names;
   out.input_files = out.base.input_files;
+  out.input_files.insert(out.input_files.end(), drawn_inputs.begin(), drawn_inputs.end());
   for (const LoadedConfig& c : out.scenarios)
     out.input_files.insert(out.input_files.end(), c.input_files.begin(), c.input_files.end());
   return out;

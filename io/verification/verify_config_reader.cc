@@ -44,14 +44,14 @@ constexpr std::array<std::pair<std::string_view, Field>, 7> kDistributions = {{
 
 class UncertaintyReader {
  public:
-  UncertaintyReader(const std::string& source, const fs::path& base_dir)
-      : r_(source), base_dir_(base_dir) {}
+  UncertaintyReader(const JsonReader& reader, const fs::path& base_dir)
+      : r_(reader), base_dir_(base_dir) {}
 
-  void Read(const JsonNode& node, VerifyConfig* out) {
+  void Read(const JsonNode& node, UncertaintySection* out) {
     r_.ExpectObject(node);
     r_.CheckKeys(node, kKeys);
-    UncertaintySpec& s = out->uncertainty;
-    json& res = out->resolved_uncertainty = json::object();
+    UncertaintySpec& s = out->spec;
+    json& res = out->resolved = json::object();
     s.samples = static_cast<long>(r_.Integer(r_.Child(node, "samples"), s.samples, 1, kMaxSamples));
     s.seed = r_.Seed(r_.Child(node, "seed"), s.seed);
     s.controller_model = static_cast<UncertaintySpec::ControllerModel>(
@@ -72,17 +72,17 @@ class UncertaintyReader {
   }
 
  private:
-  void ReadHull(const JsonNode& h, VerifyConfig* out) {
+  void ReadHull(const JsonNode& h, UncertaintySection* out) {
     const fs::path p(r_.String(h, ""));
     if (p.empty()) r_.Fail(h.path, "\"\" must name a hull.json");
     const fs::path file = p.is_absolute() ? p : (base_dir_ / p).lexically_normal();
     out->input_files.push_back({"the uncertainty.hull file", file.string()});
     try {
-      out->uncertainty.hull = LoadHullDistributionFile(file.string());
+      out->spec.hull = LoadHullDistributionFile(file.string());
     } catch (const ConfigError& e) {
       r_.Fail(h.path, e.what());
     }
-    out->resolved_uncertainty["hull"] = fs::absolute(file).string();
+    out->resolved["hull"] = fs::absolute(file).string();
   }
 
   Distribution ReadDistribution(const JsonNode& d, bool scale) const {
@@ -111,7 +111,7 @@ class UncertaintyReader {
     return x;
   }
 
-  JsonReader r_;
+  const JsonReader& r_;
   fs::path base_dir_;
 };
 
@@ -155,6 +155,13 @@ json ScenarioDocument(const json& document, const std::string& source,
 
 }  // namespace
 
+UncertaintySection ReadUncertaintySection(const JsonReader& reader, const JsonNode& node,
+                                          const fs::path& base_dir) {
+  UncertaintySection out;
+  UncertaintyReader(reader, base_dir).Read(node, &out);
+  return out;
+}
+
 VerifyConfig LoadVerifyConfigText(std::string_view text, const std::string& source,
                                   const fs::path& base_dir, const VerifyConfigOptions& options) {
   json document = ParseJsonStrict(text, source);
@@ -168,7 +175,10 @@ VerifyConfig LoadVerifyConfigText(std::string_view text, const std::string& sour
   const JsonReader r(source);
   const JsonNode u = r.Child(r.Root(document), "uncertainty");
   if (!u.present()) r.Fail(u.path, "missing: a verify config needs an \"uncertainty\" section");
-  UncertaintyReader(source, base_dir).Read(u, &out);
+  UncertaintySection section = ReadUncertaintySection(r, u, base_dir);
+  out.uncertainty = section.spec;
+  out.resolved_uncertainty = std::move(section.resolved);
+  out.input_files = std::move(section.input_files);
   out.scenario = ReadConfig(ScenarioDocument(document, source, options), source, base_dir);
   std::string error;
   if (!out.uncertainty.IsValid(&error)) throw ConfigError(source + ": uncertainty." + error);

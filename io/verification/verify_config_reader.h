@@ -24,6 +24,7 @@
 #include "analysis/uncertainty.h"
 #include "core/sim/gains.h"
 #include "io/config_reader.h"
+#include "io/json_reader.h"
 
 namespace usvtune {
 
@@ -41,6 +42,17 @@ struct VerifyConfig {
   nlohmann::json resolved_uncertainty;  // defaults filled in, the hull as an absolute path
   std::vector<NamedPath> input_files;   // the config, the hull and what the scenario reads
 };
+
+// An "uncertainty" object read on its own (a tune config's
+// tune.uncertainty too): the messages name `node`'s path; a relative hull
+// path resolves against `base_dir`. Throws ConfigError.
+struct UncertaintySection {
+  UncertaintySpec spec;
+  nlohmann::json resolved;
+  std::vector<NamedPath> input_files;  // the hull file, if any
+};
+UncertaintySection ReadUncertaintySection(const JsonReader& reader, const JsonNode& node,
+                                          const std::filesystem::path& base_dir);
 
 // Throws ConfigError.
 VerifyConfig LoadVerifyConfigFile(const std::string& path, const VerifyConfigOptions& options = {});
