@@ -161,6 +161,25 @@ TEST(Uncertainty, NormalScaleFactorsAtOrBelowZeroAreRedrawnAndCounted) {
   EXPECT_NEAR(rejected / n, mean, 4.0 * sd / std::sqrt(n));
 }
 
+TEST(Uncertainty, NonPhysicalHullsAreRedrawnAndTooManyAreAnError) {
+  UncertaintySpec spec;
+  spec.samples = 2000;
+  spec.hull = Hull(0.3);  // P(some θ_j ≤ 0) = 1 − (1 − Φ(−1/0.3))⁹ ≈ 3.9e-3
+  long rejected = 0;
+  for (const Scenario& s : DrawScenarios(Base(), spec, &rejected))
+    for (int j = 0; j < P; ++j) EXPECT_GT(s.plant[j], 0.0);
+  EXPECT_GT(rejected, 0);
+  EXPECT_LT(rejected, 40);  // mean ≈ 7.8, Poisson-like: 40 is > 10 σ away
+  spec.hull = Hull(0.8);  // P(all θ_j > 0) = (1 − Φ(−1.25))⁹ ≈ 0.37: most draws rejected
+  spec.samples = 200;
+  try {
+    DrawScenarios(Base(), spec, nullptr);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("too wide"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Uncertainty, DisturbanceFactorsReachEveryTerm) {
   Scenario base = Base();
   WindOptions wind;

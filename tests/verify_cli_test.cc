@@ -193,6 +193,21 @@ TEST_F(CliVerify, ShippedConfigRuns) {
   EXPECT_EQ(v["uncertainty"]["controller_model"], "nominal");
 }
 
+TEST_F(CliVerify, RefusesToReplaceADirectoryItDidNotWrite) {
+  fs::create_directory(Work("keep"));
+  WriteWork("keep/notes.txt", "mine");
+  const Result r = RunLine("verify -c verify.json --samples 2 --out keep --no-plots");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no verify.json"), std::string::npos) << r.err;
+  EXPECT_EQ(Slurp(Work("keep/notes.txt")), "mine");
+  // A directory verify wrote is replaced whole.
+  ASSERT_EQ(RunLine("verify -c verify.json --samples 2 --out out --no-plots -q").status, 0);
+  WriteWork("out/stale.txt", "old");
+  ASSERT_EQ(RunLine("verify -c verify.json --samples 3 --out out --no-plots -q").status, 0);
+  EXPECT_FALSE(fs::exists(Work("out/stale.txt")));
+  EXPECT_EQ(json::parse(Slurp(Work("out/verify.json")))["samples"], 3);
+}
+
 // tune.uncertainty: the robust set is the draws, named draw_0 … draw_N−1.
 TEST_F(CliVerify, TuneDrawsItsRobustSetFromTheUncertainty) {
   json tune = Config();
