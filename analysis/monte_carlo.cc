@@ -16,30 +16,27 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The force limit of the scenario's controller, if it has one: the only
-// place that knows where τ_max lives.
-std::optional<Eigen::Vector3d> ForceLimit(const Scenario& s) {
-  if (s.controller.type != ControllerOptions::Type::kAdrc) return std::nullopt;
-  return s.controller.adrc.tau_max;
+// A closed loop's actuator limits (equations.md §6.4, §14); open loop has none.
+ActuatorLimits Limits(const Scenario& s) {
+  if (s.controller.type == ControllerOptions::Type::kOpenLoop) return {};
+  return s.controller.Limits();
 }
 
 // MetricsAccumulator plus the figures it does not keep.
 class CampaignSink {
  public:
   CampaignSink(const Scenario& s, double steady_start)
-      : metrics_(s.sim.Ts, s.sim.steps(), steady_start), limit_(ForceLimit(s)) {}
+      : metrics_(s.sim.Ts, s.sim.steps(), steady_start), limits_(Limits(s)), Ts_(s.sim.Ts) {}
 
   void operator()(const StepSample& smp) {
     metrics_(smp);
     ++samples_;
-    bool at_limit = false;
     for (int i = 0; i < 3; ++i) {
       max_e_[i] = std::max(max_e_[i], std::abs(smp.ref.r[i] - smp.x[i]));
       peak_tau_[i] = std::max(peak_tau_[i], std::abs(smp.tau_b[i]));
-      // The mapper clamps to exactly ±τ_max; the margin absorbs rounding.
-      if (limit_) at_limit |= std::abs(smp.tau_b[i]) >= (*limit_)[i] * (1.0 - 1e-12);
     }
-    saturated_ += at_limit;
+    saturated_ += AtLimit(smp.tau_b);
+    tau_prev_ = smp.tau_b;
   }
 
   MonteCarloRun Finish(const RunStatus& status, const Eigen::Vector3d& error_bound) const {
@@ -57,8 +54,23 @@ class CampaignSink {
   }
 
  private:
+  // At the magnitude limit, or stepped by the full rate from τ_k−1: the
+  // mapper clamps to exactly these values, the margin absorbs rounding.
+  bool AtLimit(const Eigen::Vector3d& tau) const {
+    constexpr double kMargin = 1.0 - 1e-12;
+    bool at = false;
+    for (int i = 0; i < 3; ++i) {
+      if (limits_.tau_max) at |= std::abs(tau[i]) >= (*limits_.tau_max)[i] * kMargin;
+      if (limits_.tau_rate_max)
+        at |= std::abs(tau[i] - tau_prev_[i]) >= (*limits_.tau_rate_max)[i] * Ts_ * kMargin;
+    }
+    return at;
+  }
+
   MetricsAccumulator metrics_;
-  std::optional<Eigen::Vector3d> limit_;
+  ActuatorLimits limits_;
+  double Ts_;
+  Eigen::Vector3d tau_prev_ = Eigen::Vector3d::Zero();  // τ_−1 = 0
   std::array<double, 3> max_e_{}, peak_tau_{};
   long samples_ = 0, saturated_ = 0;
 };

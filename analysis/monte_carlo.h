@@ -5,7 +5,8 @@
 //
 // Per run: stability, and per channel max |e| over the whole run and over
 // the steady window (run_metrics.h), the RMS error, the peak |τ|, and the
-// fraction of samples with some |τ_i| at its limit τ_max,i. Over the
+// fraction of samples with some τ_i at a limit (|τ_i| = τ_max,i, or a full
+// rate step ṫ_max,i Ts from τ_k−1, equations.md §14). Over the
 // campaign: P(stable) with its Wilson interval, and P50/P95/P99/max of each
 // metric over the stable runs only; the unstable runs are counted apart.
 #pragma once
@@ -27,7 +28,8 @@ struct MonteCarloRun {
   RunSummary summary;                 // run_metrics.h: RMS error, steady max |e|, …
   std::array<double, 3> max_error{};  // max |e| over all the samples [m, m, rad]
   std::array<double, 3> peak_tau{};   // max |τ| [N, N, N m]
-  double saturated_fraction = 0.0;    // samples with some |τ_i| ≥ τ_max,i, / samples
+  double saturated_fraction =
+      0.0;  // samples with some τ_i at a limit (magnitude or rate), / samples
   // max_i max_steady_error_i / error_bound_i: how close the run came to
   // failing in its steady window, comparable across channels of different
   // units (the worst-draw rule); not used for an unstable run.

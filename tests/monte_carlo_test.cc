@@ -96,7 +96,7 @@ std::vector<Scenario> NoisyDraws() {
   Scenario base = PaperScenario();
   base.sim.T = 10.0;
   base.noise.std = Eigen::Vector3d(0.01, 0.01, 0.002);
-  base.controller.adrc.tau_max = Eigen::Vector3d(20.0, 20.0, 5.0);
+  base.controller.tau_max = Eigen::Vector3d(20.0, 20.0, 5.0);
   UncertaintySpec spec;
   spec.samples = 7;
   spec.plant_scale = Distribution{Distribution::Kind::kUniform, 0.15, 1.5};
@@ -142,16 +142,31 @@ struct Recorder {
 TEST(MonteCarlo, SaturationAndPeakForceMatchADirectRun) {
   Scenario s = PaperScenario();
   s.sim.T = 20.0;
-  s.controller.adrc.tau_max = Eigen::Vector3d(8.0, 8.0, 2.0);  // often hit
-  Recorder rec{*s.controller.adrc.tau_max};
+  s.controller.tau_max = Eigen::Vector3d(8.0, 8.0, 2.0);  // often hit
+  Recorder rec{*s.controller.tau_max};
   Simulator(s).Run(rec);
   const MonteCarloRun r = RunMonteCarloCase(s, 10.0);
   ASSERT_GT(rec.saturated, 0);
   EXPECT_DOUBLE_EQ(r.saturated_fraction, static_cast<double>(rec.saturated) / rec.samples);
   EXPECT_DOUBLE_EQ(r.peak_tau[0], rec.peak);
   EXPECT_LE(r.peak_tau[0], 8.0);
-  s.controller.adrc.tau_max.reset();
+  s.controller.tau_max.reset();
   EXPECT_EQ(RunMonteCarloCase(s, 10.0).saturated_fraction, 0.0);
+  // A rate-limited step counts as at a limit too (equations.md §14).
+  const Eigen::Vector3d rate(40.0, 40.0, 10.0);
+  s.controller.tau_rate_max = rate;
+  long stepped = 0, samples = 0;
+  Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+  Simulator(s).Run([&](const StepSample& x) {
+    ++samples;
+    stepped += (((x.tau_b - prev).array().abs() - rate.array() * s.sim.Ts).abs() <
+                1e-9 * rate.array() * s.sim.Ts)
+                   .any();
+    prev = x.tau_b;
+  });
+  ASSERT_GT(stepped, 0);
+  EXPECT_DOUBLE_EQ(RunMonteCarloCase(s, 10.0).saturated_fraction,
+                   static_cast<double>(stepped) / samples);
 }
 
 MonteCarloRun FakeRun(bool stable, double e) {
