@@ -126,6 +126,23 @@ TEST_F(CliVerify, TunedGainsOfTheChosenVariant) {
   EXPECT_NE(r.err.find("no tuned gains for HESO"), std::string::npos) << r.err;
 }
 
+// The config's relative vessel.params_file is read from the config's
+// directory with --gains too, not from the working directory.
+TEST_F(CliVerify, TunedGainsOnAConfigWithARelativeParamsFile) {
+  WriteWork("tuned.json", R"({"variants": [
+    {"observer": "HESO", "gains": {"omega0": [8, 8, 8], "omegac": [1.5, 1.5, 1.5],
+                                   "omegad": [1, 1, 1]}}]})");
+  ASSERT_FALSE(fs::exists(Work("hull_paper.json")));
+  const Result r = RunLine("verify -c " + kConfigs +
+                           "/verify_paper.json --gains tuned.json --samples 2 --out out "
+                           "--no-plots -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json v = json::parse(Slurp(Work("out/verify.json")));
+  EXPECT_EQ(v["scenario"]["controller"]["omega0"], json({8.0, 8.0, 8.0}));
+  const json hull = json::parse(Slurp(kConfigs + "/hull_paper.json"));
+  EXPECT_EQ(v["scenario"]["vessel"]["params"]["m11"], hull["params"]["m11"]);
+}
+
 TEST_F(CliVerify, FiguresWhenMatplotlibIsThere) {
   const Result r = RunLine("verify -c verify.json --samples 10 --out out -q");
   ASSERT_EQ(r.status, 0) << r.err;

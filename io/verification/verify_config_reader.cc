@@ -131,7 +131,7 @@ void ApplyGains(const TunedGains& tuned, ObserverKind kind, json* doc) {
   if (IsHarmonicVariant(kind)) ctl["omegad"] = it->second.omegad;
 }
 
-json ScenarioDocument(const json& document, const std::string& source,
+json ScenarioDocument(const json& document, const std::string& source, const fs::path& base_dir,
                       const VerifyConfigOptions& options) {
   json doc = document;
   doc.erase("uncertainty");
@@ -146,7 +146,8 @@ json ScenarioDocument(const json& document, const std::string& source,
     doc["controller"]["observer"] = *options.variant;
   }
   if (!options.tuned) return doc;
-  const LoadedConfig plain = ReadConfig(doc, source, fs::path());
+  // The config's own directory: its params_file and input_csv are read here too.
+  const LoadedConfig plain = ReadConfig(doc, source, base_dir);
   if (plain.scenario.controller.type != ControllerOptions::Type::kAdrc)
     throw ConfigError(source + ": controller.type: --gains needs an \"adrc\" controller");
   ApplyGains(*options.tuned, plain.scenario.controller.adrc.observer, &doc);
@@ -179,7 +180,8 @@ VerifyConfig LoadVerifyConfigText(std::string_view text, const std::string& sour
   out.uncertainty = section.spec;
   out.resolved_uncertainty = std::move(section.resolved);
   out.input_files = std::move(section.input_files);
-  out.scenario = ReadConfig(ScenarioDocument(document, source, options), source, base_dir);
+  out.scenario =
+      ReadConfig(ScenarioDocument(document, source, base_dir, options), source, base_dir);
   std::string error;
   if (!out.uncertainty.IsValid(&error)) throw ConfigError(source + ": uncertainty." + error);
   out.input_files.insert(out.input_files.end(), out.scenario.input_files.begin(),
