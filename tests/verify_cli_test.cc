@@ -210,6 +210,32 @@ TEST_F(CliVerify, ShippedConfigRuns) {
   EXPECT_EQ(v["uncertainty"]["controller_model"], "nominal");
 }
 
+// The shipped identify → tune → verify configs: the nominal one is the
+// robust one without tune.uncertainty, so their gains are comparable, and
+// the verify draws have another seed than the tune's.
+TEST_F(CliVerify, ShippedIdentifiedTuneConfigsRun) {
+  json robust = json::parse(Slurp(kConfigs + "/tune_identified.json"));
+  const json nominal = json::parse(Slurp(kConfigs + "/tune_identified_nominal.json"));
+  EXPECT_NE(robust["tune"]["uncertainty"]["seed"], robust["uncertainty"]["seed"]);
+  robust["tune"].erase("uncertainty");
+  EXPECT_EQ(robust, nominal);
+  const std::string shorten =
+      " --variants LESO --set sim.T=2 --set tune.global.evaluations=2 --set "
+      "tune.local.evaluations=0 --quiet";
+  const Result t = RunLine("tune -c " + kConfigs + "/tune_identified.json --out tuned.json " +
+                           shorten + " --set tune.uncertainty.samples=2");
+  ASSERT_EQ(t.status, 0) << t.err;
+  ASSERT_EQ(json::parse(Slurp(Work("tuned.json")))["variants"][0]["breakdown"].size(), 2u);
+  const Result n =
+      RunLine("tune -c " + kConfigs + "/tune_identified_nominal.json --out nominal.json" + shorten);
+  ASSERT_EQ(n.status, 0) << n.err;
+  const Result v = RunLine("verify -c " + kConfigs +
+                           "/tune_identified.json --gains tuned.json --variant LESO --samples 2 "
+                           "--out out --no-plots -q");
+  ASSERT_EQ(v.status, 0) << v.err;
+  EXPECT_EQ(json::parse(Slurp(Work("out/verify.json")))["uncertainty"]["seed"], 2);
+}
+
 TEST_F(CliVerify, RefusesToReplaceADirectoryItDidNotWrite) {
   fs::create_directory(Work("keep"));
   WriteWork("keep/notes.txt", "mine");
