@@ -86,9 +86,21 @@ TuneVariantsOptions SearchOptions(const TuneConfig& config, const TuneFlags& fla
   return o;
 }
 
-std::string GainText(const std::array<double, 3>& a) {
-  if (a[0] == a[1] && a[1] == a[2]) return Num(a[0]);
-  return Num(a[0]) + "/" + Num(a[1]) + "/" + Num(a[2]);
+// Whether gain `name` ("omega0", …) of channel c ended on a search bound.
+bool OnBound(const TunedVariant& r, const std::string& name, int c) {
+  static const char* const kChannels[] = {".x", ".y", ".psi"};
+  for (const BoundHit& h : r.on_bound)
+    if (h.gain == name || h.gain == name + kChannels[c]) return true;
+  return false;
+}
+
+// The gain per channel, shared ones once; "*" marks one on its bound (one
+// word still, so that the table keeps its columns).
+std::string GainText(const TunedVariant& r, const std::string& name,
+                     const std::array<double, 3>& a) {
+  auto cell = [&](int c) { return Num(a[c]) + (OnBound(r, name, c) ? "*" : ""); };
+  if (a[0] == a[1] && a[1] == a[2] && cell(0) == cell(1) && cell(1) == cell(2)) return cell(0);
+  return cell(0) + "/" + cell(1) + "/" + cell(2);
 }
 
 std::string Table(const std::vector<TunedVariant>& results) {
@@ -102,13 +114,27 @@ std::string Table(const std::vector<TunedVariant>& results) {
     const auto& ch = r.metrics.channel;
     std::snprintf(
         line, sizeof(line), "%-7s %-20s %-20s %-14s %12.6g %12.6g %9.3g %9.3g %9.3g %6ld %s\n",
-        ObserverName(r.variant), GainText(r.gains.omega0).c_str(), GainText(r.gains.omegac).c_str(),
-        r.has_omegad ? GainText(r.gains.omegad).c_str() : "-", r.cost.value, r.baseline_cost,
-        ch[0].max_steady_error, ch[1].max_steady_error, ch[2].max_steady_error,
+        ObserverName(r.variant), GainText(r, "omega0", r.gains.omega0).c_str(),
+        GainText(r, "omegac", r.gains.omegac).c_str(),
+        r.has_omegad ? GainText(r, "omegad", r.gains.omegad).c_str() : "-", r.cost.value,
+        r.baseline_cost, ch[0].max_steady_error, ch[1].max_steady_error, ch[2].max_steady_error,
         r.search.evaluations, r.cost.all_stable() ? TuneStatusName(r.search.status) : "UNSTABLE");
     out << line;
   }
+  for (const TunedVariant& r : results)
+    if (!r.on_bound.empty()) {
+      out << "* on its search bound (see the warnings)\n";
+      break;
+    }
   return out.str();
+}
+
+// One stderr line per gain that ended on a search bound.
+void WarnOnBound(const std::vector<TunedVariant>& results) {
+  for (const TunedVariant& r : results)
+    for (const BoundHit& h : r.on_bound)
+      std::cerr << "usvtune tune: warning: " << ObserverName(r.variant) << " " << h.Warning()
+                << "\n";
 }
 
 }  // namespace
@@ -227,6 +253,7 @@ int RunTune(const TuneFlags& flags) {
             << AggregateName(config->robust.aggregate) << ", "
             << ErrorCriterionName(config->cost.criterion) << ")\n"
             << Table(results.variants);
+  WarnOnBound(results.variants);
   if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
   if (results.interrupted) {

@@ -47,6 +47,7 @@ usvtune_test(loop_analysis_test LINKS usvtune_analysis)
 usvtune_test(monte_carlo_statistics_test LINKS usvtune_analysis)
 usvtune_test(tune_pipeline_test LINKS usvtune_tuning)
 usvtune_test(tune_variants_test LINKS usvtune_tuning)
+usvtune_test(tune_diagnostics_test LINKS usvtune_tuning)
 usvtune_test(identification_test LINKS usvtune_identification_solver usvtune_testing)
 # io
 usvtune_test(config_reader_test LINKS usvtune_io usvtune_testing)
@@ -88,6 +89,10 @@ if(USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_bench_test.py
                    ${PROJECT_SOURCE_DIR}/tools/plot_bench.py)
   set_tests_properties(plot_bench_script PROPERTIES TIMEOUT 300)
+  add_test(NAME plot_tune_script
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_tune_test.py
+                   ${PROJECT_SOURCE_DIR}/tools/plot_tune.py)
+  set_tests_properties(plot_tune_script PROPERTIES TIMEOUT 120)
 else()
   message(STATUS "usvtune: /usr/bin/python3 with matplotlib not found; plot_bench_script test skipped")
 endif()

@@ -259,5 +259,53 @@ TEST_F(CliTune, RobustConfigLoadsNineScenarios) {
   EXPECT_NE(r.out.find("9 scenarios"), std::string::npos) << r.out;
 }
 
+// A box whose ωc bound lies below what the cost wants: the tuned ωc ends
+// on it, marked in the table, listed in the JSON and warned about; ω0,
+// interior, is not.
+TEST_F(CliTune, GainOnItsBoundIsFlagged) {
+  const Result r = Run(
+      Short({"--variants", "LESO", "--set", "tune.bounds.omegac=[0.1, 0.3]", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json v = json::parse(Slurp(Work("t.json")))["variants"][0];
+  EXPECT_EQ(v["on_bound"], json::array({"omegac (upper)"})) << v["on_bound"];
+  EXPECT_NE(r.err.find("warning: LESO omegac = 0.3 is on its upper search bound [0.1, 0.3]; "
+                       "widen tune.bounds.omegac"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find(" 0.3* "), std::string::npos) << r.out;
+  // The history starts at the start point and ends at the reported cost.
+  const json& h = v["history"];
+  ASSERT_GE(h.size(), 1u);
+  EXPECT_EQ(h[0][0].get<long>(), 1);
+  EXPECT_EQ(h.back()[1].get<double>(), v["cost"].get<double>());
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    EXPECT_GT(h[k][0].get<long>(), h[k - 1][0].get<long>());
+    EXPECT_LT(h[k][1].get<double>(), h[k - 1][1].get<double>());
+  }
+}
+
+// The default box holds the paper's optimum for LESO: nothing flagged.
+TEST_F(CliTune, InteriorGainsAreNotFlagged) {
+  const Result r = Run(Short({"--variants", "LESO", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json v = json::parse(Slurp(Work("t.json")))["variants"][0];
+  EXPECT_TRUE(v["on_bound"].empty()) << v["on_bound"] << v["gains"];
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+// The same seed gives the same history for any thread count.
+TEST_F(CliTune, HistoryIsTheSameForAnyThreadCount) {
+  std::vector<json> h;
+  for (const char* threads : {"tune.threads=1", "tune.threads=3"}) {
+    const Result r =
+        Run({"tune", "--config", kTuneRobust, "--quiet", "--variants", "NLESO", "--set", "sim.T=2",
+             "--set", "tune.global.evaluations=12", "--set", "tune.local.evaluations=6", "--set",
+             "tune.global.algorithm=GN_CRS2_LM", "--set", threads, "--out", "t.json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    h.push_back(json::parse(Slurp(Work("t.json")))["variants"][0]["history"]);
+  }
+  EXPECT_EQ(h[0], h[1]);
+}
+
 }  // namespace
 }  // namespace usvtune

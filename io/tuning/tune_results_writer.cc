@@ -27,6 +27,19 @@ ordered_json BreakdownJson(const CostBreakdown& b) {
   return j;
 }
 
+ordered_json OnBoundJson(const TunedVariant& r) {
+  ordered_json list = ordered_json::array();
+  for (const BoundHit& h : r.on_bound) list.push_back(h.Label());
+  return list;
+}
+
+// [[evaluation, best cost so far], …] at each improvement.
+ordered_json HistoryJson(const TuneSummary& s) {
+  ordered_json list = ordered_json::array();
+  for (const auto& [eval, best] : s.history) list.push_back(ordered_json::array({eval, best}));
+  return list;
+}
+
 ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
   ordered_json gains = {{"omega0", Triple(r.gains.omega0)}, {"omegac", Triple(r.gains.omegac)}};
   if (r.has_omegad) gains["omegad"] = Triple(r.gains.omegad);
@@ -54,7 +67,9 @@ ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
            {{"global", config.tuner.global_algorithm}, {"local", config.tuner.local_algorithm}}},
           {"seed", config.tuner.seed},
           {"nlopt_result", {{"global", r.search.global_result}, {"local", r.search.local_result}}},
-          {"status", TuneStatusName(r.search.status)}};
+          {"status", TuneStatusName(r.search.status)},
+          {"on_bound", OnBoundJson(r)},
+          {"history", HistoryJson(r.search)}};
 }
 
 // The base config with the best variant's gains: `usvtune simulate` runs it.

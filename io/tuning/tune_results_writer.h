@@ -13,7 +13,12 @@
 //                                 first scenario at the tuned gains,
 //                     "evaluations", "global_evaluations", "local_evaluations",
 //                     "wall_time_s", "algorithms": {"global", "local"}, "seed",
-//                     "nlopt_result": {"global", "local"}, "status" }, … ],
+//                     "nlopt_result": {"global", "local"}, "status",
+//                     "on_bound": the gains that ended on a search bound,
+//                                 e.g. ["omegad (lower)", "omega0.y (upper)"]
+//                                 (optimizers/tuning/bound_flags.h),
+//                     "history": [[evaluation, best cost so far], …] at
+//                                each improvement, the start first }, … ],
 //     "best": {"observer", "cost"},
 //     "best_config": the base config with the best variant's gains,
 //                    ready for `usvtune simulate` }

@@ -33,6 +33,7 @@ class GainSpace {
 
   int dimension() const { return per_set_ * (options_.per_channel ? 3 : 1); }
   bool has_omegad() const { return per_set_ == 3; }
+  const GainSpaceOptions& options() const { return options_; }
   std::vector<double> lower() const;
   std::vector<double> upper() const;
 

@@ -123,6 +123,7 @@ TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios, const Adrc
     if (options.end) options.end(r.variant, r.search);
 
     r.gains = space.Decode(r.search.x);
+    r.on_bound = FindBoundHits(space, r.search.x);
     const std::vector<Scenario> tuned = WithGains(scenarios, space, r.gains);
     r.cost = EvaluateRobustCost(tuned, options.cost, options.robust);
     try {

@@ -25,6 +25,7 @@
 #include "core/sim/gains.h"
 #include "core/sim/run_metrics.h"
 #include "core/sim/scenario.h"
+#include "optimizers/tuning/bound_flags.h"
 #include "optimizers/tuning/gain_space.h"
 #include "optimizers/tuning/tuner.h"
 
@@ -56,13 +57,14 @@ struct TuneVariantsOptions {
 
 struct TunedVariant {
   ObserverKind variant = ObserverKind::kLeso;
-  bool has_omegad = false;     // ωd was searched (HESO, NHESO)
-  double baseline_cost = 0.0;  // robust cost at the start gains
-  Gains gains;                 // the best point found
-  RobustCost cost;             // at `gains`: the aggregate and each scenario's terms
-  RunSummary metrics;          // of the first scenario at `gains`
-  TuneSummary search;          // status, evaluations, NLopt codes, wall time
-  double time_budget_s = 0.0;  // this variant's share of max_time_s; 0: none
+  bool has_omegad = false;         // ωd was searched (HESO, NHESO)
+  double baseline_cost = 0.0;      // robust cost at the start gains
+  Gains gains;                     // the best point found
+  RobustCost cost;                 // at `gains`: the aggregate and each scenario's terms
+  RunSummary metrics;              // of the first scenario at `gains`
+  TuneSummary search;              // status, evaluations, NLopt codes, wall time
+  double time_budget_s = 0.0;      // this variant's share of max_time_s; 0: none
+  std::vector<BoundHit> on_bound;  // gains that ended on a search bound
 };
 
 struct TuneVariantsSummary {

@@ -27,6 +27,7 @@ struct Objective {
   long evaluations = 0, budget = 0;
   std::vector<double> best_x;
   double best = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<long, double>> history;
   bool interrupted = false, timed_out = false;
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
@@ -50,6 +51,7 @@ struct Objective {
     if (f < best) {
       best = f;
       best_x = x;
+      history.emplace_back(evaluations, f);
     }
     if (options->progress) options->progress({phase, evaluations, budget, best, elapsed()});
     return f;
@@ -206,6 +208,7 @@ TuneSummary Tune(const CostFunction& cost, const std::vector<double>& lower,
   out.x = obj.best_x;
   out.cost = obj.best;
   out.evaluations = obj.evaluations;
+  out.history = std::move(obj.history);
   out.wall_time_s = obj.elapsed();
   if (obj.interrupted)
     out.status = TuneSummary::Status::kInterrupted;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace usvtune {
@@ -56,6 +57,10 @@ struct TuneSummary {
   int global_result = 0;  // nlopt::result codes (0: phase not run)
   int local_result = 0;
   double wall_time_s = 0.0;
+  // (evaluation index, best cost so far) at each improvement, the start
+  // (index 1) first: the convergence curve. The evaluations run one after
+  // another, so the same cost and seed give the same history.
+  std::vector<std::pair<long, double>> history;
 
   bool interrupted() const { return status == Status::kInterrupted; }
   std::string BriefReport() const;
