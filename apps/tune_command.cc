@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -137,6 +138,13 @@ void WarnOnBound(const std::vector<TunedVariant>& results) {
                 << "\n";
 }
 
+// --config-out, else <out stem>_config.json beside --out, else none.
+std::string ConfigOutPath(const TuneFlags& flags) {
+  if (!flags.config_out.empty() || flags.out.empty()) return flags.config_out;
+  const std::filesystem::path out(flags.out);
+  return (out.parent_path() / (out.stem().string() + "_config.json")).string();
+}
+
 }  // namespace
 
 Subcommand AddTuneCommand(CLI::App& parent) {
@@ -169,6 +177,12 @@ Subcommand AddTuneCommand(CLI::App& parent) {
                   "ready-to-run config for the best variant)")
       ->type_name("FILE")
       ->check(NonEmptyPath());
+  cmd->add_option("--config-out", flags->config_out,
+                  "Write the best variant's ready-to-run config (the results' best_config) "
+                  "here, for `usvtune simulate -c` (default with --out: <out stem>_config.json "
+                  "beside it)")
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("--max-time", flags->max_time_s,
                   "Wall-clock limit in seconds over all variants, shared equally among those "
                   "not yet tuned (default: tune.max_time; 0: none)")
@@ -179,8 +193,11 @@ Subcommand AddTuneCommand(CLI::App& parent) {
       "SIGINT, SIGTERM, SIGHUP or SIGQUIT stop the search at the next evaluation: the best "
       "gains so far are printed (and written to --out, if given) and the exit status is 128 + "
       "the signal number (130 for SIGINT, 143 for SIGTERM); a second signal exits at once, "
-      "writing nothing. A config error, or an --out that names one of the inputs, exits with "
-      "status 2 and writes nothing.");
+      "writing nothing. A config error, or an --out or --config-out that names one of the "
+      "inputs, exits with "
+      "status 2 and writes nothing. With --out, the best variant's config also goes to "
+      "<out stem>_config.json beside it (tuned.json: tuned_config.json), or to --config-out; "
+      "the default one is not written after an interruption.");
   return {cmd, [flags] { return RunTune(*flags); }};
 }
 
@@ -199,7 +216,8 @@ int RunTune(const TuneFlags& flags) {
     std::cerr << "usvtune tune: error: " << e.what() << "\n";
     return kExitUsage;
   }
-  const NamedPath outputs[] = {{"--out", flags.out}};
+  const std::string config_out = ConfigOutPath(flags);
+  const NamedPath outputs[] = {{"--out", flags.out}, {"--config-out", config_out}};
   if (const auto clash = FindOutputClash(outputs, config->input_files)) {
     std::cerr << "usvtune tune: error: " << *clash << "\n";
     return kExitUsage;
@@ -220,9 +238,10 @@ int RunTune(const TuneFlags& flags) {
   }
   // Before the temporary exists, so that a signal always finds it.
   const StopSignals signals(StopSignals::Mode::kGraceful);
-  std::optional<AtomicFile> out_file;
+  std::optional<AtomicFile> out_file, config_file;
   try {
     if (!flags.out.empty()) out_file.emplace(flags.out);
+    if (!config_out.empty()) config_file.emplace(config_out);
   } catch (const OutputError& e) {
     std::cerr << "usvtune tune: error: " << e.what() << "\n";
     return kExitFailure;
@@ -239,10 +258,17 @@ int RunTune(const TuneFlags& flags) {
       TuneVariants(scenarios, config->base.scenario.controller.adrc, options);
   const TunedVariant* best = results.best();
 
-  if (out_file) {
+  // The default config file is of a finished tune only: the best-so-far
+  // of an interrupted one is in the results (and in an explicit
+  // --config-out).
+  if (results.interrupted && flags.config_out.empty()) config_file.reset();
+  // The config file only once the results are complete.
+  if (out_file || config_file) {
     try {
-      WriteTuneResults(out_file->stream(), results, *config, flags.config);
-      out_file->Commit();
+      if (out_file) WriteTuneResults(out_file->stream(), results, *config, flags.config);
+      if (config_file && best) config_file->stream() << BestConfig(*best, *config).dump(2) << "\n";
+      if (out_file) out_file->Commit();
+      if (config_file && best) config_file->Commit();
     } catch (const OutputError& e) {
       std::cerr << "usvtune tune: error: " << e.what() << "\n";
       return kExitFailure;
@@ -256,6 +282,7 @@ int RunTune(const TuneFlags& flags) {
   WarnOnBound(results.variants);
   if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
+  if (config_file && best) std::cout << "wrote " << config_out << "\n";
   if (results.interrupted) {
     std::cerr << "usvtune tune: interrupted by " << StopSignals::signal_name() << "; "
               << (out_file ? "wrote the best gains so far to " + flags.out

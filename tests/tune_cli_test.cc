@@ -259,6 +259,62 @@ TEST_F(CliTune, RobustConfigLoadsNineScenarios) {
   EXPECT_NE(r.out.find("9 scenarios"), std::string::npos) << r.out;
 }
 
+// --out t.json also writes t_config.json, the best_config: simulate runs it
+// and its summary is the tuned run's, metric for metric.
+TEST_F(CliTune, ConfigOutRunsTheTunedRun) {
+  const Result r = Run(Short({"--variants", "LESO,HESO", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json doc = json::parse(Slurp(Work("t.json")));
+  const json cfg = json::parse(Slurp(Work("t_config.json")));
+  EXPECT_EQ(cfg, doc["best_config"]);
+  const Result sim = Run({"simulate", "-c", "t_config.json", "-q", "--summary", "s.json"});
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json summary = json::parse(Slurp(Work("s.json")));
+  json tuned;
+  for (const json& v : doc["variants"])
+    if (v["observer"] == doc["best"]["observer"]) tuned = v;
+  ASSERT_FALSE(tuned.is_null());
+  // The same scenario and gains through the same simulator: equal to
+  // rounding in the JSON text (17 significant digits).
+  for (const char* ch : {"x", "y", "psi"})
+    for (const auto& [key, value] : tuned["channels"][ch].items()) {
+      if (!value.is_number()) continue;
+      const double a = value.get<double>(), b = summary["channels"][ch][key].get<double>();
+      EXPECT_NEAR(a, b, 1e-12 * std::max(1.0, std::abs(a))) << ch << "." << key;
+    }
+}
+
+TEST_F(CliTune, ExplicitConfigOutAndItsClashes) {
+  const Result r = Run(Short({"--variants", "LESO", "--config-out", "c.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{"c.json"});  // no --out: only the config
+  EXPECT_EQ(json::parse(Slurp(Work("c.json")))["controller"]["observer"], "LESO");
+  fs::remove(Work("c.json"));
+  const std::string text = Slurp(kTunePaper);
+  WriteWork("p.json", text);
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  } cases[] = {
+      {{"--config", "p.json", "--config-out", "p.json"}, "--config-out p.json is the config file"},
+      {{"--config", "p.json", "--out", "p_config.json.x", "--config-out", "p_config.json.x"},
+       "--out and --config-out name the same file"},
+      {{"--config", "p.json", "--out", "x.json", "--config-out", "./p.json"},
+       "--config-out ./p.json is the config file"},
+      {{"--config", "p.json", "--config-out", ""}, "--config-out: empty path"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"tune",    "--quiet", "--set",
+                                     "sim.T=2", "--set",   "tune.global.evaluations=0"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const Result e = Run(args);
+    EXPECT_EQ(e.status, 2) << c.expect << e.err;
+    EXPECT_NE(e.err.find(c.expect), std::string::npos) << e.err;
+    EXPECT_EQ(WorkFiles(), std::vector<std::string>{"p.json"}) << c.expect;
+    EXPECT_EQ(Slurp(Work("p.json")), text);
+  }
+}
+
 // A box whose ωc bound lies below what the cost wants: the tuned ωc ends
 // on it, marked in the table, listed in the JSON and warned about; ω0,
 // interior, is not.

@@ -72,7 +72,8 @@ ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
           {"history", HistoryJson(r.search)}};
 }
 
-// The base config with the best variant's gains: `usvtune simulate` runs it.
+}  // namespace
+
 nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config) {
   nlohmann::json c = config.base.resolved;
   c.erase("tune");
@@ -84,8 +85,6 @@ nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config) {
     ctl["omegad"] = std::vector<double>(r.gains.omegad.begin(), r.gains.omegad.end());
   return c;
 }
-
-}  // namespace
 
 ordered_json TuneResultsToJson(const TuneVariantsSummary& results, const TuneConfig& config,
                                const std::string& config_path) {

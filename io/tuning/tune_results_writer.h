@@ -35,6 +35,11 @@
 
 namespace usvtune {
 
+// The base config (without "tune") with the variant's observer and gains:
+// what `usvtune simulate -c` runs, the results' "best_config" and the file
+// `tune --config-out` writes.
+nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config);
+
 // Keys in the order above (ordered_json). `config_path` is recorded as
 // given.
 nlohmann::ordered_json TuneResultsToJson(const TuneVariantsSummary& results,
