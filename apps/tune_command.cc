@@ -3,10 +3,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -81,6 +83,8 @@ TuneVariantsOptions SearchOptions(const TuneConfig& config, const TuneFlags& fla
   o.cost = config.cost;
   o.robust = config.robust;
   o.gains = config.gains;
+  o.constraints = config.constraints;
+  o.margin_scenario = config.base.scenario;
   o.tuner = config.tuner;
   o.max_time_s = flags.max_time_s >= 0.0 ? flags.max_time_s : config.tuner.max_time_s;
   o.steady_start_s = config.scenarios.front().steady_start;
@@ -127,6 +131,39 @@ std::string Table(const std::vector<TunedVariant>& results) {
       out << "* on its search bound (see the warnings)\n";
       break;
     }
+  return out.str();
+}
+
+// The smallest of `f` over the channels; NaN only when every one is.
+template <class F>
+double Smallest(const TunedVariant& r, F f) {
+  double out = std::numeric_limits<double>::quiet_NaN();
+  for (const LoopMargins& m : r.margins)
+    if (!std::isnan(f(m)) && !(f(m) >= out)) out = f(m);
+  return out;
+}
+
+// The loop margins at the tuned gains (equations.md §16), the smallest
+// over the channels; rows indented, so that each variant's first row
+// stays the one line that starts with its name.
+std::string MarginTable(const std::vector<TunedVariant>& results, const MarginConstraints& c) {
+  std::ostringstream out;
+  char line[256];
+  out << "loop margins at the tuned gains (smallest over x, y, psi):\n";
+  std::snprintf(line, sizeof(line), "  %-7s %8s %8s %8s %9s %8s %s\n", "variant", "PM_deg", "GM_dB",
+                "GMlo_dB", "DM_s", "Ms", c.active() ? "constraints" : "");
+  out << line;
+  for (const TunedVariant& r : results) {
+    std::snprintf(line, sizeof(line), "  %-7s %8.3g %8.3g %8.3g %9.3g %8.3g %s\n",
+                  ObserverName(r.variant),
+                  Smallest(r, [](const LoopMargins& m) { return m.phase_margin_deg; }),
+                  Smallest(r, [](const LoopMargins& m) { return m.gain_margin_db; }),
+                  -Smallest(r, [](const LoopMargins& m) { return -m.gain_reduction_margin_db; }),
+                  Smallest(r, [](const LoopMargins& m) { return m.delay_margin_s; }),
+                  -Smallest(r, [](const LoopMargins& m) { return -m.ms; }),
+                  c.active() ? (r.constraints_met ? "met" : "NOT MET") : "");
+    out << line;
+  }
   return out.str();
 }
 
@@ -278,7 +315,7 @@ int RunTune(const TuneFlags& flags) {
             << (config->scenarios.size() == 1 ? "" : "s") << ", "
             << AggregateName(config->robust.aggregate) << ", "
             << ErrorCriterionName(config->cost.criterion) << ")\n"
-            << Table(results.variants);
+            << Table(results.variants) << MarginTable(results.variants, config->constraints);
   WarnOnBound(results.variants);
   if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";

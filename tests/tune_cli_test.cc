@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -313,6 +314,51 @@ TEST_F(CliTune, ExplicitConfigOutAndItsClashes) {
     EXPECT_EQ(WorkFiles(), std::vector<std::string>{"p.json"}) << c.expect;
     EXPECT_EQ(Slurp(Work("p.json")), text);
   }
+}
+
+TEST_F(CliTune, BadConstraintsExit2) {
+  struct Case {
+    std::string set, expect;
+  } cases[] = {
+      {"tune.constraints.min_phase_margin_deg=200",
+       "tune.constraints.min_phase_margin_deg: 200 must be < 180"},
+      {"tune.constraints.min_gain_margin_db=-1", "tune.constraints.min_gain_margin_db: -1"},
+      {"tune.constraints.min_phase_margin=30", "did you mean \"min_phase_margin_deg\""},
+      {"tune.constraints=30", "tune.constraints"},
+  };
+  for (const Case& c : cases) {
+    const Result r = Run(Short({"--set", c.set, "--out", "t.json"}));
+    EXPECT_EQ(r.status, 2) << c.set << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_EQ(WorkFiles(), std::vector<std::string>{}) << c.set;
+  }
+}
+
+// The margins per channel in the JSON, their minimum in the table, and a
+// constraint that the tune meets.
+TEST_F(CliTune, MarginsAndConstraintsAreReported) {
+  const Result r =
+      Run(Short({"--variants", "LESO", "--set", "tune.constraints.min_phase_margin_deg=45", "--set",
+                 "tune.constraints.min_gain_margin_db=6", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json doc = json::parse(Slurp(Work("t.json")));
+  EXPECT_EQ(doc["tune"]["constraints"]["min_phase_margin_deg"], 45.0);
+  const json& v = doc["variants"][0];
+  double pm = INFINITY;
+  for (const char* ch : {"x", "y", "psi"}) {
+    const json& m = v["margins"][ch];
+    EXPECT_TRUE(m["closed_loop_stable"].get<bool>());
+    pm = std::min(pm, m["phase_margin_deg"].get<double>());
+    EXPECT_GE(m["gain_margin_db"].get<double>(), 6.0) << ch;
+    EXPECT_LE(m["gain_reduction_margin_db"].get<double>(), -6.0) << ch;
+  }
+  EXPECT_GE(pm, 45.0);
+  EXPECT_TRUE(v["constraints_met"].get<bool>());
+  EXPECT_NE(r.out.find("loop margins at the tuned gains"), std::string::npos) << r.out;
+  char cell[32];
+  std::snprintf(cell, sizeof(cell), "%8.3g", pm);
+  EXPECT_NE(r.out.find(std::string("  LESO    ") + cell), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" met"), std::string::npos) << r.out;
 }
 
 // A box whose ωc bound lies below what the cost wants: the tuned ωc ends

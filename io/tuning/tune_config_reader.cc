@@ -16,10 +16,26 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 17> kTuneKeys = {
-    "variants",    "criterion", "weights",  "Q",     "R",    "penalty",  "min_bandwidth_ratio",
-    "per_channel", "bounds",    "global",   "local", "seed", "max_time", "aggregate",
-    "cvar_alpha",  "threads",   "scenarios"};
+constexpr std::array<std::string_view, 18> kTuneKeys = {"variants",
+                                                        "criterion",
+                                                        "weights",
+                                                        "Q",
+                                                        "R",
+                                                        "penalty",
+                                                        "min_bandwidth_ratio",
+                                                        "per_channel",
+                                                        "bounds",
+                                                        "global",
+                                                        "local",
+                                                        "seed",
+                                                        "max_time",
+                                                        "aggregate",
+                                                        "cvar_alpha",
+                                                        "threads",
+                                                        "scenarios",
+                                                        "constraints"};
+constexpr std::array<std::string_view, 2> kConstraintKeys = {"min_phase_margin_deg",
+                                                             "min_gain_margin_db"};
 constexpr std::array<std::string_view, 3> kWeightKeys = {"error", "effort", "rate"};
 constexpr std::array<std::string_view, 3> kBoundKeys = {"omega0", "omegac", "omegad"};
 constexpr std::array<std::string_view, 3> kGlobalKeys = {"algorithm", "evaluations",
@@ -73,6 +89,7 @@ class TuneReader {
     ReadVariants(r_.Child(node, "variants"), out);
     ReadCost(node, &out->cost);
     ReadGainSpace(node, &out->gains);
+    ReadConstraints(r_.Child(node, "constraints"), &out->constraints);
     ReadTuner(node, &out->tuner);
     ReadRobust(node, &out->robust);
     out->resolved_tune = Resolved(*out);
@@ -135,6 +152,19 @@ class TuneReader {
     g.omegad = ReadBounds(r_.Child(b, "omegad"), g.omegad);
   }
 
+  // The loop-margin constraints (equations.md §16.4).
+  void ReadConstraints(const JsonNode& node, MarginConstraints* out) const {
+    r_.ExpectObject(node);
+    r_.CheckKeys(node, kConstraintKeys);
+    const JsonNode pm = r_.Child(node, "min_phase_margin_deg");
+    out->min_phase_margin_deg = r_.Number(pm, out->min_phase_margin_deg, Bound::kNonNegative);
+    if (!(out->min_phase_margin_deg < 180.0))
+      r_.Fail(pm.path, JsonReader::ShowNumber(out->min_phase_margin_deg) +
+                           " must be < 180 (a phase margin is at most 180 degrees)");
+    out->min_gain_margin_db = r_.Number(r_.Child(node, "min_gain_margin_db"),
+                                        out->min_gain_margin_db, Bound::kNonNegative);
+  }
+
   // The global and local NLopt stages, the seed and the time budget.
   void ReadTuner(const JsonNode& node, TunerOptions* out) {
     TunerOptions& t = *out;
@@ -191,6 +221,9 @@ class TuneReader {
              {{"omega0", {g.omega0.lo, g.omega0.hi}},
               {"omegac", {g.omegac.lo, g.omegac.hi}},
               {"omegad", {g.omegad.lo, g.omegad.hi}}}},
+            {"constraints",
+             {{"min_phase_margin_deg", config.constraints.min_phase_margin_deg},
+              {"min_gain_margin_db", config.constraints.min_gain_margin_db}}},
             {"global",
              {{"algorithm", t.global_algorithm},
               {"evaluations", t.global_evaluations},

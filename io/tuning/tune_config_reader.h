@@ -10,6 +10,8 @@
 //     "penalty": P > 0, "min_bandwidth_ratio": k ≥ 0 (ω0 ≥ k ωc; 0 off),
 //     "per_channel": bool,
 //     "bounds": {"omega0": [lo, hi], "omegac": [lo, hi], "omegad": [lo, hi]},
+//     "constraints": {"min_phase_margin_deg": PM ∈ [0, 180), "min_gain_margin_db": GM ≥ 0}
+//                    (loop margins, equations.md §16.4; 0 or absent: off),
 //     "global": {"algorithm", "evaluations", "local_algorithm"},
 //     "local":  {"algorithm", "evaluations", "xtol_rel"},
 //     "seed": n, "max_time": s,
@@ -32,6 +34,7 @@
 #include "core/sim/cost.h"
 #include "io/config_reader.h"
 #include "optimizers/tuning/gain_space.h"
+#include "optimizers/tuning/margin_constraint.h"
 #include "optimizers/tuning/tuner.h"
 
 namespace usvtune {
@@ -44,6 +47,7 @@ struct TuneConfig {
   CostOptions cost;
   RobustCostOptions robust;
   GainSpaceOptions gains;
+  MarginConstraints constraints;
   TunerOptions tuner;            // stop and progress are left for the caller
   nlohmann::json resolved_tune;  // the tune section, defaults filled in
   // Every file read: the config and those the base and each scenario name.

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "io/summary_writer.h"
+#include "io/tuning/loop_margins_json.h"
 
 namespace usvtune {
 namespace {
@@ -31,6 +32,14 @@ ordered_json OnBoundJson(const TunedVariant& r) {
   ordered_json list = ordered_json::array();
   for (const BoundHit& h : r.on_bound) list.push_back(h.Label());
   return list;
+}
+
+// The loop margins per channel (equations.md §16); NaN and ±inf are null.
+ordered_json MarginsJson(const TunedVariant& r) {
+  ordered_json out = ordered_json::object();
+  static const char* const kChannels[] = {"x", "y", "psi"};
+  for (int c = 0; c < 3; ++c) out[kChannels[c]] = LoopMarginsToJson(r.margins[c]);
+  return out;
 }
 
 // [[evaluation, best cost so far], …] at each improvement.
@@ -69,7 +78,9 @@ ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
           {"nlopt_result", {{"global", r.search.global_result}, {"local", r.search.local_result}}},
           {"status", TuneStatusName(r.search.status)},
           {"on_bound", OnBoundJson(r)},
-          {"history", HistoryJson(r.search)}};
+          {"history", HistoryJson(r.search)},
+          {"margins", MarginsJson(r)},
+          {"constraints_met", r.constraints_met}};
 }
 
 }  // namespace

@@ -18,7 +18,10 @@
 //                                 e.g. ["omegad (lower)", "omega0.y (upper)"]
 //                                 (optimizers/tuning/bound_flags.h),
 //                     "history": [[evaluation, best cost so far], …] at
-//                                each improvement, the start first }, … ],
+//                                each improvement, the start first,
+//                     "margins": {"x", "y", "psi"}: the loop margins at the
+//                                tuned gains (io/tuning/loop_margins_json.h),
+//                     "constraints_met": the tune.constraints hold there }, … ],
 //     "best": {"observer", "cost"},
 //     "best_config": the base config with the best variant's gains,
 //                    ready for `usvtune simulate` }

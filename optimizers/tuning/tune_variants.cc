@@ -46,11 +46,33 @@ Gains StartGains(const AdrcOptions& start) {
   return g;
 }
 
+// The search's objective (equations.md §12, §16.4): the robust cost, and
+// with margin constraints the penalty J_c for a stable candidate that
+// misses them. An unstable set then costs at least P, so that it ranks
+// above every J_c < P whatever the aggregate.
+double ConstrainedCost(std::span<const Scenario> scenarios, const GainSpace& space, const Gains& g,
+                       const Scenario& margin_scenario, const TuneVariantsOptions& options) {
+  const RobustCost c =
+      EvaluateRobustCost(WithGains(scenarios, space, g), options.cost, options.robust);
+  if (!options.constraints.active()) return c.value;
+  const double P = options.cost.penalty;
+  if (!c.all_stable()) return c.value >= P ? c.value : P + c.value;
+  Scenario m = margin_scenario;
+  space.Apply(g, &m);
+  double d = std::numeric_limits<double>::infinity();
+  try {
+    d = MarginDeficit(ScenarioLoopMargins(m), options.constraints);
+  } catch (const std::exception&) {
+    // A candidate the analysis refuses is not feasible (d = ∞): the cost never throws.
+  }
+  return d > 0.0 ? MarginPenalty(d, P) : c.value;
+}
+
 }  // namespace
 
 bool TuneVariantsOptions::IsValid(std::string* error) const {
   if (!cost.IsValid(error) || !robust.IsValid(error) || !gains.IsValid(error) ||
-      !tuner.IsValid(error))
+      !tuner.IsValid(error) || !constraints.IsValid(error))
     return false;
   std::ostringstream why;
   if (variants.empty())
@@ -103,10 +125,10 @@ TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios, const Adrc
     r.variant = options.variants[v];
     const GainSpace space(r.variant, options.gains);
     r.has_omegad = space.has_omegad();
+    const Scenario& margin_scenario =
+        options.margin_scenario ? *options.margin_scenario : scenarios.front();
     const CostFunction cost = [&](const std::vector<double>& x) {
-      return EvaluateRobustCost(WithGains(scenarios, space, space.Decode(x)), options.cost,
-                                options.robust)
-          .value;
+      return ConstrainedCost(scenarios, space, space.Decode(x), margin_scenario, options);
     };
     r.baseline_cost =
         EvaluateRobustCost(WithGains(scenarios, space, start_gains), options.cost, options.robust)
@@ -126,6 +148,11 @@ TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios, const Adrc
     r.on_bound = FindBoundHits(space, r.search.x);
     const std::vector<Scenario> tuned = WithGains(scenarios, space, r.gains);
     r.cost = EvaluateRobustCost(tuned, options.cost, options.robust);
+    Scenario analysed = margin_scenario;
+    space.Apply(r.gains, &analysed);
+    r.margins = ScenarioLoopMargins(analysed);
+    r.constraints_met =
+        !options.constraints.active() || MarginDeficit(r.margins, options.constraints) == 0.0;
     try {
       r.metrics = Summarize(Simulator(tuned.front()), options.steady_start_s);
     } catch (const std::exception&) {

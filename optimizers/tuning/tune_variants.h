@@ -12,9 +12,11 @@
 // its best point so far.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,6 +29,8 @@
 #include "core/sim/scenario.h"
 #include "optimizers/tuning/bound_flags.h"
 #include "optimizers/tuning/gain_space.h"
+#include "optimizers/tuning/margin_constraint.h"
+#include "optimizers/tuning/scenario_margins.h"
 #include "optimizers/tuning/tuner.h"
 
 namespace usvtune {
@@ -36,6 +40,11 @@ struct TuneVariantsOptions {
   CostOptions cost;                    // J of one run (equations.md §11)
   RobustCostOptions robust;            // the aggregate over the scenarios (§12.1)
   GainSpaceOptions gains;              // the search box (§12.2)
+  // Loop-margin constraints (§16.4), enforced by a penalty in the search;
+  // the margins are those of `margin_scenario` (default: the first of the
+  // set) at the candidate's gains.
+  MarginConstraints constraints;
+  std::optional<Scenario> margin_scenario;
   // Each variant's search (§12.3). Its max_time_s, stop and progress are
   // replaced by the fields below.
   TunerOptions tuner;
@@ -65,6 +74,9 @@ struct TunedVariant {
   TuneSummary search;              // status, evaluations, NLopt codes, wall time
   double time_budget_s = 0.0;      // this variant's share of max_time_s; 0: none
   std::vector<BoundHit> on_bound;  // gains that ended on a search bound
+  // At `gains`, of the margin scenario, per channel (x, y, ψ).
+  std::array<LoopMargins, 3> margins;
+  bool constraints_met = true;  // MarginDeficit(margins) == 0
 };
 
 struct TuneVariantsSummary {

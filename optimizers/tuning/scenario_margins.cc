@@ -1,0 +1,37 @@
+#include "optimizers/tuning/scenario_margins.h"
+
+#include "core/control/linear_analysis.h"
+
+namespace usvtune {
+
+LoopMargins ChannelLoop::Analyze(const LoopAnalysisOptions& options) const {
+  return AnalyzeChannelLoop(eso, spec, law, kappa, Ts, options);
+}
+
+std::complex<double> ChannelLoop::Gain(double omega) const {
+  return ChannelLoopGain(eso, spec, law, kappa, Ts, omega);
+}
+
+double ChannelLoop::SpectralRadius() const {
+  return usvtune::SpectralRadius(ChannelClosedLoop(eso, spec, law, kappa, Ts));
+}
+
+ChannelLoop ScenarioChannelLoop(const Scenario& scenario, int i) {
+  const AdrcOptions& o = scenario.controller.adrc;
+  ChannelLoop l;
+  l.Ts = scenario.sim.Ts;
+  l.spec = o.ChannelSpec(i);
+  l.eso = DesignDiscreteEso<double>(l.spec, o.omega0[i], l.Ts, o.form);
+  l.law = ChannelLaw::FromBandwidth(o.omegac[i], o.b0, false);
+  l.kappa = scenario.nominal[i] / scenario.plant[i];
+  return l;
+}
+
+std::array<LoopMargins, 3> ScenarioLoopMargins(const Scenario& scenario,
+                                               const LoopAnalysisOptions& options) {
+  std::array<LoopMargins, 3> out;
+  for (int i = 0; i < 3; ++i) out[i] = ScenarioChannelLoop(scenario, i).Analyze(options);
+  return out;
+}
+
+}  // namespace usvtune
