@@ -6,6 +6,7 @@ add_executable(usvtune
   tune_command.cc
   identify_command.cc
   bench_command.cc
+  analyze_command.cc
   stop_signals.cc)
 target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench
                                       usvtune_identification_solver CLI11::CLI11)
@@ -21,10 +22,15 @@ cmake_path(ABSOLUTE_PATH USVTUNE_PLOT_SCRIPT_RELATIVE BASE_DIRECTORY ${CMAKE_CUR
 add_custom_command(OUTPUT ${usvtune_plot_copy}
   COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${usvtune_plot_copy}
   DEPENDS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py)
-add_custom_target(usvtune_plot_script ALL DEPENDS ${usvtune_plot_copy})
+# tools/plot_analyze.py beside it, for analyze.
+cmake_path(REPLACE_FILENAME usvtune_plot_copy plot_analyze.py OUTPUT_VARIABLE usvtune_analyze_plot_copy)
+add_custom_command(OUTPUT ${usvtune_analyze_plot_copy}
+  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/plot_analyze.py ${usvtune_analyze_plot_copy}
+  DEPENDS ${PROJECT_SOURCE_DIR}/tools/plot_analyze.py)
+add_custom_target(usvtune_plot_script ALL DEPENDS ${usvtune_plot_copy} ${usvtune_analyze_plot_copy})
 add_dependencies(usvtune usvtune_plot_script)
 target_compile_definitions(usvtune PRIVATE
   USVTUNE_PLOT_SCRIPT_RELATIVE="${USVTUNE_PLOT_SCRIPT_RELATIVE}")
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usvtune)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${PROJECT_SOURCE_DIR}/tools/plot_analyze.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usvtune)
 usvtune_warnings(usvtune)
 install(TARGETS usvtune EXPORT usvtuneTargets)

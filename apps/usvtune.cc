@@ -5,6 +5,7 @@
 #include <iostream>
 #include <vector>
 
+#include "apps/analyze_command.h"
 #include "apps/bench_command.h"
 #include "apps/exit_codes.h"
 #include "apps/identify_command.h"
@@ -32,7 +33,8 @@ int main(int argc, char** argv) {
       "143 SIGTERM; no temporary left).");
 
   std::vector<Subcommand> commands = {AddSimulateCommand(app), AddTuneCommand(app),
-                                      AddIdentifyCommand(app), AddBenchCommand(app)};
+                                      AddIdentifyCommand(app), AddBenchCommand(app),
+                                      AddAnalyzeCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -62,6 +62,7 @@ usvtune_test(tune_results_writer_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(input_limits_test
   LINKS usvtune_io_bench usvtune_io_identification usvtune_io_tuning usvtune_testing)
 # the command-line tool
+usvtune_test(analyze_cli_test CLI LINKS usvtune_io usvtune_analysis usvtune_testing)
 usvtune_test(bench_cli_test CLI LINKS usvtune_io usvtune_testing)
 usvtune_test(bench_output_dir_test CLI LINKS usvtune_testing)
 usvtune_test(cli_simulate_test CLI LINKS usvtune_io usvtune_testing)

@@ -34,4 +34,17 @@ std::array<LoopMargins, 3> ScenarioLoopMargins(const Scenario& scenario,
   return out;
 }
 
+std::array<ChannelAnalysis, 3> AnalyzeScenarioLoops(const Scenario& scenario,
+                                                    const LoopAnalysisOptions& options) {
+  std::array<ChannelAnalysis, 3> out;
+  for (int i = 0; i < 3; ++i) {
+    ChannelAnalysis& a = out[i];
+    a.loop = ScenarioChannelLoop(scenario, i);
+    a.margins = a.loop.Analyze(options);
+    a.spectral_radius = a.loop.SpectralRadius();
+    a.m_hat = scenario.nominal[i];
+  }
+  return out;
+}
+
 }  // namespace usvtune

@@ -35,4 +35,15 @@ ChannelLoop ScenarioChannelLoop(const Scenario& scenario, int i);
 std::array<LoopMargins, 3> ScenarioLoopMargins(const Scenario& scenario,
                                                const LoopAnalysisOptions& options = {});
 
+// What `usvtune analyze` reports of one channel.
+struct ChannelAnalysis {
+  ChannelLoop loop;
+  LoopMargins margins;
+  double spectral_radius = 0.0;  // of the linearized closed loop
+  double m_hat = 0.0;            // m̂_ii: the noise gains ×m̂_ii are force (torque) per m (rad)
+};
+
+std::array<ChannelAnalysis, 3> AnalyzeScenarioLoops(const Scenario& scenario,
+                                                    const LoopAnalysisOptions& options = {});
+
 }  // namespace usvtune
