@@ -150,18 +150,18 @@ std::string MarginTable(const std::vector<TunedVariant>& results, const MarginCo
   std::ostringstream out;
   char line[256];
   out << "loop margins at the tuned gains (smallest over x, y, psi):\n";
-  std::snprintf(line, sizeof(line), "  %-7s %8s %8s %8s %9s %8s %s\n", "variant", "PM_deg", "GM_dB",
-                "GMlo_dB", "DM_s", "Ms", c.active() ? "constraints" : "");
+  std::snprintf(line, sizeof(line), "  %-7s %8s %8s %8s %9s %8s%s\n", "variant", "PM_deg", "GM_dB",
+                "GMlo_dB", "DM_s", "Ms", c.active() ? " constraints" : "");
   out << line;
   for (const TunedVariant& r : results) {
-    std::snprintf(line, sizeof(line), "  %-7s %8.3g %8.3g %8.3g %9.3g %8.3g %s\n",
+    std::snprintf(line, sizeof(line), "  %-7s %8.3g %8.3g %8.3g %9.3g %8.3g%s\n",
                   ObserverName(r.variant),
                   Smallest(r, [](const LoopMargins& m) { return m.phase_margin_deg; }),
                   Smallest(r, [](const LoopMargins& m) { return m.gain_margin_db; }),
                   -Smallest(r, [](const LoopMargins& m) { return -m.gain_reduction_margin_db; }),
                   Smallest(r, [](const LoopMargins& m) { return m.delay_margin_s; }),
                   -Smallest(r, [](const LoopMargins& m) { return -m.ms; }),
-                  c.active() ? (r.constraints_met ? "met" : "NOT MET") : "");
+                  c.active() ? (r.constraints_met ? " met" : " NOT MET") : "");
     out << line;
   }
   return out.str();
