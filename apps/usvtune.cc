@@ -5,6 +5,7 @@
 #include <iostream>
 #include <vector>
 
+#include "apps/analyze_command.h"
 #include "apps/bench_command.h"
 #include "apps/exit_codes.h"
 #include "apps/identify_command.h"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
 
   std::vector<Subcommand> commands = {AddSimulateCommand(app), AddTuneCommand(app),
                                       AddIdentifyCommand(app), AddBenchCommand(app),
-                                      AddVerifyCommand(app)};
+                                      AddVerifyCommand(app),   AddAnalyzeCommand(app)};
 
   try {
     app.parse(argc, argv);
