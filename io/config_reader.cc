@@ -73,11 +73,15 @@ constexpr std::array<std::string_view, 2> kCsvRefKeys = {"type", "file"};
 const std::array<Keys, 4> kReferenceKeys = {Keys(kPaperRefKeys), Keys(kCircleKeys), Keys(kLineKeys),
                                             Keys(kCsvRefKeys)};
 
-constexpr std::array<std::string_view, 2> kControllerTypes = {"adrc", "open_loop"};
+// Same order as ControllerOptions::Type.
+constexpr std::array<std::string_view, 3> kControllerTypes = {"adrc", "open_loop", "pid"};
 constexpr std::array<std::string_view, 12> kAdrcKeys = {
     "type",          "observer", "geso_order",  "omega0",  "omegac",       "omegad",
     "observer_form", "mapping",  "feedforward", "tau_max", "tau_rate_max", "b0"};
 constexpr std::array<std::string_view, 3> kOpenLoopKeys = {"type", "input_csv", "excitation"};
+constexpr std::array<std::string_view, 11> kPidKeys = {
+    "type", "omegac",  "omegaf",      "tt",      "kp",          "ki",
+    "kd",   "mapping", "feedforward", "tau_max", "tau_rate_max"};
 // Same order as ObserverKind, ObserverForm, InputMapping, ExcitationOptions::Type.
 constexpr std::array<std::string_view, 6> kObservers = {"LESO",  "GESO",  "HESO",
                                                         "NLESO", "NGESO", "NHESO"};
@@ -408,14 +412,58 @@ class ConfigReader {
     ControllerOptions& c = out_.scenario.controller;
     const int type = r_.Choice(r_.Child(node, "type"), kControllerTypes, 0);
     c.type = static_cast<ControllerOptions::Type>(type);
-    const std::array<Keys, 2> variants = {Keys(kAdrcKeys), Keys(kOpenLoopKeys)};
+    const std::array<Keys, 3> variants = {Keys(kAdrcKeys), Keys(kOpenLoopKeys), Keys(kPidKeys)};
     r_.CheckKeys(node, variants[type],
                  MisplacedKey(variants, kControllerTypes, type, "a controller"));
     if (c.type == ControllerOptions::Type::kAdrc) {
       ReadAdrc(node);
+    } else if (c.type == ControllerOptions::Type::kPid) {
+      ReadPid(node);
     } else {
       ReadOpenLoop(node);
     }
+  }
+
+  // equations.md §15: omegac (15.4) or explicit kp, ki, kd (all three),
+  // omegaf, an optional tt; each a number or one per channel.
+  void ReadPid(const JsonNode& node) {
+    PidOptions& p = out_.scenario.controller.pid;
+    const auto vec3 = [&](std::string_view key, const std::array<double, 3>& fallback, Bound b) {
+      const Eigen::Vector3d d(fallback[0], fallback[1], fallback[2]);
+      return ToArray(r_.Vector3(r_.Child(node, key), d, b, true));
+    };
+    p.omegaf = vec3("omegaf", p.omegaf, Bound::kPositive);
+    const std::array<std::string_view, 3> gain_keys = {"kp", "ki", "kd"};
+    int given = 0;
+    for (std::string_view key : gain_keys) given += r_.Child(node, key).present();
+    if (given != 0 && given != 3) {
+      std::string missing;
+      for (std::string_view key : gain_keys)
+        if (!r_.Child(node, key).present()) missing += (missing.empty() ? "" : ", ") + Quoted(key);
+      r_.Fail(node.path, "a pid controller takes all three of \"kp\", \"ki\", \"kd\" or none; " +
+                             missing + " missing");
+    }
+    if (given == 3 && r_.Child(node, "omegac").present())
+      r_.Fail(node.path.Key("omegac"), "not used with explicit kp, ki, kd (give one or the other)");
+    if (given == 3) {
+      const std::array<double, 3> zero{};
+      p.gains = PidOptions::Explicit{vec3("kp", zero, Bound::kPositive),
+                                     vec3("ki", zero, Bound::kNonNegative),
+                                     vec3("kd", zero, Bound::kNonNegative)};
+    } else {
+      p.omegac = vec3("omegac", p.omegac, Bound::kPositive);
+    }
+    if (r_.Child(node, "tt").present()) p.tt = vec3("tt", {}, Bound::kPositive);
+    json& out = out_.resolved["controller"] = {{"type", "pid"}};
+    out["omegac"] = p.gains ? json(nullptr) : ToJson(p.omegac);
+    out["omegaf"] = ToJson(p.omegaf);
+    out["tt"] = p.tt ? ToJson(*p.tt) : json(nullptr);
+    for (int g = 0; g < 3; ++g)
+      out[std::string(gain_keys[g])] = p.gains ? ToJson(g == 0   ? p.gains->kp
+                                                        : g == 1 ? p.gains->ki
+                                                                 : p.gains->kd)
+                                               : json(nullptr);
+    ReadActuation(node, &out);
   }
 
   void ReadAdrc(const JsonNode& node) {

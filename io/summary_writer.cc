@@ -1,9 +1,11 @@
 #include "io/summary_writer.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <span>
 #include <sstream>
+#include <utility>
 
 #include "core/text/number_text.h"
 
@@ -37,6 +39,21 @@ std::span<const Metric> MetricsOf(const LoadedConfig& config) {
   return IsOpenLoop(config) ? kOpenLoopMetrics : std::span<const Metric>(kMetrics);
 }
 
+// The PID's effective gains per channel (equations.md §15), whether they came
+// from ωc by (15.4) or were given.
+std::array<PidGains, 3> PidChannelGains(const Scenario& s) {
+  return {s.controller.pid.ChannelGains(0), s.controller.pid.ChannelGains(1),
+          s.controller.pid.ChannelGains(2)};
+}
+json PidGainList(const std::array<PidGains, 3>& g, double PidGains::*field) {
+  return json::array({g[0].*field, g[1].*field, g[2].*field});
+}
+constexpr std::pair<const char*, double PidGains::*> kPidFields[] = {{"kp", &PidGains::kp},
+                                                                     {"ki", &PidGains::ki},
+                                                                     {"kd", &PidGains::kd},
+                                                                     {"omegaf", &PidGains::omegaf},
+                                                                     {"tt", &PidGains::tt}};
+
 // [10, 10, 10] rather than JSON's [10.0,10.0,10.0].
 std::string List(const json& v) {
   if (v.is_number()) return Num(v.get<double>(), 6);
@@ -64,6 +81,10 @@ nlohmann::ordered_json SummaryToJson(const RunSummary& summary, const LoadedConf
   if (s.controller.type == ControllerOptions::Type::kAdrc) {
     for (const char* key : {"observer", "observer_form", "omega0", "omegac", "omegad"})
       out[key] = controller.at(key);
+  } else if (s.controller.type == ControllerOptions::Type::kPid) {
+    out["omegac"] = controller.at("omegac");
+    const std::array<PidGains, 3> g = PidChannelGains(s);
+    for (const auto& [key, field] : kPidFields) out[key] = PidGainList(g, field);
   }
   for (int i = 0; i < 3; ++i) {
     nlohmann::ordered_json& c = out["channels"][kChannelNames[i]];
@@ -85,6 +106,14 @@ std::string FormatSummaryTable(const RunSummary& summary, const LoadedConfig& co
     out << "controller: " << c.at("observer").get<std::string>() << " ("
         << c.at("observer_form").get<std::string>() << "), omega0 = " << List(c.at("omega0"))
         << ", omegac = " << List(c.at("omegac")) << ", omegad = " << List(c.at("omegad")) << "\n";
+  } else if (s.controller.type == ControllerOptions::Type::kPid) {
+    const json& c = config.resolved.at("controller");
+    const std::array<PidGains, 3> g = PidChannelGains(s);
+    out << "controller: PID";
+    if (!c.at("omegac").is_null()) out << " (omegac = " << List(c.at("omegac")) << ")";
+    for (const auto& [key, field] : kPidFields)
+      out << ", " << key << " = " << List(PidGainList(g, field));
+    out << "\n";
   } else {
     out << "controller: open loop\n";
   }

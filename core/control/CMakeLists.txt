@@ -2,5 +2,5 @@
 # loop (equations.md §9–§10).
 usvtune_library(usvtune_control EXPORT control
   SOURCES open_loop_input.cc
-  HEADERS control_law.h input_mapping.h linear_analysis.h open_loop_input.h
+  HEADERS control_law.h input_mapping.h linear_analysis.h open_loop_input.h pid_law.h
   LINKS usvtune_model usvtune_estimation)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/control/control_law.h"
+#include "core/control/pid_law.h"
 #include "core/estimation/eso_design.h"
 
 namespace usvtune {
@@ -93,6 +94,31 @@ inline MatX<double> ChannelClosedLoop(const DiscreteEso<double>& eso, const Obse
   for (int i = 0; i < N - 1; ++i)
     for (int j = 0; j < N - 1; ++j) R(i, j) = Mt(keep[i], keep[j]);
   return R;
+}
+
+// The PID of equations.md §15 on the same sampled plant ÿ = κ U (U is an
+// acceleration, b0 = 1), r = 0, no limit active (U_applied = U, so the
+// back-calculation term of (15.3) vanishes). The filter (15.1) is written
+// with one state q_k = a D_k−1 − c e_k−1, c = Kd (1 − a)/Ts, so that
+// D_k = q_k + c e_k and q_k+1 = a q_k + (a − 1) c e_k (its minimal
+// realisation: the pair (D_k−1, e_k−1) would add a spurious zero mode).
+// State order [p, v, I, q]; e_k = −p_k.
+inline Eigen::Matrix4d ChannelPidClosedLoop(const PidGains& g, double kappa, double Ts) {
+  const double a = 1.0 / (1.0 + g.omegaf * Ts);
+  const double c = g.kd * (1.0 - a) / Ts;
+  // U_k = Kp e_k + I_k + D_k = G s_k.
+  const Eigen::RowVector4d G(-(g.kp + c), 0.0, 1.0, 1.0);
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  M(0, 0) = 1.0;
+  M(0, 1) = Ts;
+  M.row(0) += 0.5 * Ts * Ts * kappa * G;
+  M(1, 1) = 1.0;
+  M.row(1) += Ts * kappa * G;
+  M(2, 0) = -g.ki * Ts;
+  M(2, 2) = 1.0;
+  M(3, 0) = (1.0 - a) * c;
+  M(3, 3) = a;
+  return M;
 }
 
 inline double SpectralRadius(const MatX<double>& M) {

@@ -79,10 +79,19 @@ Eigen::Vector3d EffortScale(const Scenario& scenario) {
 double LinearSpectralRadius(const Scenario& scenario) {
   const AdrcOptions& o = scenario.controller.adrc;
   const double Ts = scenario.sim.Ts;
+  const bool pid = scenario.controller.type == ControllerOptions::Type::kPid;
   double rho = 0.0;
   for (int i = 0; i < 3; ++i) {
     // κ = b/b̂: the plant accelerates by m̂_ii/m_ii per unit of virtual input.
     const double kappa = scenario.nominal[i] / scenario.plant[i];
+    if (pid) {
+      const Eigen::Matrix4d M =
+          ChannelPidClosedLoop(scenario.controller.pid.ChannelGains(i), kappa, Ts);
+      const double r = M.eigenvalues().cwiseAbs().maxCoeff();
+      if (!std::isfinite(r)) return std::numeric_limits<double>::infinity();
+      rho = std::max(rho, r);
+      continue;
+    }
     const ObserverSpec spec = o.ChannelSpec(i);
     const DiscreteEso<double> eso = DesignDiscreteEso<double>(spec, o.omega0[i], Ts, o.form);
     const ChannelLaw law =
@@ -115,7 +124,9 @@ CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options)
       return b;
     }
     const AdrcOptions& o = scenario.controller.adrc;
-    if (options.min_bandwidth_ratio > 0.0) {
+    // ω0 ≥ k ωc is a rule between ADRC's observer and law.
+    if (options.min_bandwidth_ratio > 0.0 &&
+        scenario.controller.type == ControllerOptions::Type::kAdrc) {
       double shortfall = 0.0;
       for (int i = 0; i < 3; ++i) {
         const double need = options.min_bandwidth_ratio * o.omegac[i];

@@ -91,6 +91,42 @@ bool AdrcOptions::IsValid(std::string* error) const {
   return true;
 }
 
+PidGains PidOptions::ChannelGains(int channel) const {
+  PidGains g = PidGains::FromBandwidth(omegac[channel], omegaf[channel]);
+  if (gains) {
+    g.kp = gains->kp[channel];
+    g.ki = gains->ki[channel];
+    g.kd = gains->kd[channel];
+    g.tt = PidGains::DefaultTrackingTime(g.kd, g.ki);
+  }
+  if (tt) g.tt = (*tt)[channel];
+  return g;
+}
+
+bool PidOptions::IsValid(std::string* error) const {
+  const auto check = [&](const char* key, int i, double v, bool zero_ok) {
+    if ((zero_ok ? v >= 0.0 : v > 0.0) && std::isfinite(v)) return true;
+    return Fail(error, std::string("controller.") + key + " (" + kChannel[i] + "): " + Str(v) +
+                           (zero_ok ? " must be >= 0" : " must be > 0"));
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (!check("omegaf", i, omegaf[i], false)) return false;
+    if (!gains && !check("omegac", i, omegac[i], false)) return false;
+    if (gains && !(check("kp", i, gains->kp[i], false) && check("ki", i, gains->ki[i], true) &&
+                   check("kd", i, gains->kd[i], true)))
+      return false;
+    // Tt = +inf (no back-calculation) is allowed in code; a config cannot
+    // write it.
+    if (tt && !((*tt)[i] > 0.0))
+      return Fail(error, std::string("controller.tt (") + kChannel[i] + "): " + Str((*tt)[i]) +
+                             " must be > 0");
+    if (!tt && !(ChannelGains(i).tt > 0.0))
+      return Fail(error, std::string("controller.tt (") + kChannel[i] +
+                             "): the default sqrt(kd / ki) is 0 with kd = 0; give tt");
+  }
+  return true;
+}
+
 bool ControllerOptions::IsValid(std::string* error) const {
   const auto positive = [&](const std::optional<Eigen::Vector3d>& limit, const char* key) {
     if (limit)
@@ -101,6 +137,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
     return true;
   };
   if (!positive(tau_max, "tau_max") || !positive(tau_rate_max, "tau_rate_max")) return false;
+  if (type == Type::kPid) return pid.IsValid(error);
   return type != Type::kAdrc || adrc.IsValid(error);
 }
 

@@ -15,6 +15,7 @@
 
 #include "core/control/input_mapping.h"
 #include "core/control/open_loop_input.h"
+#include "core/control/pid_law.h"
 #include "core/estimation/eso_design.h"
 #include "core/model/disturbance.h"
 #include "core/model/reference.h"
@@ -63,13 +64,29 @@ struct AdrcOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The PID baseline (equations.md §15), per channel (x, y, ψ): by bandwidth
+// (15.4) from ωc, or with explicit Kp, Ki, Kd; ωf filters the derivative.
+struct PidOptions {
+  std::array<double, 3> omegac{2.0, 2.0, 2.0};        // closed-loop bandwidth [rad/s]
+  std::array<double, 3> omegaf{100.0, 100.0, 100.0};  // derivative filter [rad/s]
+  // Explicit gains replace (15.4); all three or none, so a struct.
+  struct Explicit {
+    std::array<double, 3> kp{}, ki{}, kd{};  // [1/s², 1/s³, 1/s]
+  };
+  std::optional<Explicit> gains;
+  std::optional<std::array<double, 3>> tt;  // tracking time [s]; default √(Kd/Ki)
+
+  PidGains ChannelGains(int channel) const;
+  bool IsValid(std::string* error) const;
+};
+
 struct OpenLoopOptions {
   std::optional<InputSchedule> schedule;  // replay; otherwise `excitation`
   ExcitationOptions excitation;
 };
 
 struct ControllerOptions {
-  enum class Type { kAdrc, kOpenLoop };
+  enum class Type { kAdrc, kOpenLoop, kPid };
   Type type = Type::kAdrc;
   // How a closed-loop controller's virtual inputs reach the vessel
   // (equations.md §6) and the actuator limits (§6.4, §14), body frame.
@@ -79,6 +96,7 @@ struct ControllerOptions {
   std::optional<Eigen::Vector3d> tau_rate_max;  // |dτ_i/dt| limit [N/s, N/s, N m/s]
   AdrcOptions adrc;
   OpenLoopOptions open_loop;
+  PidOptions pid;
 
   ActuatorLimits Limits() const { return {tau_max, tau_rate_max}; }
   bool IsValid(std::string* error) const;

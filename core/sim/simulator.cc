@@ -20,6 +20,10 @@ Simulator::Simulator(const Scenario& scenario) : s_(scenario) {
   std::string error;
   if (!s_.IsValid(&error)) throw std::invalid_argument(error);
   disturbance_ = DisturbanceSum(s_.disturbances);
+  if (s_.controller.type == ControllerOptions::Type::kPid)
+    for (int i = 0; i < 3; ++i)
+      pids_[i] =
+          ChannelPid(s_.controller.pid.ChannelGains(i), s_.sim.Ts, s_.controller.feedforward);
   if (s_.controller.type != ControllerOptions::Type::kAdrc) return;
   const AdrcOptions& o = s_.controller.adrc;
   for (int i = 0; i < 3; ++i) {

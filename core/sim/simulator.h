@@ -21,6 +21,7 @@
 #include "core/control/control_law.h"
 #include "core/control/input_mapping.h"
 #include "core/control/open_loop_input.h"
+#include "core/control/pid_law.h"
 #include "core/estimation/eso.h"
 #include "core/model/disturbance.h"
 #include "core/model/random.h"
@@ -34,7 +35,10 @@ namespace usvtune {
 using State6 = Eigen::Matrix<double, 6, 1>;
 
 // What one logged row holds (equations.md §9): η(t_k), ν(t_k), the reference at
-// t_k, τ_k, and the estimates ẑ_k that U_k used.
+// t_k, τ_k, and the estimates ẑ_k that U_k used. The PID (equations.md §15)
+// estimates nothing: it logs p̂ = y (the position its law uses), v̂ = the
+// velocity of its derivative filter, a y difference through (15.1)'s pole
+// (ChannelPid::velocity), and f̂ = 0.
 struct StepSample {
   long k = 0;
   double t = 0.0;
@@ -117,6 +121,8 @@ class Simulator {
   template <int N, typename Sink>
   RunStatus RunAdrc(Sink& sink) const;
   template <typename Sink>
+  RunStatus RunPid(Sink& sink) const;
+  template <typename Sink>
   RunStatus RunOpenLoop(Sink& sink) const;
   // Bounds and finiteness (equations.md §11); kNone when the sample is fine.
   RunFailure Check(const StepSample& s) const;
@@ -125,6 +131,7 @@ class Simulator {
   DisturbanceSum disturbance_;
   std::array<DiscreteEso<double>, 3> designs_;
   std::array<ChannelLaw, 3> laws_;
+  std::array<ChannelPid, 3> pids_;  // at their k = 0 state; each run copies them
   int n_ = 0;
 };
 
@@ -148,6 +155,7 @@ inline RunFailure Simulator::Check(const StepSample& s) const {
 template <typename Sink>
 RunStatus Simulator::Run(Sink&& sink) const {
   if (s_.controller.type == ControllerOptions::Type::kOpenLoop) return RunOpenLoop(sink);
+  if (s_.controller.type == ControllerOptions::Type::kPid) return RunPid(sink);
   // One instantiation per observer size, chosen once per run.
   return [&]<int... Ns>(std::integer_sequence<int, Ns...>) {
     RunStatus status;
@@ -227,6 +235,62 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     // 5. Time update.
     eso.Advance(smp.u_applied, y_obs);
     y_prev = smp.y;
+  }
+  return status;
+}
+
+// The step order of RunAdrc (equations.md §9), with the PID of §15 on the
+// measured y_k in place of the observer and law: measure, U_k, map and
+// limit from τ_k−1, sink, check, plant step, then (15.3) with U_applied,k.
+template <typename Sink>
+RunStatus Simulator::RunPid(Sink& sink) const {
+  const double Ts = s_.sim.Ts;
+  const long K = s_.sim.steps();
+  const Reference reference(s_.reference);
+  const Eigen::Vector3d mass(s_.nominal.m11, s_.nominal.m22, s_.nominal.m33);
+  const InputMapper mapper(s_.controller.mapping, mass, s_.controller.Limits(), Ts);
+  const bool noisy = s_.noise.enabled();
+  Rng rng(s_.noise.seed);
+  std::array<ChannelPid, 3> pid = pids_;
+  PlantStepper plant(s_.plant, disturbance_, Ts, s_.sim.substeps);
+  StepSample smp;
+  smp.x = s_.sim.initial_state;
+  RunStatus status;
+  for (long k = 0; k <= K; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    smp.k = k;
+    smp.t = t;
+    smp.y = Measure(smp.x, noisy, rng);
+    smp.ref = reference.Evaluate(t);
+    Eigen::Vector3d u;
+    for (int i = 0; i < 3; ++i) {
+      u[i] = pid[i].VirtualInput(smp.ref.r[i], smp.ref.rdd[i], smp.y[i]);
+      smp.p_hat[i] = smp.y[i];
+      smp.v_hat[i] = pid[i].velocity();
+    }
+    double cos_psi, sin_psi;
+    const MappedInput in = plant.CarriedHeading(t, smp.y[2], &cos_psi, &sin_psi)
+                               ? mapper.Map(u, cos_psi, sin_psi, smp.tau_b)
+                               : mapper.Map(u, smp.y[2], smp.tau_b);
+    smp.tau_b = in.tau_b;
+    smp.u_applied = in.u_applied;
+    using SinkType = std::remove_cvref_t<Sink>;
+    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
+      smp.tau_w = Disturbance(t, smp.x);
+    // U is an acceleration: b0 = 1 in f = η̈ − b0 U_applied.
+    if constexpr (WantsTrueDisturbance<SinkType>)
+      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, smp.u_applied, 1.0);
+    sink(std::as_const(smp));
+    ++status.samples;
+    if (const RunFailure f = Check(smp); f != RunFailure::kNone) {
+      status.stable = false;
+      status.failure = f;
+      status.t_fail = t;
+      return status;
+    }
+    if (k == K) break;
+    smp.x = plant.Step(t, smp.x, smp.tau_b);
+    for (int i = 0; i < 3; ++i) pid[i].Update(smp.u_applied[i]);
   }
   return status;
 }
