@@ -141,6 +141,7 @@ TEST_F(CliSimulate, ConfigErrorsExitTwoAndWriteNothing) {
       {"{\n\"sim\": {\"T\": 2,,}}", "bad.json:2:16: invalid JSON"},
       {R"({"sim": {"T": 1.005}})", "sim.T: "},
       {R"({"controller": {"type": "open_loop", "input_csv": "in.csv"}})", "controller.input_csv: "},
+      {R"({"controller": {"type": "pid", "kp": 3}})", R"("ki", "kd" missing)"},
   };
   for (const auto& [config, message] : cases) {
     WriteWork("bad.json", config);

@@ -248,6 +248,80 @@ TEST(PaperConfig, ResolvedConfigReadsBackToTheSameScenario) {
   EXPECT_EQ(c.resolved["vessel"]["plant_scale"]["Xu"], 1.0);
 }
 
+// ---- the PID baseline (equations.md §15) ------------------------------------
+
+const std::string kPidPaperJson = std::string(USVTUNE_SOURCE_DIR) + "/configs/pid_paper.json";
+
+TEST(PidConfig, ShippedExampleIsThePaperScenarioWithThePid) {
+  const LoadedConfig c = LoadConfigFile(kPidPaperJson);
+  const LoadedConfig paper = LoadConfigFile(kPaperJson);
+  const ControllerOptions& p = c.scenario.controller;
+  ASSERT_EQ(p.type, ControllerOptions::Type::kPid);
+  for (int i = 0; i < 3; ++i) {
+    const PidGains g = p.pid.ChannelGains(i);
+    EXPECT_EQ(g.kp, 12.0);  // (15.4) at ωc = 2: 3ωc², ωc³, 3ωc
+    EXPECT_EQ(g.ki, 8.0);
+    EXPECT_EQ(g.kd, 6.0);
+    EXPECT_EQ(g.omegaf, 100.0);
+    EXPECT_DOUBLE_EQ(g.tt, std::sqrt(6.0 / 8.0));
+  }
+  // Everything but the controller is the paper's.
+  json a = c.resolved, b = paper.resolved;
+  a.erase("controller");
+  b.erase("controller");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(c.resolved["controller"]["kp"], json(nullptr));
+  EXPECT_EQ(c.resolved["controller"]["tt"], json(nullptr));
+}
+
+TEST(PidConfig, ResolvedConfigReadsBackToTheSameGains) {
+  for (const std::string& text :
+       {std::string(R"({"controller": {"type": "pid", "omegac": [1, 2, 3], "omegaf": 50}})"),
+        std::string(R"({"controller": {"type": "pid", "kp": [1, 2, 3], "ki": 0.5, "kd": 2,
+                        "tt": [1, 2, 3], "tau_max": 10, "feedforward": false}})")}) {
+    const LoadedConfig c = Load(text);
+    const LoadedConfig again = ReadConfig(c.resolved, "resolved", ".");
+    EXPECT_EQ(again.resolved, c.resolved);
+    for (int i = 0; i < 3; ++i) {
+      const PidGains g = c.scenario.controller.pid.ChannelGains(i);
+      const PidGains h = again.scenario.controller.pid.ChannelGains(i);
+      EXPECT_EQ(g.kp, h.kp);
+      EXPECT_EQ(g.ki, h.ki);
+      EXPECT_EQ(g.kd, h.kd);
+      EXPECT_EQ(g.omegaf, h.omegaf);
+      EXPECT_EQ(g.tt, h.tt);
+    }
+    EXPECT_EQ(again.scenario.controller.tau_max, c.scenario.controller.tau_max);
+    EXPECT_EQ(again.scenario.controller.feedforward, c.scenario.controller.feedforward);
+  }
+  const PidGains g = Load(R"({"controller": {"type": "pid", "kp": [1, 2, 3], "ki": 0.5,
+                              "kd": 2}})")
+                         .scenario.controller.pid.ChannelGains(1);
+  EXPECT_EQ(g.kp, 2.0);
+  EXPECT_DOUBLE_EQ(g.tt, 2.0);  // √(Kd/Ki) = √4
+}
+
+TEST(PidConfig, BadKeysNameTheFieldAndTheRule) {
+  EXPECT_EQ(ErrorOf(R"({"controller": {"type": "pid", "kp": 3, "kd": 1}})"),
+            "test.json: controller: a pid controller takes all three of \"kp\", \"ki\", "
+            "\"kd\" or none; \"ki\" missing");
+  EXPECT_EQ(ErrorOf(R"({"controller": {"type": "pid", "omegac": 2, "kp": 1, "ki": 1, "kd": 1}})"),
+            "test.json: controller.omegac: not used with explicit kp, ki, kd (give one or the "
+            "other)");
+  EXPECT_EQ(ErrorOf(R"({"controller": {"type": "pid", "omegaf": -1}})"),
+            "test.json: controller.omegaf: -1 must be > 0");
+  EXPECT_TRUE(Contains(ErrorOf(R"({"controller": {"type": "pid", "tt": [1, 0, 1]}})"),
+                       "controller.tt[1]: 0 must be > 0"));
+  EXPECT_TRUE(Contains(ErrorOf(R"({"controller": {"type": "pid", "kp": 1, "ki": 1, "kd": 0}})"),
+                       "controller.tt (x): the default sqrt(kd / ki) is 0 with kd = 0; give tt"));
+  EXPECT_TRUE(Contains(ErrorOf(R"({"controller": {"type": "pid", "omega0": 10}})"),
+                       "controller.omega0: not used by a controller of type \"pid\""));
+  EXPECT_TRUE(Contains(ErrorOf(R"({"controller": {"type": "pid", "omegaff": 10}})"),
+                       R"(did you mean "omegaf"?)"));
+  EXPECT_TRUE(Contains(ErrorOf(R"({"controller": {"omegaf": 10}})"),
+                       "controller.omegaf: not used by a controller of type \"adrc\""));
+}
+
 // ---- defaults and accepted forms ---------------------------------------------
 
 TEST(ConfigReader, EmptyObjectGivesTheDefaults) {

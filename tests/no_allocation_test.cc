@@ -329,6 +329,35 @@ TEST(NoAllocationTableReference, SplineReferenceRunAllocatesNothing) {
   EXPECT_EQ(c, Counts{});
 }
 
+TEST(NoAllocationPid, LimitedNoisyRunAllocatesNothing) {
+  // The PID path (equations.md §15), with noise and both limits binding so
+  // that the back-calculation and the clipping branch run.
+  Scenario s = PaperWithWavesAndWind(ObserverKind::kHeso, ObserverForm::kCurrent, 100.0);
+  s.controller.type = ControllerOptions::Type::kPid;
+  s.noise.std = {0.001, 0.001, 0.0005};
+  const Eigen::Vector3d tau_max(8.0, 8.0, 5.0);
+  s.controller.tau_max = tau_max;
+  s.controller.tau_rate_max = Eigen::Vector3d(80.0, 80.0, 50.0);
+  const Simulator sim(s);
+  MetricsAccumulator acc(s.sim.Ts, s.sim.steps(), 0.5 * s.sim.T);
+  RunStatus st;
+  const Counts c = Counted([&] { st = sim.Run(acc); });
+  ASSERT_EQ(st.samples, s.sim.steps() + 1) << RunFailureName(st.failure) << " at " << st.t_fail;
+  EXPECT_EQ(c, Counts{});
+  long clipped = 0;
+  sim.Run(
+      [&](const StepSample& x) { clipped += (x.tau_b.cwiseAbs() - tau_max).maxCoeff() >= 0.0; });
+  EXPECT_GT(clipped, 0);
+  // The streaming log sink on the same path.
+  CountingStreamBuf buf;
+  std::ostream out(&buf);
+  RunLogStreamSink log(out);
+  MetricsAccumulator acc2(s.sim.Ts, s.sim.steps(), 0.5 * s.sim.T);
+  const Counts c2 = Counted([&] { sim.Run(MetricsAndLog{&acc2, &log}); });
+  EXPECT_EQ(c2, Counts{});
+  EXPECT_EQ(log.rows(), s.sim.steps() + 1);
+}
+
 TEST(NoAllocationOpenLoop, CountIndependentOfHorizon) {
   // Open loop: Run builds its OpenLoopInput (a copy of the multisine's
   // frequency and phase tables) once at its start; that is per run, not per
