@@ -521,8 +521,8 @@ TEST(ConfigErrors, BadEnumListsTheValidValues) {
   EXPECT_EQ(ErrorOf(R"({"controller": {"observer": "HES"}})"),
             "test.json: controller.observer: \"HES\" is not one of LESO, GESO, HESO, NLESO, "
             "NGESO, NHESO; did you mean \"HESO\"?");
-  EXPECT_EQ(ErrorOf(R"({"controller": {"type": "pid"}})"),
-            "test.json: controller.type: \"pid\" is not one of adrc, open_loop");
+  EXPECT_EQ(ErrorOf(R"({"controller": {"type": "lqr"}})"),
+            "test.json: controller.type: \"lqr\" is not one of adrc, open_loop, pid");
   EXPECT_EQ(ErrorOf(R"({"disturbance": [{"type": "wave"}]})"),
             "test.json: disturbance[0].type: \"wave\" is not one of bias, sinusoid, polynomial, "
             "wind, waves; did you mean \"waves\"?");
