@@ -7,6 +7,7 @@ add_executable(usvtune
   identify_command.cc
   bench_command.cc
   verify_command.cc
+  analyze_command.cc
   stop_signals.cc)
 target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench usvtune_io_verification
                                       usvtune_identification_solver CLI11::CLI11)
@@ -22,15 +23,21 @@ cmake_path(ABSOLUTE_PATH USVTUNE_PLOT_SCRIPT_RELATIVE BASE_DIRECTORY ${CMAKE_CUR
 add_custom_command(OUTPUT ${usvtune_plot_copy}
   COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${usvtune_plot_copy}
   DEPENDS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py)
-# tools/plot_verify.py goes beside it (verify finds it there).
+# tools/plot_verify.py and tools/plot_analyze.py go beside it (verify and
+# analyze find them there).
 cmake_path(GET usvtune_plot_copy PARENT_PATH usvtune_plot_dir)
-add_custom_command(OUTPUT ${usvtune_plot_dir}/plot_verify.py
-  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/plot_verify.py ${usvtune_plot_dir}/plot_verify.py
-  DEPENDS ${PROJECT_SOURCE_DIR}/tools/plot_verify.py)
-add_custom_target(usvtune_plot_script ALL DEPENDS ${usvtune_plot_copy} ${usvtune_plot_dir}/plot_verify.py)
+set(usvtune_extra_plots)
+foreach(script plot_verify.py plot_analyze.py)
+  add_custom_command(OUTPUT ${usvtune_plot_dir}/${script}
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/tools/${script} ${usvtune_plot_dir}/${script}
+    DEPENDS ${PROJECT_SOURCE_DIR}/tools/${script})
+  list(APPEND usvtune_extra_plots ${usvtune_plot_dir}/${script})
+endforeach()
+add_custom_target(usvtune_plot_script ALL DEPENDS ${usvtune_plot_copy} ${usvtune_extra_plots})
 add_dependencies(usvtune usvtune_plot_script)
 target_compile_definitions(usvtune PRIVATE
   USVTUNE_PLOT_SCRIPT_RELATIVE="${USVTUNE_PLOT_SCRIPT_RELATIVE}")
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${PROJECT_SOURCE_DIR}/tools/plot_verify.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usvtune)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_bench.py ${PROJECT_SOURCE_DIR}/tools/plot_verify.py
+                 ${PROJECT_SOURCE_DIR}/tools/plot_analyze.py DESTINATION ${CMAKE_INSTALL_DATADIR}/usvtune)
 usvtune_warnings(usvtune)
 install(TARGETS usvtune EXPORT usvtuneTargets)

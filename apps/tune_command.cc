@@ -3,9 +3,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -80,15 +83,29 @@ TuneVariantsOptions SearchOptions(const TuneConfig& config, const TuneFlags& fla
   o.cost = config.cost;
   o.robust = config.robust;
   o.gains = config.gains;
+  o.constraints = config.constraints;
+  o.margin_scenario = config.base.scenario;
   o.tuner = config.tuner;
   o.max_time_s = flags.max_time_s >= 0.0 ? flags.max_time_s : config.tuner.max_time_s;
   o.steady_start_s = config.scenarios.front().steady_start;
   return o;
 }
 
-std::string GainText(const std::array<double, 3>& a) {
-  if (a[0] == a[1] && a[1] == a[2]) return Num(a[0]);
-  return Num(a[0]) + "/" + Num(a[1]) + "/" + Num(a[2]);
+// Whether gain `name` ("omega0", …) of channel c ended on a search bound.
+bool OnBound(const TunedVariant& r, const std::string& name, int c) {
+  static const char* const kChannels[] = {".x", ".y", ".psi"};
+  for (const BoundHit& h : r.on_bound)
+    if (h.gain == name || h.gain == name + kChannels[c]) return true;
+  return false;
+}
+
+// The gain per channel, shared ones once; "*" marks one on its bound (one
+// word still, so that the table keeps its columns).
+std::string GainText(const TunedVariant& r, const std::string& name,
+                     const std::array<double, 3>& a) {
+  auto cell = [&](int c) { return Num(a[c]) + (OnBound(r, name, c) ? "*" : ""); };
+  if (a[0] == a[1] && a[1] == a[2] && cell(0) == cell(1) && cell(1) == cell(2)) return cell(0);
+  return cell(0) + "/" + cell(1) + "/" + cell(2);
 }
 
 std::string Table(const std::vector<TunedVariant>& results) {
@@ -102,13 +119,67 @@ std::string Table(const std::vector<TunedVariant>& results) {
     const auto& ch = r.metrics.channel;
     std::snprintf(
         line, sizeof(line), "%-7s %-20s %-20s %-14s %12.6g %12.6g %9.3g %9.3g %9.3g %6ld %s\n",
-        ObserverName(r.variant), GainText(r.gains.omega0).c_str(), GainText(r.gains.omegac).c_str(),
-        r.has_omegad ? GainText(r.gains.omegad).c_str() : "-", r.cost.value, r.baseline_cost,
-        ch[0].max_steady_error, ch[1].max_steady_error, ch[2].max_steady_error,
+        ObserverName(r.variant), GainText(r, "omega0", r.gains.omega0).c_str(),
+        GainText(r, "omegac", r.gains.omegac).c_str(),
+        r.has_omegad ? GainText(r, "omegad", r.gains.omegad).c_str() : "-", r.cost.value,
+        r.baseline_cost, ch[0].max_steady_error, ch[1].max_steady_error, ch[2].max_steady_error,
         r.search.evaluations, r.cost.all_stable() ? TuneStatusName(r.search.status) : "UNSTABLE");
     out << line;
   }
+  for (const TunedVariant& r : results)
+    if (!r.on_bound.empty()) {
+      out << "* on its search bound (see the warnings)\n";
+      break;
+    }
   return out.str();
+}
+
+// The smallest of `f` over the channels; NaN only when every one is.
+template <class F>
+double Smallest(const TunedVariant& r, F f) {
+  double out = std::numeric_limits<double>::quiet_NaN();
+  for (const LoopMargins& m : r.margins)
+    if (!std::isnan(f(m)) && !(f(m) >= out)) out = f(m);
+  return out;
+}
+
+// The loop margins at the tuned gains (equations.md §16), the smallest
+// over the channels; rows indented, so that each variant's first row
+// stays the one line that starts with its name.
+std::string MarginTable(const std::vector<TunedVariant>& results, const MarginConstraints& c) {
+  std::ostringstream out;
+  char line[256];
+  out << "loop margins at the tuned gains (smallest over x, y, psi):\n";
+  std::snprintf(line, sizeof(line), "  %-7s %8s %8s %8s %9s %8s%s\n", "variant", "PM_deg", "GM_dB",
+                "GMlo_dB", "DM_s", "Ms", c.active() ? " constraints" : "");
+  out << line;
+  for (const TunedVariant& r : results) {
+    std::snprintf(line, sizeof(line), "  %-7s %8.3g %8.3g %8.3g %9.3g %8.3g%s\n",
+                  ObserverName(r.variant),
+                  Smallest(r, [](const LoopMargins& m) { return m.phase_margin_deg; }),
+                  Smallest(r, [](const LoopMargins& m) { return m.gain_margin_db; }),
+                  -Smallest(r, [](const LoopMargins& m) { return -m.gain_reduction_margin_db; }),
+                  Smallest(r, [](const LoopMargins& m) { return m.delay_margin_s; }),
+                  -Smallest(r, [](const LoopMargins& m) { return -m.ms; }),
+                  c.active() ? (r.constraints_met ? " met" : " NOT MET") : "");
+    out << line;
+  }
+  return out.str();
+}
+
+// One stderr line per gain that ended on a search bound.
+void WarnOnBound(const std::vector<TunedVariant>& results) {
+  for (const TunedVariant& r : results)
+    for (const BoundHit& h : r.on_bound)
+      std::cerr << "usvtune tune: warning: " << ObserverName(r.variant) << " " << h.Warning()
+                << "\n";
+}
+
+// --config-out, else <out stem>_config.json beside --out, else none.
+std::string ConfigOutPath(const TuneFlags& flags) {
+  if (!flags.config_out.empty() || flags.out.empty()) return flags.config_out;
+  const std::filesystem::path out(flags.out);
+  return (out.parent_path() / (out.stem().string() + "_config.json")).string();
 }
 
 }  // namespace
@@ -143,6 +214,12 @@ Subcommand AddTuneCommand(CLI::App& parent) {
                   "ready-to-run config for the best variant)")
       ->type_name("FILE")
       ->check(NonEmptyPath());
+  cmd->add_option("--config-out", flags->config_out,
+                  "Write the best variant's ready-to-run config (the results' best_config) "
+                  "here, for `usvtune simulate -c` (default with --out: <out stem>_config.json "
+                  "beside it)")
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
   cmd->add_option("--max-time", flags->max_time_s,
                   "Wall-clock limit in seconds over all variants, shared equally among those "
                   "not yet tuned (default: tune.max_time; 0: none)")
@@ -153,8 +230,11 @@ Subcommand AddTuneCommand(CLI::App& parent) {
       "SIGINT, SIGTERM, SIGHUP or SIGQUIT stop the search at the next evaluation: the best "
       "gains so far are printed (and written to --out, if given) and the exit status is 128 + "
       "the signal number (130 for SIGINT, 143 for SIGTERM); a second signal exits at once, "
-      "writing nothing. A config error, or an --out that names one of the inputs, exits with "
-      "status 2 and writes nothing.");
+      "writing nothing. A config error, or an --out or --config-out that names one of the "
+      "inputs, exits with "
+      "status 2 and writes nothing. With --out, the best variant's config also goes to "
+      "<out stem>_config.json beside it (tuned.json: tuned_config.json), or to --config-out; "
+      "the default one is not written after an interruption.");
   return {cmd, [flags] { return RunTune(*flags); }};
 }
 
@@ -173,7 +253,8 @@ int RunTune(const TuneFlags& flags) {
     std::cerr << "usvtune tune: error: " << e.what() << "\n";
     return kExitUsage;
   }
-  const NamedPath outputs[] = {{"--out", flags.out}};
+  const std::string config_out = ConfigOutPath(flags);
+  const NamedPath outputs[] = {{"--out", flags.out}, {"--config-out", config_out}};
   if (const auto clash = FindOutputClash(outputs, config->input_files)) {
     std::cerr << "usvtune tune: error: " << *clash << "\n";
     return kExitUsage;
@@ -194,9 +275,10 @@ int RunTune(const TuneFlags& flags) {
   }
   // Before the temporary exists, so that a signal always finds it.
   const StopSignals signals(StopSignals::Mode::kGraceful);
-  std::optional<AtomicFile> out_file;
+  std::optional<AtomicFile> out_file, config_file;
   try {
     if (!flags.out.empty()) out_file.emplace(flags.out);
+    if (!config_out.empty()) config_file.emplace(config_out);
   } catch (const OutputError& e) {
     std::cerr << "usvtune tune: error: " << e.what() << "\n";
     return kExitFailure;
@@ -213,10 +295,17 @@ int RunTune(const TuneFlags& flags) {
       TuneVariants(scenarios, config->base.scenario.controller.adrc, options);
   const TunedVariant* best = results.best();
 
-  if (out_file) {
+  // The default config file is of a finished tune only: the best-so-far
+  // of an interrupted one is in the results (and in an explicit
+  // --config-out).
+  if (results.interrupted && flags.config_out.empty()) config_file.reset();
+  // The config file only once the results are complete.
+  if (out_file || config_file) {
     try {
-      WriteTuneResults(out_file->stream(), results, *config, flags.config);
-      out_file->Commit();
+      if (out_file) WriteTuneResults(out_file->stream(), results, *config, flags.config);
+      if (config_file && best) config_file->stream() << BestConfig(*best, *config).dump(2) << "\n";
+      if (out_file) out_file->Commit();
+      if (config_file && best) config_file->Commit();
     } catch (const OutputError& e) {
       std::cerr << "usvtune tune: error: " << e.what() << "\n";
       return kExitFailure;
@@ -226,9 +315,11 @@ int RunTune(const TuneFlags& flags) {
             << (config->scenarios.size() == 1 ? "" : "s") << ", "
             << AggregateName(config->robust.aggregate) << ", "
             << ErrorCriterionName(config->cost.criterion) << ")\n"
-            << Table(results.variants);
+            << Table(results.variants) << MarginTable(results.variants, config->constraints);
+  WarnOnBound(results.variants);
   if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
+  if (config_file && best) std::cout << "wrote " << config_out << "\n";
   if (results.interrupted) {
     std::cerr << "usvtune tune: interrupted by " << StopSignals::signal_name() << "; "
               << (out_file ? "wrote the best gains so far to " + flags.out

@@ -33,12 +33,14 @@ usvtune_test(eso_design_test LINKS usvtune_estimation usvtune_testing)
 usvtune_test(eso_noise_test LINKS usvtune_estimation usvtune_model usvtune_testing)
 usvtune_test(eso_steady_state_test LINKS usvtune_estimation usvtune_testing)
 usvtune_test(input_mapping_test LINKS usvtune_control usvtune_testing)
+usvtune_test(pid_test LINKS usvtune_control)
 # core/sim
 usvtune_test(bench_true_disturbance_test LINKS usvtune_sim)
 usvtune_test(conformance_test LINKS usvtune_sim)
 usvtune_test(rk4_test LINKS usvtune_sim)
 usvtune_test(run_metrics_test LINKS usvtune_sim)
 usvtune_test(scenario_test LINKS usvtune_sim)
+usvtune_test(pid_closed_loop_test LINKS usvtune_sim)
 # analysis, optimizers
 usvtune_test(bench_metrics_test LINKS usvtune_analysis)
 usvtune_test(cost_penalty_test LINKS usvtune_analysis)
@@ -49,6 +51,7 @@ usvtune_test(monte_carlo_test LINKS usvtune_analysis)
 usvtune_test(uncertainty_test LINKS usvtune_analysis)
 usvtune_test(tune_pipeline_test LINKS usvtune_tuning)
 usvtune_test(tune_variants_test LINKS usvtune_tuning)
+usvtune_test(tune_diagnostics_test LINKS usvtune_tuning)
 usvtune_test(identification_test LINKS usvtune_identification_solver usvtune_testing)
 # io
 usvtune_test(config_reader_test LINKS usvtune_io usvtune_testing)
@@ -64,6 +67,7 @@ usvtune_test(tune_results_writer_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(input_limits_test
   LINKS usvtune_io_bench usvtune_io_identification usvtune_io_tuning usvtune_testing)
 # the command-line tool
+usvtune_test(analyze_cli_test CLI LINKS usvtune_io usvtune_analysis usvtune_testing)
 usvtune_test(bench_cli_test CLI LINKS usvtune_io usvtune_testing)
 usvtune_test(verify_cli_test CLI LINKS usvtune_io usvtune_testing)
 usvtune_test(bench_output_dir_test CLI LINKS usvtune_testing)
@@ -92,6 +96,10 @@ if(USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_bench_test.py
                    ${PROJECT_SOURCE_DIR}/tools/plot_bench.py)
   set_tests_properties(plot_bench_script PROPERTIES TIMEOUT 300)
+  add_test(NAME plot_tune_script
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_tune_test.py
+                   ${PROJECT_SOURCE_DIR}/tools/plot_tune.py)
+  set_tests_properties(plot_tune_script PROPERTIES TIMEOUT 120)
 else()
   message(STATUS "usvtune: /usr/bin/python3 with matplotlib not found; plot_bench_script test skipped")
 endif()

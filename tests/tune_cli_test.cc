@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -261,6 +262,155 @@ TEST_F(CliTune, RobustConfigLoadsNineScenarios) {
            "--set", "tune.global.evaluations=0", "--set", "tune.local.evaluations=0"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("9 scenarios"), std::string::npos) << r.out;
+}
+
+// --out t.json also writes t_config.json, the best_config: simulate runs it
+// and its summary is the tuned run's, metric for metric.
+TEST_F(CliTune, ConfigOutRunsTheTunedRun) {
+  const Result r = Run(Short({"--variants", "LESO,HESO", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json doc = json::parse(Slurp(Work("t.json")));
+  const json cfg = json::parse(Slurp(Work("t_config.json")));
+  EXPECT_EQ(cfg, doc["best_config"]);
+  const Result sim = Run({"simulate", "-c", "t_config.json", "-q", "--summary", "s.json"});
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json summary = json::parse(Slurp(Work("s.json")));
+  json tuned;
+  for (const json& v : doc["variants"])
+    if (v["observer"] == doc["best"]["observer"]) tuned = v;
+  ASSERT_FALSE(tuned.is_null());
+  // The same scenario and gains through the same simulator: equal to
+  // rounding in the JSON text (17 significant digits).
+  for (const char* ch : {"x", "y", "psi"})
+    for (const auto& [key, value] : tuned["channels"][ch].items()) {
+      if (!value.is_number()) continue;
+      const double a = value.get<double>(), b = summary["channels"][ch][key].get<double>();
+      EXPECT_NEAR(a, b, 1e-12 * std::max(1.0, std::abs(a))) << ch << "." << key;
+    }
+}
+
+TEST_F(CliTune, ExplicitConfigOutAndItsClashes) {
+  const Result r = Run(Short({"--variants", "LESO", "--config-out", "c.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(WorkFiles(), std::vector<std::string>{"c.json"});  // no --out: only the config
+  EXPECT_EQ(json::parse(Slurp(Work("c.json")))["controller"]["observer"], "LESO");
+  fs::remove(Work("c.json"));
+  const std::string text = Slurp(kTunePaper);
+  WriteWork("p.json", text);
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  } cases[] = {
+      {{"--config", "p.json", "--config-out", "p.json"}, "--config-out p.json is the config file"},
+      {{"--config", "p.json", "--out", "p_config.json.x", "--config-out", "p_config.json.x"},
+       "--out and --config-out name the same file"},
+      {{"--config", "p.json", "--out", "x.json", "--config-out", "./p.json"},
+       "--config-out ./p.json is the config file"},
+      {{"--config", "p.json", "--config-out", ""}, "--config-out: empty path"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"tune",    "--quiet", "--set",
+                                     "sim.T=2", "--set",   "tune.global.evaluations=0"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const Result e = Run(args);
+    EXPECT_EQ(e.status, 2) << c.expect << e.err;
+    EXPECT_NE(e.err.find(c.expect), std::string::npos) << e.err;
+    EXPECT_EQ(WorkFiles(), std::vector<std::string>{"p.json"}) << c.expect;
+    EXPECT_EQ(Slurp(Work("p.json")), text);
+  }
+}
+
+TEST_F(CliTune, BadConstraintsExit2) {
+  struct Case {
+    std::string set, expect;
+  } cases[] = {
+      {"tune.constraints.min_phase_margin_deg=200",
+       "tune.constraints.min_phase_margin_deg: 200 must be < 180"},
+      {"tune.constraints.min_gain_margin_db=-1", "tune.constraints.min_gain_margin_db: -1"},
+      {"tune.constraints.min_phase_margin=30", "did you mean \"min_phase_margin_deg\""},
+      {"tune.constraints=30", "tune.constraints"},
+  };
+  for (const Case& c : cases) {
+    const Result r = Run(Short({"--set", c.set, "--out", "t.json"}));
+    EXPECT_EQ(r.status, 2) << c.set << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_EQ(WorkFiles(), std::vector<std::string>{}) << c.set;
+  }
+}
+
+// The margins per channel in the JSON, their minimum in the table, and a
+// constraint that the tune meets.
+TEST_F(CliTune, MarginsAndConstraintsAreReported) {
+  const Result r =
+      Run(Short({"--variants", "LESO", "--set", "tune.constraints.min_phase_margin_deg=45", "--set",
+                 "tune.constraints.min_gain_margin_db=6", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json doc = json::parse(Slurp(Work("t.json")));
+  EXPECT_EQ(doc["tune"]["constraints"]["min_phase_margin_deg"], 45.0);
+  const json& v = doc["variants"][0];
+  double pm = INFINITY;
+  for (const char* ch : {"x", "y", "psi"}) {
+    const json& m = v["margins"][ch];
+    EXPECT_TRUE(m["closed_loop_stable"].get<bool>());
+    pm = std::min(pm, m["phase_margin_deg"].get<double>());
+    EXPECT_GE(m["gain_margin_db"].get<double>(), 6.0) << ch;
+    EXPECT_LE(m["gain_reduction_margin_db"].get<double>(), -6.0) << ch;
+  }
+  EXPECT_GE(pm, 45.0);
+  EXPECT_TRUE(v["constraints_met"].get<bool>());
+  EXPECT_NE(r.out.find("loop margins at the tuned gains"), std::string::npos) << r.out;
+  char cell[32];
+  std::snprintf(cell, sizeof(cell), "%8.3g", pm);
+  EXPECT_NE(r.out.find(std::string("  LESO    ") + cell), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" met"), std::string::npos) << r.out;
+}
+
+// A box whose ωc bound lies below what the cost wants: the tuned ωc ends
+// on it, marked in the table, listed in the JSON and warned about; ω0,
+// interior, is not.
+TEST_F(CliTune, GainOnItsBoundIsFlagged) {
+  const Result r = Run(
+      Short({"--variants", "LESO", "--set", "tune.bounds.omegac=[0.1, 0.3]", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json v = json::parse(Slurp(Work("t.json")))["variants"][0];
+  EXPECT_EQ(v["on_bound"], json::array({"omegac (upper)"})) << v["on_bound"];
+  EXPECT_NE(r.err.find("warning: LESO omegac = 0.3 is on its upper search bound [0.1, 0.3]; "
+                       "widen tune.bounds.omegac"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find(" 0.3* "), std::string::npos) << r.out;
+  // The history starts at the start point and ends at the reported cost.
+  const json& h = v["history"];
+  ASSERT_GE(h.size(), 1u);
+  EXPECT_EQ(h[0][0].get<long>(), 1);
+  EXPECT_EQ(h.back()[1].get<double>(), v["cost"].get<double>());
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    EXPECT_GT(h[k][0].get<long>(), h[k - 1][0].get<long>());
+    EXPECT_LT(h[k][1].get<double>(), h[k - 1][1].get<double>());
+  }
+}
+
+// The default box holds the paper's optimum for LESO: nothing flagged.
+TEST_F(CliTune, InteriorGainsAreNotFlagged) {
+  const Result r = Run(Short({"--variants", "LESO", "--out", "t.json"}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json v = json::parse(Slurp(Work("t.json")))["variants"][0];
+  EXPECT_TRUE(v["on_bound"].empty()) << v["on_bound"] << v["gains"];
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+// The same seed gives the same history for any thread count.
+TEST_F(CliTune, HistoryIsTheSameForAnyThreadCount) {
+  std::vector<json> h;
+  for (const char* threads : {"tune.threads=1", "tune.threads=3"}) {
+    const Result r =
+        Run({"tune", "--config", kTuneRobust, "--quiet", "--variants", "NLESO", "--set", "sim.T=2",
+             "--set", "tune.global.evaluations=12", "--set", "tune.local.evaluations=6", "--set",
+             "tune.global.algorithm=GN_CRS2_LM", "--set", threads, "--out", "t.json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    h.push_back(json::parse(Slurp(Work("t.json")))["variants"][0]["history"]);
+  }
+  EXPECT_EQ(h[0], h[1]);
 }
 
 }  // namespace

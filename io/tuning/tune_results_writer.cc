@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "io/summary_writer.h"
+#include "io/tuning/loop_margins_json.h"
 
 namespace usvtune {
 namespace {
@@ -25,6 +26,27 @@ ordered_json BreakdownJson(const CostBreakdown& b) {
   if (b.status == CostStatus::kUnstableRun) j["t_fail"] = b.t_fail;
   if (!b.message.empty()) j["message"] = b.message;
   return j;
+}
+
+ordered_json OnBoundJson(const TunedVariant& r) {
+  ordered_json list = ordered_json::array();
+  for (const BoundHit& h : r.on_bound) list.push_back(h.Label());
+  return list;
+}
+
+// The loop margins per channel (equations.md §16); NaN and ±inf are null.
+ordered_json MarginsJson(const TunedVariant& r) {
+  ordered_json out = ordered_json::object();
+  static const char* const kChannels[] = {"x", "y", "psi"};
+  for (int c = 0; c < 3; ++c) out[kChannels[c]] = LoopMarginsToJson(r.margins[c]);
+  return out;
+}
+
+// [[evaluation, best cost so far], …] at each improvement.
+ordered_json HistoryJson(const TuneSummary& s) {
+  ordered_json list = ordered_json::array();
+  for (const auto& [eval, best] : s.history) list.push_back(ordered_json::array({eval, best}));
+  return list;
 }
 
 ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
@@ -54,10 +76,15 @@ ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
            {{"global", config.tuner.global_algorithm}, {"local", config.tuner.local_algorithm}}},
           {"seed", config.tuner.seed},
           {"nlopt_result", {{"global", r.search.global_result}, {"local", r.search.local_result}}},
-          {"status", TuneStatusName(r.search.status)}};
+          {"status", TuneStatusName(r.search.status)},
+          {"on_bound", OnBoundJson(r)},
+          {"history", HistoryJson(r.search)},
+          {"margins", MarginsJson(r)},
+          {"constraints_met", r.constraints_met}};
 }
 
-// The base config with the best variant's gains: `usvtune simulate` runs it.
+}  // namespace
+
 nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config) {
   nlohmann::json c = config.base.resolved;
   c.erase("tune");
@@ -69,8 +96,6 @@ nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config) {
     ctl["omegad"] = std::vector<double>(r.gains.omegad.begin(), r.gains.omegad.end());
   return c;
 }
-
-}  // namespace
 
 ordered_json TuneResultsToJson(const TuneVariantsSummary& results, const TuneConfig& config,
                                const std::string& config_path) {

@@ -13,7 +13,15 @@
 //                                 first scenario at the tuned gains,
 //                     "evaluations", "global_evaluations", "local_evaluations",
 //                     "wall_time_s", "algorithms": {"global", "local"}, "seed",
-//                     "nlopt_result": {"global", "local"}, "status" }, … ],
+//                     "nlopt_result": {"global", "local"}, "status",
+//                     "on_bound": the gains that ended on a search bound,
+//                                 e.g. ["omegad (lower)", "omega0.y (upper)"]
+//                                 (optimizers/tuning/bound_flags.h),
+//                     "history": [[evaluation, best cost so far], …] at
+//                                each improvement, the start first,
+//                     "margins": {"x", "y", "psi"}: the loop margins at the
+//                                tuned gains (io/tuning/loop_margins_json.h),
+//                     "constraints_met": the tune.constraints hold there }, … ],
 //     "best": {"observer", "cost"},
 //     "best_config": the base config with the best variant's gains,
 //                    ready for `usvtune simulate` }
@@ -29,6 +37,11 @@
 #include "optimizers/tuning/tune_variants.h"
 
 namespace usvtune {
+
+// The base config (without "tune") with the variant's observer and gains:
+// what `usvtune simulate -c` runs, the results' "best_config" and the file
+// `tune --config-out` writes.
+nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config);
 
 // Keys in the order above (ordered_json). `config_path` is recorded as
 // given.
