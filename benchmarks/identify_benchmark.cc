@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "optimizers/identification/solver/hull_identifier.h"
+#include "testing/foreign_log_maker.h"
 #include "testing/identification_log_maker.h"
 
 namespace usvtune {
@@ -122,6 +123,50 @@ void BM_IntervalCoverage(benchmark::State& state) {
         double(per_param[i]) / draws;
 }
 BENCHMARK(BM_IntervalCoverage)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+// Issue 16: logs from an independent RK4 of the Fossen model
+// (testing/foreign_log_maker.h), τ_y = 0, no quadratic damping, 120 s.
+// Args: sample rate [Hz]; noise in percent of the issue's sensor noise;
+// start 0 = equation error, 1 = poor (masses ×0.25, linear damping ×4,
+// quadratic damping 1: every time constant 16 times too short). Counters:
+// the worst relative error of the masses and linear damping, and the worst
+// |θ̂ − θ| / std over the parameters off their bounds.
+void BM_ForeignLog(benchmark::State& state) {
+  const double rate = double(state.range(0)), noise = 0.01 * double(state.range(1));
+  const double duration = double(state.range(3));
+  const HullParams truth = testing::ForeignTruth();
+  const IdentificationLog log = testing::MakeForeignLog(truth, rate, duration, noise, 7);
+  HullIdentifierOptions o;
+  if (state.range(2) == 1)
+    for (int i = 0; i < HullParams::kSize; ++i)
+      o.initial[i] = i < 3 ? 0.25 * truth[i] : i < 6 ? 4 * truth[i] : 1.0;
+  HullIdentificationResult r;
+  for (auto _ : state) {
+    r = IdentifyHull({log}, o);
+    benchmark::DoNotOptimize(r);
+  }
+  double worst_rel = 0.0, worst_z = 0.0;
+  for (int i = 0; i < HullParams::kSize; ++i) {
+    if (i < 6) worst_rel = std::max(worst_rel, std::abs(r.theta[i] / truth[i] - 1.0));
+    if (!r.at_bound[i] && r.std_dev[i] > 0)
+      worst_z = std::max(worst_z, std::abs(r.theta[i] - truth[i]) / r.std_dev[i]);
+  }
+  int at_bound = 0;
+  for (bool b : r.at_bound) at_bound += b;
+  state.SetLabel(r.failure == HullFitFailure::kNone ? "ok" : "FAILED: " + r.failure_message);
+  state.counters["samples"] = double(log.size());
+  state.counters["iterations"] = r.summary.iterations;
+  state.counters["max_rel_err"] = worst_rel;
+  state.counters["max_err_over_std"] = worst_z;
+  state.counters["at_bound"] = at_bound;
+}
+BENCHMARK(BM_ForeignLog)
+    ->ArgsProduct({{5, 10, 20, 100}, {0, 100}, {0, 1}, {120}})
+    ->Args({10, 100, 0, 900})
+    ->Args({10, 100, 1, 900})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace usvtune

@@ -53,6 +53,7 @@ usvtune_test(tune_pipeline_test LINKS usvtune_tuning)
 usvtune_test(tune_variants_test LINKS usvtune_tuning)
 usvtune_test(tune_diagnostics_test LINKS usvtune_tuning)
 usvtune_test(identification_test LINKS usvtune_identification_solver usvtune_testing)
+usvtune_test(identification_foreign_log_test LINKS usvtune_identification_solver usvtune_testing)
 # io
 usvtune_test(config_reader_test LINKS usvtune_io usvtune_testing)
 usvtune_test(no_allocation_test LINKS usvtune_io)

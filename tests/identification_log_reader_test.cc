@@ -153,7 +153,12 @@ TEST(IdentConfigReader, RangeErrorsAreIsValidsUnderTheConfigKey) {
       {"channels=[]", "channels", [](Options& o) { o.use.fill(false); }},
       {"noise_std.psi=-2", "noise_std.psi", [](Options& o) { o.noise_std[2] = -2; }},
       {"fixed.m33=-1", "fixed.m33", [](Options& o) { o.fixed[2] = -1; }},
-      {"initial.Nrr=0", "initial.Nrr", [](Options& o) { o.initial[8] = 0; }},
+      // A damping coefficient may be 0 (a hull without that term), not < 0;
+      // a mass must be > 0.
+      {"initial.Nrr=-1", "initial.Nrr", [](Options& o) { o.initial[8] = -1; }},
+      {"initial.m11=0", "initial.m11", [](Options& o) { o.initial[0] = 0; }},
+      {"lower.Xu=-1", "lower.Xu", [](Options& o) { o.lower[3] = -1; }},
+      {"upper.Yv=0", "upper.Yv", [](Options& o) { o.upper[4] = 0; }},
       {"continuity_std_ratio=0", "continuity_std_ratio",
        [](Options& o) { o.continuity_std_ratio = 0; }},
       {"loss.scale=-3", "loss.scale", [](Options& o) { o.loss_scale = -3; }},

@@ -170,7 +170,7 @@ TEST(HullIdentification, SegmentJacobianMatchesCentralDifferences) {
 
   // A point away from the truth, so that no derivative vanishes by symmetry.
   std::array<double, 9> th;
-  for (int i = 0; i < P; ++i) th[i] = std::log(1.1 * Cybership2Hull()[i]);
+  for (int i = 0; i < P; ++i) th[i] = BlockValue(i, 1.1 * Cybership2Hull()[i]);
   std::array<double, 3> b = {0.1, -0.05, 0.02};
   std::array<double, 6> s0, s1;
   for (int i = 0; i < 6; ++i) {
@@ -292,23 +292,22 @@ TEST(HullIdentification, PoorlyExcitedParametersAreFlagged) {
   for (const std::string& w : r.warnings) warned |= w.rfind("Xuu: relative std", 0) == 0;
   EXPECT_TRUE(warned);
 
-  // Surge at 0.03 N: the Jacobian is numerically rank-deficient. No
-  // interval is invented: every std is NaN, the result is marked unusable,
-  // and the parameters the data cannot determine are named. At this seed
-  // the noise makes the fit prefer Xu ≤ 0 and Nrr ≤ 0: log θ runs off to
-  // −∞ (θ = 0 and 1e-19), where the log-θ column θ ∂r/∂θ vanishes. Those
-  // two, and only those.
+  // Surge at 0.03 N. With log θ for every coefficient the noise at this
+  // seed drove Xu and Nrr towards 0, where a log-θ column θ ∂r/∂θ
+  // vanishes, and the Jacobian went rank-deficient. The damping is now
+  // fitted as itself (≥ 0, equations.md §13.3), whose column does not
+  // vanish at 0: the weak surge is a large std, not a missing covariance.
+  // Every coefficient gets a std, and the truth lies within 3 of them
+  // (each check fails with probability 0.27 % for a calibrated std).
   spec.amplitude = {0.03, 2.0, 0.5};
   const HullIdentificationResult weak = IdentifyHull({MakeExperimentLog(spec)}, o);
-  for (int i = 0; i < P; ++i) EXPECT_TRUE(std::isnan(weak.std_dev[i])) << HullParams::kNames[i];
-  EXPECT_EQ(weak.failure, HullFitFailure::kUndetermined);
-  EXPECT_EQ(weak.undetermined, (std::vector<std::string>{"Xu", "Nrr"})) << weak.failure_message;
-  EXPECT_EQ(weak.flag[3], "undetermined");
-  EXPECT_EQ(weak.flag[8], "undetermined");
-  EXPECT_EQ(weak.flag[xuu], "no covariance");
-  bool rank = false;
-  for (const std::string& w : weak.warnings) rank |= w.find("rank-deficient") != std::string::npos;
-  EXPECT_TRUE(rank);
+  ASSERT_EQ(weak.failure, HullFitFailure::kNone) << weak.failure_message;
+  ASSERT_TRUE(weak.summary.covariance_ok);
+  const HullParams truth = Cybership2Hull();
+  for (int i = 0; i < P; ++i) {
+    EXPECT_TRUE(std::isfinite(weak.std_dev[i]) && weak.std_dev[i] > 0) << HullParams::kNames[i];
+    EXPECT_LE(std::abs(weak.theta[i] - truth[i]), 3 * weak.std_dev[i]) << HullParams::kNames[i];
+  }
 }
 
 TEST(HullIdentification, UnexcitedDofsAreNamedAndTheFitIsUnusable) {

@@ -16,6 +16,7 @@ ordered_json HullResultJson(const HullIdentificationResult& r, const std::vector
   constexpr int P = HullParams::kSize;
   ordered_json j;
   ordered_json params, std_dev, ci, flags, initial, fixed = ordered_json::array();
+  ordered_json at_bound = ordered_json::array();
   ordered_json names = ordered_json::array();
   for (int i = 0; i < P; ++i) {
     const std::string n(HullParams::kNames[i]);
@@ -26,12 +27,14 @@ ordered_json HullResultJson(const HullIdentificationResult& r, const std::vector
     flags[n] = r.flag[i];
     initial[n] = r.initial[i];
     if (r.fixed[i]) fixed.push_back(n);
+    if (r.at_bound[i]) at_bound.push_back(n);
   }
   j["params"] = params;
   j["std"] = std_dev;
   j["ci95"] = ci;
   j["flags"] = flags;
   j["fixed"] = fixed;
+  j["at_bound"] = at_bound;  // free, but ended on a bound (std 0, held for the covariance)
   j["initial"] = initial;
   ordered_json matrix = ordered_json::array();
   for (int i = 0; i < P; ++i) {
@@ -71,7 +74,8 @@ ordered_json HullResultJson(const HullIdentificationResult& r, const std::vector
       {"segments", s.segments},
       {"residuals", s.residuals},
       {"parameters", s.parameters},
-      {"covariance", s.covariance_ok}};
+      {"covariance", s.covariance_ok},
+      {"exact_fit", r.exact_fit}};
   j["warnings"] = r.warnings;
   j["logs"] = logs;
   j["config"] = config;

@@ -21,14 +21,15 @@ using nlohmann::ordered_json;
 constexpr long long kMaxSolverIterations = 1000000;
 constexpr long long kMaxSmoothingOrder = 20;
 
-constexpr std::array<std::string_view, 15> kTopKeys = {"segment_length", "holdout",
+constexpr std::array<std::string_view, 17> kTopKeys = {"segment_length", "holdout",
                                                        "substeps",       "channels",
                                                        "columns",        "noise_std",
                                                        "fixed",          "initial",
                                                        "bias",           "continuity_std_ratio",
                                                        "loss",           "solver",
                                                        "smoothing",      "sampling_tolerance",
-                                                       "warnings"};
+                                                       "warnings",       "lower",
+                                                       "upper"};
 constexpr std::array<std::string_view, 2> kLossKeys = {"type", "scale"};
 constexpr std::array<std::string_view, 3> kLossTypes = {"none", "huber", "cauchy"};
 constexpr std::array<std::string_view, 5> kSolverKeys = {
@@ -84,6 +85,8 @@ class IdentReader {
     ReadNoiseStd(r_.Child(root, "noise_std"));
     ReadParams(r_.Child(root, "fixed"), &o().fixed, res()["fixed"]);
     ReadParams(r_.Child(root, "initial"), &o().initial, res()["initial"]);
+    ReadParams(r_.Child(root, "lower"), &o().lower, res()["lower"]);
+    ReadParams(r_.Child(root, "upper"), &o().upper, res()["upper"]);
     ReadBiasAndContinuity(root);
     ReadLoss(r_.Child(root, "loss"));
     ReadSolver(r_.Child(root, "solver"));

@@ -55,6 +55,42 @@ SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& opti
   return out;
 }
 
+namespace {
+
+// Each DOF's time constant m_i / (D_i + 2 D_ii s_i) at the largest smoothed
+// speed s_i is kept ≥ kMinTimeConstantSamples · Ts: the mass is raised, or,
+// with the mass fixed, both damping terms are scaled down. Fixed values are
+// never moved.
+void ApplyTimeConstantFloor(const std::vector<IdentificationLog>& logs,
+                            const std::vector<SmoothedLog>& smoothed,
+                            const std::array<std::optional<double>, HullParams::kSize>& fixed,
+                            EquationErrorResult* out) {
+  double Ts = 0.0;
+  Eigen::Vector3d speed = Eigen::Vector3d::Zero();
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    const std::size_t n = logs[l].size();
+    if (n >= 2) Ts = std::max(Ts, (logs[l].t.back() - logs[l].t.front()) / double(n - 1));
+    for (const Vec6d& x : smoothed[l].x) speed = speed.cwiseMax(x.tail<3>().cwiseAbs());
+  }
+  const double tau_min = kMinTimeConstantSamples * Ts;
+  HullParams& th = out->theta;
+  for (int i = 0; i < 3; ++i) {
+    const double damping = th[3 + i] + 2 * th[6 + i] * speed[i];
+    if (!(th[i] < tau_min * damping)) continue;
+    if (!fixed[i]) {
+      th[i] = tau_min * damping;
+      out->floored[i] = true;
+    } else if (!fixed[3 + i] || !fixed[6 + i]) {
+      const double scale = th[i] / (tau_min * damping);
+      if (!fixed[3 + i]) th[3 + i] *= scale;
+      if (!fixed[6 + i]) th[6 + i] *= scale;
+      out->floored[i] = true;
+    }
+  }
+}
+
+}  // namespace
+
 EquationErrorResult EquationErrorEstimate(
     const std::vector<IdentificationLog>& logs, const std::vector<SmoothedLog>& smoothed,
     const std::vector<std::size_t>& end,
@@ -143,6 +179,7 @@ EquationErrorResult EquationErrorEstimate(
     }
     out.theta[p] = v;
   }
+  ApplyTimeConstantFloor(logs, smoothed, fixed, &out);
   return out;
 }
 

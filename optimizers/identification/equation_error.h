@@ -40,13 +40,26 @@ struct SmoothedLog {
 SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& options);
 
 struct EquationErrorResult {
-  HullParams theta;                                // non-positive values replaced (see .cc)
+  // Non-positive values replaced, and the time-constant floor applied
+  // (see .cc).
+  HullParams theta;
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();  // only when estimated
   std::array<double, HullParams::kSize> raw{};     // the least-squares solution itself
+  // Per DOF (surge, sway, yaw): the mass raised (or, with the mass fixed,
+  // the damping lowered) to meet the time-constant floor.
+  std::array<bool, 3> floored{};
 };
 
+// The shortest time constant m_i / (D_i + 2 D_ii |ν_i|max) a start may have, in
+// sample intervals (equations.md §13.2). Errors in the regressors bias the
+// masses low (a smoothed ν̇ is attenuated where τ switches), and a start
+// faster than the sampling cannot be integrated at the log's step.
+inline constexpr double kMinTimeConstantSamples = 4.0;
+
 // Least squares over the samples of `logs` in [0, end[i]) of each log.
-// `fixed[i]` holds a parameter at its value; `estimate_bias` adds b.
+// `fixed[i]` holds a parameter at its value; `estimate_bias` adds b. The
+// time-constant floor is kMinTimeConstantSamples of the longest mean
+// sampling period of the logs, at the largest smoothed speeds.
 EquationErrorResult EquationErrorEstimate(
     const std::vector<IdentificationLog>& logs, const std::vector<SmoothedLog>& smoothed,
     const std::vector<std::size_t>& end,

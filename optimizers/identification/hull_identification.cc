@@ -54,12 +54,27 @@ bool HullIdentifierOptions::IsValid(std::string* error) const {
     return fail("holdout_fraction: " + Num(holdout_fraction) + " must be in [0, 0.9]");
   if (substeps < 1) return fail("substeps: " + std::to_string(substeps) + " must be >= 1");
   for (int i = 0; i < P; ++i) {
-    if (fixed[i] && !(*fixed[i] > 0 && std::isfinite(*fixed[i])))
-      return fail("fixed." + std::string(HullParams::kNames[i]) + ": " + Num(*fixed[i]) +
-                  " must be > 0");
-    if (initial[i] && !(*initial[i] > 0 && std::isfinite(*initial[i])))
-      return fail("initial." + std::string(HullParams::kNames[i]) + ": " + Num(*initial[i]) +
-                  " must be > 0");
+    // A mass must be > 0, a damping coefficient ≥ 0 (equations.md §13.3).
+    const bool mass = i < 3;
+    const auto admissible = [&](double v) { return std::isfinite(v) && (mass ? v > 0 : v >= 0); };
+    const std::string name(HullParams::kNames[i]);
+    const std::string need = mass ? " must be > 0" : " must be >= 0";
+    for (const auto& [what, v] :
+         {std::pair{"fixed.", &fixed[i]}, std::pair{"initial.", &initial[i]},
+          std::pair{"lower.", &lower[i]}})
+      if (*v && !admissible(**v)) return fail(what + name + ": " + Num(**v) + need);
+    if (upper[i] && !(admissible(*upper[i]) && *upper[i] > 0))
+      return fail("upper." + name + ": " + Num(*upper[i]) + " must be > 0 and finite");
+    const double lo = lower[i].value_or(0.0);
+    if (upper[i] && !(*upper[i] > lo))
+      return fail("upper." + name + ": " + Num(*upper[i]) + " must be > lower." + name + " = " +
+                  Num(lo));
+    for (const auto& [what, v] :
+         {std::pair{"fixed.", &fixed[i]}, std::pair{"initial.", &initial[i]}})
+      if (*v && ((lower[i] && **v < *lower[i]) || (upper[i] && **v > *upper[i])))
+        return fail(what + name + ": " + Num(**v) + " is outside [lower, upper] = [" +
+                    Num(lower[i].value_or(lo)) + ", " +
+                    (upper[i] ? Num(*upper[i]) : std::string("inf")) + "]");
   }
   for (int c = 0; c < kIdentChannels; ++c)
     if (noise_std[c] && !(*noise_std[c] > 0 && std::isfinite(*noise_std[c])))

@@ -27,7 +27,12 @@ struct HullIdentifierOptions {
   double holdout_fraction = 0.2;
   int substeps = 1;  // RK4 steps per sample interval
   // A value holds that parameter fixed; θ index order of HullParams::kNames.
+  // Masses > 0, damping ≥ 0 (0: the hull has no such term).
   std::array<std::optional<double>, HullParams::kSize> fixed;
+  // Box bounds of the fit per coefficient (equations.md §13.3). Without a
+  // value: damping ≥ 0 and a mass unbounded (its log is fitted); no upper
+  // bound. A free parameter that ends on a bound is reported `at bound`.
+  std::array<std::optional<double>, HullParams::kSize> lower, upper;
   // A value replaces the equation-error start for that parameter.
   std::array<std::optional<double>, HullParams::kSize> initial;
   bool estimate_bias = false;  // a constant force bias per DOF [N, N, N m]
@@ -82,15 +87,26 @@ struct HullIdentificationResult {
   HullParams theta;    // estimate
   HullParams initial;  // equation-error start (after `initial` overrides)
   std::array<bool, HullParams::kSize> fixed{};
+  // Free parameters that ended on a bound of the fit: held there for the
+  // covariance, with std 0 and the interval [θ, θ], flag "at bound".
+  std::array<bool, HullParams::kSize> at_bound{};
+  // The bounds in force (−inf/inf without one; damping ≥ 0 by default).
+  std::array<double, HullParams::kSize> lower_bound{}, upper_bound{};
   std::array<double, HullParams::kSize> std_dev{};  // NaN when the covariance failed
   std::array<double, HullParams::kSize> lower95{}, upper95{};
-  std::array<std::string, HullParams::kSize> flag;  // "", "fixed", "poorly excited", "correlated"
+  // "", "fixed", "at bound", "poorly excited", "correlated", "no covariance",
+  // "undetermined", "unexcited"
+  std::array<std::string, HullParams::kSize> flag;
   Eigen::Matrix<double, 9, 9> correlation = Eigen::Matrix<double, 9, 9>::Identity();
   bool has_bias = false;
   Eigen::Vector3d bias = Eigen::Vector3d::Zero(), bias_std = Eigen::Vector3d::Zero();
   std::array<bool, kIdentChannels> used{};         // channels fitted
   std::array<double, kIdentChannels> noise_std{};  // σ used in the final weights
   std::array<bool, kIdentChannels> noise_estimated{};
+  // Every estimated σ ended at its floor: the model reproduces the log to
+  // rounding (a noise-free log); the covariance is then that of noise at
+  // the floor, tiny and finite, rather than undefined.
+  bool exact_fit = false;
   // RMSE / std of the logged channel, pooled over logs; NaN when unused
   // or (validation) without hold-out.
   std::array<double, kIdentChannels> nrmse_estimation{}, nrmse_validation{};

@@ -4,8 +4,10 @@
 // The segment covers samples i0 … i1 of a log. From its free initial state
 // s_j = [η; ν](t_i0) the *same* templated vessel model as the simulator
 // (core/model/vessel_model.h VesselDerivative<T>) is integrated with the RK4 of
-// core/model/rk4.h, `substeps` steps per sample interval, the logged τ_k (+ the
-// optional bias b) held over [t_k, t_k+1). Residuals:
+// core/model/rk4.h, at least `substeps` steps per sample interval and more
+// when the current θ has a time constant too short for them (StableSubsteps,
+// equations.md §13.3), the logged τ_k (+ the optional bias b) held over
+// [t_k, t_k+1). Residuals:
 //
 //   measurement  (x̂_c(t_k) − z_c,k) / σ_c   for each used channel c, at
 //                k = i0 … i1 − 1 (… i1 for the last segment of a log);
@@ -16,13 +18,17 @@
 // make the integration blow up; the functor then returns false, which Ceres
 // takes as "cannot evaluate here", rather than handing it NaN.
 //
-// θ enters as log θ, so the model always sees positive coefficients.
+// The θ block q holds log m for the three masses, so that a mass is always
+// positive, and the six damping coefficients themselves, so that one may
+// reach its lower bound 0 (equations.md §13.3; the bounds are Ceres'
+// box constraints on q, set by the solver).
 // A robust loss, when chosen, is applied per residual inside the functor
 // (r → sign(r)·√ρ(r²)), because a Ceres LossFunction would act on the
 // whole segment's squared norm at once.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <type_traits>
@@ -49,7 +55,11 @@ struct ShootingSegment {
   const IdentificationLog* log = nullptr;
   std::size_t i0 = 0, i1 = 0;  // first and last sample
   bool has_next = false;       // continuity residuals to s_j+1
-  int substeps = 1;
+  int substeps = 1;            // the fewest RK4 steps per sample interval
+  // The largest |u|, |v|, |r| of the log [m/s, m/s, rad/s]: the speed at
+  // which the quadratic damping is stiffest (StableSubsteps).
+  Eigen::Vector3d max_speed = Eigen::Vector3d::Zero();
+  double max_dt = 0.0;                      // the longest sample interval in i0 … i1 [s]
   std::array<bool, kIdentChannels> used{};  // channels with measurement residuals
   const ShootingWeights* weights = nullptr;
 
@@ -64,6 +74,35 @@ struct ShootingSegment {
   }
 };
 
+// The fastest rate of the linearized ν dynamics at speeds up to `max_speed`
+// [1/s] (equations.md §13.3): the damping rates (D_i + 2 D_ii |ν_i|) / m_i
+// and the Coriolis couplings m_j |r| / m_i and |m22 − m11| (|u| + |v|) / m33.
+// A bound, not an eigenvalue: cheap, and never below the true rate by more
+// than the couplings' sum.
+inline double FastestRate(const HullParams& p, const Eigen::Vector3d& max_speed) {
+  const double u = max_speed[0], v = max_speed[1], r = max_speed[2];
+  const double damping = std::max({(p.Xu + 2 * p.Xuu * u) / p.m11, (p.Yv + 2 * p.Yvv * v) / p.m22,
+                                   (p.Nr + 2 * p.Nrr * r) / p.m33});
+  const double coupling =
+      std::max({p.m22 * r / p.m11, p.m11 * r / p.m22, std::abs(p.m22 - p.m11) * (u + v) / p.m33});
+  return damping + coupling;
+}
+
+// RK4 steps per sample interval dt: at least `min_substeps`, and enough that
+// h·λ ≤ 1 for the fastest rate λ of θ (RK4 is stable on the real axis up to
+// h·λ ≈ 2.785; at 1 its one-step error on e^{-λh} is below 1 %), so that a
+// trial θ with a short time constant is integrated instead of blowing up.
+// Capped at kMaxStableSubsteps: beyond it the trial is rejected by the divergence
+// test. With the logged hull's time constants far above dt this is
+// `min_substeps`, so a fit at the truth integrates exactly like the log.
+inline constexpr int kMaxStableSubsteps = 256;
+inline int StableSubsteps(const HullParams& p, const Eigen::Vector3d& max_speed, double dt,
+                          int min_substeps) {
+  const double need = std::ceil(dt * FastestRate(p, max_speed));
+  if (!(need < kMaxStableSubsteps)) return std::max(min_substeps, kMaxStableSubsteps);  // NaN too
+  return std::max(min_substeps, static_cast<int>(need));
+}
+
 // The model integrated over one sample interval [t_k, t_k+1) with τ held.
 template <typename T>
 Vec6<T> StepVessel(const HullParamsT<T>& p, const Vec6<T>& x, const Vec3<T>& tau, double dt,
@@ -77,40 +116,42 @@ Vec6<T> StepVessel(const HullParamsT<T>& p, const Vec6<T>& x, const Vec3<T>& tau
   return out;
 }
 
+// θ index i < kLogParams is stored as its log in the θ block.
+inline constexpr int kLogParams = 3;
 template <typename T>
-HullParamsT<T> HullFromLog(const T* log_theta) {
+HullParamsT<T> HullFromBlock(const T* q) {
   using std::exp;
   HullParamsT<T> p;
-  for (int i = 0; i < HullParams::kSize; ++i) p[i] = exp(log_theta[i]);
+  for (int i = 0; i < HullParams::kSize; ++i) p[i] = i < kLogParams ? T(exp(q[i])) : q[i];
   return p;
 }
+inline double BlockValue(int i, double theta) { return i < kLogParams ? std::log(theta) : theta; }
 
-// kBias: a bias block b (3) follows log θ (9). kNext: the next segment's
+// kBias: a bias block b (3) follows the θ block q (9). kNext: the next segment's
 // initial state (6) follows s_j (6). Parameter blocks, in order:
-// log θ, [b], s_j, [s_j+1].
+// q, [b], s_j, [s_j+1].
 template <bool kBias, bool kNext>
 class ShootingResidual {
  public:
   explicit ShootingResidual(const ShootingSegment& seg) : seg_(seg) {}
 
   template <typename T>
-  bool operator()(const T* log_theta, const T* a, T* residual) const {
+  bool operator()(const T* q, const T* a, T* residual) const {
     static_assert(sizeof(T) > 0 && !kBias && !kNext);
-    return Evaluate(log_theta, static_cast<const T*>(nullptr), a, static_cast<const T*>(nullptr),
-                    residual);
+    return Evaluate(q, static_cast<const T*>(nullptr), a, static_cast<const T*>(nullptr), residual);
   }
   template <typename T>
-  bool operator()(const T* log_theta, const T* a, const T* b, T* residual) const {
+  bool operator()(const T* q, const T* a, const T* b, T* residual) const {
     static_assert(sizeof(T) > 0 && kBias != kNext);
     if constexpr (kBias)
-      return Evaluate(log_theta, a, b, static_cast<const T*>(nullptr), residual);
+      return Evaluate(q, a, b, static_cast<const T*>(nullptr), residual);
     else
-      return Evaluate(log_theta, static_cast<const T*>(nullptr), a, b, residual);
+      return Evaluate(q, static_cast<const T*>(nullptr), a, b, residual);
   }
   template <typename T>
-  bool operator()(const T* log_theta, const T* bias, const T* s0, const T* s1, T* residual) const {
+  bool operator()(const T* q, const T* bias, const T* s0, const T* s1, T* residual) const {
     static_assert(sizeof(T) > 0 && kBias && kNext);
-    return Evaluate(log_theta, bias, s0, s1, residual);
+    return Evaluate(q, bias, s0, s1, residual);
   }
 
   const ShootingSegment& segment() const { return seg_; }
@@ -152,15 +193,18 @@ class ShootingResidual {
   }
 
   template <typename T>
-  bool Evaluate(const T* log_theta, const T* bias, const T* s0, const T* s1, T* residual) const {
+  bool Evaluate(const T* q, const T* bias, const T* s0, const T* s1, T* residual) const {
     const IdentificationLog& log = *seg_.log;
     const ShootingWeights& w = *seg_.weights;
-    const HullParamsT<T> p = HullFromLog(log_theta);
+    const HullParamsT<T> p = HullFromBlock(q);
     Vec6<T> x;
     for (int i = 0; i < 6; ++i) x[i] = s0[i];
     Vec3<T> b = Vec3<T>::Zero();
     if constexpr (kBias)
       for (int i = 0; i < 3; ++i) b[i] = bias[i];
+    HullParams pv;
+    for (int i = 0; i < HullParams::kSize; ++i) pv[i] = ValueOf(p[i]);
+    const int n_sub = StableSubsteps(pv, seg_.max_speed, seg_.max_dt, seg_.substeps);
     int r = 0;
     for (std::size_t k = seg_.i0;; ++k) {
       if (k < seg_.i1 || !seg_.has_next) {
@@ -174,7 +218,7 @@ class ShootingResidual {
             kDivergedSpeed))
         return false;
       const Vec3<T> tau = log.tau_b[k].template cast<T>() + b;
-      x = StepVessel<T>(p, x, tau, log.t[k + 1] - log.t[k], seg_.substeps);
+      x = StepVessel<T>(p, x, tau, log.t[k + 1] - log.t[k], n_sub);
     }
     if constexpr (kNext)
       for (int i = 0; i < 6; ++i) residual[r++] = (x[i] - s1[i]) * w.inv_continuity[i];
@@ -187,11 +231,14 @@ class ShootingResidual {
 };
 
 // The state trajectory over samples i0 … i1 from x0 (doubles), for
-// residual statistics and the validation runs.
-inline std::vector<Vec6d> SimulateSamples(const IdentificationLog& log, std::size_t i0,
-                                          std::size_t i1, const HullParams& p,
-                                          const Eigen::Vector3d& bias, const Vec6d& x0,
-                                          int substeps) {
+// residual statistics and the validation runs; the substeps as in the fit.
+inline std::vector<Vec6d> SimulateSamples(
+    const IdentificationLog& log, std::size_t i0, std::size_t i1, const HullParams& p,
+    const Eigen::Vector3d& bias, const Vec6d& x0, int min_substeps,
+    const Eigen::Vector3d& max_speed = Eigen::Vector3d::Zero()) {
+  double dt_max = 0.0;
+  for (std::size_t k = i0; k < i1; ++k) dt_max = std::max(dt_max, log.t[k + 1] - log.t[k]);
+  const int substeps = StableSubsteps(p, max_speed, dt_max, min_substeps);
   std::vector<Vec6d> out;
   out.reserve(i1 - i0 + 1);
   Vec6d x = x0;

@@ -25,6 +25,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
 constexpr double kMaxCell = 1e150;          // largest |log value| whose square sums stay finite
 constexpr std::string_view kTauNames[3] = {"tau_x", "tau_y", "tau_n"};
+constexpr double kNoiseFloorRelative = 1e-9;  // σ̂ floor / channel RMS (equations.md §13.5)
 
 // Where a log is cut: the estimation part is samples 0 … est_end, the
 // hold-out est_end … n − 1; segments start at starts[j] and the last one
@@ -34,6 +35,8 @@ struct LogPlan {
   std::vector<std::size_t> starts;
   std::array<bool, kIdentChannels> used{};
   std::array<bool, 6> held{};  // initial-state components nothing observes
+  // The largest smoothed |u|, |v|, |r| of the log, for StableSubsteps.
+  Eigen::Vector3d max_speed = Eigen::Vector3d::Zero();
 };
 
 double MeanPeriod(const IdentificationLog& log) {
@@ -136,7 +139,7 @@ class ShootingProblem {
                   const std::vector<SmoothedLog>& smoothed, const HullParams& start,
                   const HullIdentifierOptions& o)
       : logs_(logs), plans_(plans), o_(o) {
-    for (int i = 0; i < P; ++i) log_theta_[i] = std::log(start[i]);
+    set_theta(start);
     std::size_t total = 0;
     for (const LogPlan& p : plans) total += p.starts.size();
     states_.resize(6 * total);  // no reallocation after blocks point into it
@@ -157,20 +160,25 @@ class ShootingProblem {
     }
     weights_.loss = o.loss;
     weights_.loss_scale = o.loss_scale;
+    SetNoiseFloor();
     Build();
   }
 
   ceres::Problem& problem() { return problem_; }
-  double* log_theta() { return log_theta_.data(); }
+  double* theta_block() { return q_.data(); }
   double* bias() { return bias_.data(); }
   ShootingWeights& weights() { return weights_; }
   const std::vector<SegmentRef>& segments() const { return segments_; }
   long free_parameters() const { return free_parameters_; }
+  const std::array<double, kIdentChannels>& noise_floor() const { return noise_floor_; }
 
   HullParams theta() const {
     HullParams p;
-    for (int i = 0; i < P; ++i) p[i] = std::exp(log_theta_[i]);
+    p = HullFromBlock(q_.data());
     return p;
+  }
+  void set_theta(const HullParams& p) {
+    for (int i = 0; i < P; ++i) q_[i] = BlockValue(i, p[i]);
   }
   Eigen::Vector3d bias_vector() const { return Eigen::Vector3d(bias_[0], bias_[1], bias_[2]); }
   void set_bias(const Eigen::Vector3d& b) {
@@ -201,8 +209,8 @@ class ShootingProblem {
       const IdentificationLog& log = logs_[s.log];
       Vec6d x0;
       for (int i = 0; i < 6; ++i) x0[i] = s.state[i];
-      const std::vector<Vec6d> x =
-          SimulateSamples(log, s.first, s.last, p, bias_vector(), x0, o_.substeps);
+      const std::vector<Vec6d> x = SimulateSamples(log, s.first, s.last, p, bias_vector(), x0,
+                                                   o_.substeps, plans_[s.log].max_speed);
       const std::size_t m = s.last - s.first + (s.has_next ? 0 : 1);
       for (std::size_t k = 0; k < m; ++k)
         for (int c = 0; c < kIdentChannels; ++c)
@@ -251,9 +259,12 @@ class ShootingProblem {
     seg.i1 = s.last;
     seg.has_next = s.has_next;
     seg.substeps = o_.substeps;
+    seg.max_speed = plans_[s.log].max_speed;
+    for (std::size_t k = s.first; k < s.last; ++k)
+      seg.max_dt = std::max(seg.max_dt, seg.log->t[k + 1] - seg.log->t[k]);
     seg.used = plans_[s.log].used;
     seg.weights = &weights_;
-    std::vector<double*> blocks = {log_theta_.data()};
+    std::vector<double*> blocks = {q_.data()};
     if (o_.estimate_bias) blocks.push_back(bias_.data());
     blocks.push_back(s.state);
     if (s.has_next) blocks.push_back((&s + 1)->state);
@@ -278,15 +289,11 @@ class ShootingProblem {
   // Fixed parameters and held states: a subset manifold (or a constant
   // block); what remains free is counted for the degrees of freedom.
   void HoldFixedParameters() {
-    std::vector<int> fixed;
-    for (int i = 0; i < P; ++i)
-      if (o_.fixed[i]) fixed.push_back(i);
-    if (static_cast<int>(fixed.size()) == P) {
-      problem_.SetParameterBlockConstant(log_theta_.data());
-    } else if (!fixed.empty()) {
-      problem_.SetManifold(log_theta_.data(), new ceres::SubsetManifold(P, fixed));
-    }
-    free_parameters_ = P - static_cast<long>(fixed.size()) + (o_.estimate_bias ? 3 : 0);
+    std::array<bool, P> fixed{};
+    for (int i = 0; i < P; ++i) fixed[i] = o_.fixed[i].has_value();
+    const int held = Hold(fixed);
+    SetBounds();
+    free_parameters_ = P - held + (o_.estimate_bias ? 3 : 0);
     for (const SegmentRef& s : segments_) {
       std::vector<int> held;
       for (int i = 0; i < 6; ++i)
@@ -296,14 +303,77 @@ class ShootingProblem {
     }
   }
 
+  // The box of equations.md §13.3 on the θ block: a mass's bounds as logs,
+  // a damping coefficient ≥ 0 unless the options say otherwise.
+  void SetBounds() {
+    for (int i = 0; i < P; ++i) {
+      if (o_.fixed[i]) continue;
+      const std::optional<double> lo = i < kLogParams ? o_.lower[i] : o_.lower[i].value_or(0.0);
+      if (lo && !(i < kLogParams && !(*lo > 0)))
+        problem_.SetParameterLowerBound(q_.data(), i, BlockValue(i, *lo));
+      if (o_.upper[i]) problem_.SetParameterUpperBound(q_.data(), i, BlockValue(i, *o_.upper[i]));
+    }
+  }
+
+ public:
+  // The θ block with `held` parameters held (the fixed ones, and for the
+  // covariance those at a bound too); returns their number.
+  int Hold(const std::array<bool, P>& held) {
+    std::vector<int> idx;
+    for (int i = 0; i < P; ++i)
+      if (held[i]) idx.push_back(i);
+    if (static_cast<int>(idx.size()) == P) {
+      problem_.SetParameterBlockConstant(q_.data());
+    } else {
+      problem_.SetParameterBlockVariable(q_.data());
+      problem_.SetManifold(q_.data(), idx.empty() ? nullptr : new ceres::SubsetManifold(P, idx));
+    }
+    return static_cast<int>(idx.size());
+  }
+
+  // Whether free parameter i ended on its lower or upper bound: Ceres
+  // projects a step onto the box, so a parameter pressed against it sits
+  // there to rounding.
+  bool AtBound(int i) const {
+    if (o_.fixed[i]) return false;
+    const double q = q_[i];
+    const double lo = problem_.GetParameterLowerBound(q_.data(), i);
+    const double hi = problem_.GetParameterUpperBound(q_.data(), i);
+    const double tol = 1e-9 * std::max({1.0, std::abs(lo) < 1e300 ? std::abs(lo) : 0.0,
+                                        std::abs(hi) < 1e300 ? std::abs(hi) : 0.0});
+    return q - lo <= tol || hi - q <= tol;
+  }
+
+ private:
   const std::vector<IdentificationLog>& logs_;
   const std::vector<LogPlan>& plans_;
   const HullIdentifierOptions& o_;
-  std::array<double, P> log_theta_{};
+  std::array<double, P> q_{};
   std::array<double, 3> bias_{};
   std::vector<double> states_;
   std::vector<SegmentRef> segments_;
   ShootingWeights weights_;
+  std::array<double, kIdentChannels> noise_floor_{};
+
+  // The floor of an estimated σ (equations.md §13.5): kNoiseFloorRelative of
+  // the channel's RMS over the estimation parts, at least 1e-12 in its
+  // unit. Rounding in double is 1e-16 relative, and a 10⁴-step free run
+  // loses at most a few digits more, so a residual below the floor is
+  // rounding, not noise: σ stops there instead of going to 0 (which would
+  // make the weights infinite).
+  void SetNoiseFloor() {
+    std::array<double, kIdentChannels> ss{}, cnt{};
+    for (std::size_t l = 0; l < logs_.size(); ++l)
+      for (int c = 0; c < kIdentChannels; ++c)
+        if (plans_[l].used[c])
+          for (std::size_t k = 0; k <= plans_[l].est_end; ++k) {
+            ss[c] += logs_[l].z[k][c] * logs_[l].z[k][c];
+            cnt[c] += 1;
+          }
+    for (int c = 0; c < kIdentChannels; ++c)
+      noise_floor_[c] =
+          std::max(kNoiseFloorRelative * (cnt[c] > 0 ? std::sqrt(ss[c] / cnt[c]) : 0.0), 1e-12);
+  }
   ceres::Problem problem_;
   long free_parameters_ = 0;
 };
@@ -316,15 +386,19 @@ struct ParameterColumns {
   std::vector<double*> blocks;
 };
 
+// `held`: the θ the problem holds (fixed, or at a bound); `ref`: the
+// magnitude that puts a damping column (∂r/∂D) in the units of a log-mass
+// column (∂r/∂log m), the change per relative change.
 ParameterColumns FreeParameterColumns(ShootingProblem& sp, const HullIdentifierOptions& o,
+                                      const std::array<bool, P>& held, const HullParams& ref,
                                       const Eigen::Vector3d& force_scale) {
   ParameterColumns cols;
   for (int i = 0; i < P; ++i)
-    if (!o.fixed[i]) {
+    if (!held[i]) {
       cols.names.emplace_back(HullParams::kNames[i]);
-      cols.scale.push_back(1.0);
+      cols.scale.push_back(i < kLogParams ? 1.0 : std::max(std::abs(ref[i]), 1e-300));
     }
-  if (!cols.names.empty()) cols.blocks.push_back(sp.log_theta());
+  if (!cols.names.empty()) cols.blocks.push_back(sp.theta_block());
   if (o.estimate_bias) {
     cols.blocks.push_back(sp.bias());
     const char* bias_names[3] = {"bias_x", "bias_y", "bias_n"};
@@ -399,8 +473,10 @@ bool NameWeakDirections(const Eigen::MatrixXd& S, const std::vector<int>& live,
 // the covariance has failed, so such a direction does exist: with none
 // below the tolerance, the weakest one is taken.
 std::vector<std::string> UndeterminedParameters(ShootingProblem& sp, const HullIdentifierOptions& o,
+                                                const std::array<bool, P>& held,
+                                                const HullParams& ref,
                                                 const Eigen::Vector3d& force_scale) {
-  ParameterColumns cols = FreeParameterColumns(sp, o, force_scale);
+  ParameterColumns cols = FreeParameterColumns(sp, o, held, ref, force_scale);
   const int q = static_cast<int>(cols.names.size());
   if (q == 0) return {};
   for (const SegmentRef& s : sp.segments()) cols.blocks.push_back(s.state);
@@ -494,6 +570,13 @@ HullParams StartingTheta(const EquationErrorResult& ee, const HullIdentifierOpti
                               ": the equation-error start was " + Num(ee.raw[i]) +
                               " (not positive); started from " + Num(start[i]) + " instead");
   }
+  constexpr const char* kDof[3] = {"surge", "sway", "yaw"};
+  for (int i = 0; i < 3; ++i)
+    if (ee.floored[i] && !o.initial[i])
+      res->warnings.push_back(
+          std::string(kDof[i]) + ": the equation-error start had a time constant below " +
+          Num(kMinTimeConstantSamples) +
+          " sample intervals; started from the floor instead (m = " + Num(start[i]) + ")");
   return start;
 }
 
@@ -509,6 +592,53 @@ std::array<double, kIdentChannels> FirstNoiseStd(const std::vector<Identificatio
     if (o.noise_std[c]) sigma[c] = *o.noise_std[c];
   }
   return sigma;
+}
+
+// The largest |u|, |v|, |r| of each smoothed log.
+void SetMaxSpeeds(const std::vector<SmoothedLog>& smoothed, std::vector<LogPlan>* plans) {
+  for (std::size_t l = 0; l < smoothed.size(); ++l) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (const Vec6d& x : smoothed[l].x) m = m.cwiseMax(x.tail<3>().cwiseAbs());
+    (*plans)[l].max_speed = m;
+  }
+}
+
+// The total cost at the current θ, b and states; NaN when some segment
+// cannot be evaluated.
+double CurrentCost(ShootingProblem* sp, const HullIdentifierOptions& o) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.num_threads = o.threads;
+  double cost = kNaN;
+  if (!sp->problem().Evaluate(eo, &cost, nullptr, nullptr, nullptr)) return kNaN;
+  return std::isfinite(cost) ? cost : kNaN;
+}
+
+// The fallback of equations.md §13.2: when the cost at the start is not
+// finite, a coarse scan over the free masses scaled by 2^k (k = 1 … 6, a
+// heavier hull is slower and so integrates further) and, failing that, the
+// damping scaled by 2^−k; the first finite one is the start. False, with
+// the start left as it was, when none is.
+bool FindFiniteStart(ShootingProblem* sp, const HullIdentifierOptions& o,
+                     HullIdentificationResult* res) {
+  if (std::isfinite(CurrentCost(sp, o))) return true;
+  const HullParams start = sp->theta();
+  for (int group = 0; group < 2; ++group)
+    for (int k = 1; k <= 6; ++k) {
+      HullParams trial = start;
+      for (int i = 0; i < P; ++i)
+        if (!o.fixed[i] && (group == 0 ? i < 3 : i >= 3))
+          trial[i] *= std::pow(2.0, group == 0 ? k : -k);
+      sp->set_theta(trial);
+      if (std::isfinite(CurrentCost(sp, o))) {
+        res->warnings.push_back(std::string("the cost at the equation-error start is not finite; "
+                                            "started instead with the ") +
+                                (group == 0 ? "masses" : "damping") + " scaled by " +
+                                Num(std::pow(2.0, group == 0 ? k : -k)));
+        return true;
+      }
+    }
+  sp->set_theta(start);
+  return false;
 }
 
 ceres::Solver::Options SolverOptions(const HullIdentifierOptions& o) {
@@ -539,7 +669,7 @@ void ReestimateNoiseStd(const ShootingProblem& sp, const HullIdentifierOptions& 
   const double dof = std::max(0.1, 1.0 - double(sp.free_parameters()) / double(sp.measurements()));
   for (int c = 0; c < kIdentChannels; ++c)
     if (estimated[c] && cnt[c] > 0) {
-      const double floor = 1e-12 * std::max(1.0, (*sigma)[c]);
+      const double floor = sp.noise_floor()[c];
       double var = ss[c] / cnt[c];
       if (robust) {
         std::vector<double>& a = abs[c];
@@ -549,6 +679,19 @@ void ReestimateNoiseStd(const ShootingProblem& sp, const HullIdentifierOptions& 
       }
       (*sigma)[c] = std::max(std::sqrt(var / dof), floor);
     }
+}
+
+// Whether every estimated σ is at its floor: the model reproduces the log
+// to rounding (equations.md §13.5).
+bool AtNoiseFloor(const ShootingProblem& sp, const std::array<bool, kIdentChannels>& estimated,
+                  const std::array<double, kIdentChannels>& sigma) {
+  bool any = false;
+  for (int c = 0; c < kIdentChannels; ++c)
+    if (estimated[c]) {
+      any = true;
+      if (sigma[c] > sp.noise_floor()[c]) return false;
+    }
+  return any;
 }
 
 // 3.–4. One fit with every σ given; else fit, estimate σ, refit. Returns
@@ -597,9 +740,11 @@ void TakeFit(const ceres::Solver::Summary& cs, const ShootingProblem& sp,
                             ") before converging: " + cs.message);
   if (sum.status == Status::kFailure) res->warnings.push_back("Ceres failed: " + cs.message);
   res->theta = sp.theta();
-  // exp(log θ) may differ from the fixed value in the last bit.
-  for (int i = 0; i < P; ++i)
+  // exp(log m) may differ from the fixed value in the last bit.
+  for (int i = 0; i < P; ++i) {
     if (o.fixed[i]) res->theta[i] = *o.fixed[i];
+    res->at_bound[i] = sp.AtBound(i);
+  }
   res->bias = sp.bias_vector();
   for (int c = 0; c < kIdentChannels; ++c) res->noise_std[c] = res->used[c] ? sigma[c] : kNaN;
 }
@@ -611,32 +756,45 @@ bool Solved(const HullIdentificationSummary& sum) {
   return sum.status != HullIdentificationSummary::Status::kFailure && std::isfinite(sum.final_cost);
 }
 
-// Whether anything has a covariance: a free θ or an estimated bias.
-bool HasFreeParameters(const HullIdentificationResult& res, const HullIdentifierOptions& o) {
-  return std::find(res.fixed.begin(), res.fixed.end(), false) != res.fixed.end() || o.estimate_bias;
+// The θ held for the covariance: fixed, or on a bound (equations.md §13.6).
+std::array<bool, P> Held(const HullIdentificationResult& res) {
+  std::array<bool, P> held{};
+  for (int i = 0; i < P; ++i) held[i] = res.fixed[i] || res.at_bound[i];
+  return held;
 }
 
+// Whether anything has a covariance: a free θ off its bounds, or an
+// estimated bias.
+bool HasFreeParameters(const HullIdentificationResult& res, const HullIdentifierOptions& o) {
+  const std::array<bool, P> held = Held(res);
+  return std::find(held.begin(), held.end(), false) != held.end() || o.estimate_bias;
+}
+
+// Of the θ block: log m for the masses, the coefficient itself for damping.
 struct ParameterCovariance {
-  Eigen::Matrix<double, P, P, Eigen::RowMajor> log_theta =
+  Eigen::Matrix<double, P, P, Eigen::RowMajor> q =
       Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
   Eigen::Matrix3d bias = Eigen::Matrix3d::Zero();
 };
 
-// 5. Covariance of log θ (and b) with the final weights; sets
-// summary.covariance_ok.
+// 5. Covariance of the θ block (and b) with the final weights, the
+// parameters at a bound held there like the fixed ones (a one-sided
+// optimum has no quadratic approximation across its bound, and the others'
+// covariance is the one conditional on it); sets summary.covariance_ok.
 ParameterCovariance ComputeCovariance(ShootingProblem* sp, const HullIdentifierOptions& o,
                                       HullIdentificationResult* res) {
+  sp->Hold(Held(*res));
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   co.num_threads = o.threads;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks = {
-      {sp->log_theta(), sp->log_theta()}};
+      {sp->theta_block(), sp->theta_block()}};
   if (o.estimate_bias) blocks.push_back({sp->bias(), sp->bias()});
   ParameterCovariance out;
   bool& ok = res->summary.covariance_ok;
   ok = Solved(res->summary) && HasFreeParameters(*res, o) && cov.Compute(blocks, &sp->problem());
-  if (ok) ok = cov.GetCovarianceBlock(sp->log_theta(), sp->log_theta(), out.log_theta.data());
+  if (ok) ok = cov.GetCovarianceBlock(sp->theta_block(), sp->theta_block(), out.q.data());
   if (ok && o.estimate_bias) {
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> b;
     cov.GetCovarianceBlock(sp->bias(), sp->bias(), b.data());
@@ -648,9 +806,15 @@ ParameterCovariance ComputeCovariance(ShootingProblem* sp, const HullIdentifierO
 // Std and 95 % intervals of θ and b; NaN where the covariance failed.
 void SetIntervals(const ParameterCovariance& cov, HullIdentificationResult* res) {
   const bool ok = res->summary.covariance_ok;
-  const auto& C = cov.log_theta;
+  const auto& C = cov.q;
   for (int i = 0; i < P; ++i) {
     const double th = res->theta[i];
+    if (res->at_bound[i]) {
+      res->std_dev[i] = 0.0;
+      res->lower95[i] = res->upper95[i] = th;
+      res->flag[i] = "at bound";
+      continue;
+    }
     if (res->fixed[i]) {
       res->std_dev[i] = 0.0;
       res->lower95[i] = res->upper95[i] = th;
@@ -662,8 +826,16 @@ void SetIntervals(const ParameterCovariance& cov, HullIdentificationResult* res)
       res->flag[i] = "no covariance";
       continue;
     }
-    // Delta method for the std; the interval is the log-scale one mapped
-    // back, so it stays positive.
+    if (i >= kLogParams) {
+      // A damping coefficient: the interval in θ itself, cut at its bounds.
+      const double sd = std::sqrt(C(i, i));
+      res->std_dev[i] = sd;
+      res->lower95[i] = std::max(th - kZ95 * sd, res->lower_bound[i]);
+      res->upper95[i] = std::min(th + kZ95 * sd, res->upper_bound[i]);
+      continue;
+    }
+    // A mass: delta method for the std; the interval is the log-scale one
+    // mapped back, so it stays positive.
     const double sl = std::sqrt(C(i, i));
     res->std_dev[i] = th * sl;
     res->lower95[i] = th * std::exp(-kZ95 * sl);
@@ -697,7 +869,7 @@ void MarkUndetermined(ShootingProblem* sp, const std::vector<IdentificationLog>&
                       HullIdentificationResult* res) {
   const bool ok = res->summary.covariance_ok;
   std::vector<std::string> found;
-  if (!ok) found = UndeterminedParameters(*sp, o, ForceScale(logs));
+  if (!ok) found = UndeterminedParameters(*sp, o, Held(*res), res->initial, ForceScale(logs));
   for (int i = 0; i < P; ++i) {
     const std::string_view nm = HullParams::kNames[i];
     if (Contains(found, nm) || Contains(ran_off, nm)) res->undetermined.emplace_back(nm);
@@ -719,11 +891,13 @@ void MarkUndetermined(ShootingProblem* sp, const std::vector<IdentificationLog>&
 void DiagnoseFailure(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
                      const HullIdentifierOptions& o, HullIdentificationResult* res) {
   const HullIdentificationSummary& sum = res->summary;
-  // θ = exp(log θ) at 0 or inf: the fit ran a parameter off, which no
-  // data that determined it would allow.
+  // A mass exp(log m) at 0 or inf, or an infinite damping: the fit ran a
+  // parameter off, which no data that determined it would allow. (A
+  // damping at 0 is on its bound, not off.)
   std::vector<std::string> ran_off;
   for (int i = 0; i < P; ++i)
-    if (!(res->theta[i] > 0 && std::isfinite(res->theta[i])))
+    if (!((i < kLogParams ? res->theta[i] > 0 : res->theta[i] >= res->lower_bound[i]) &&
+          std::isfinite(res->theta[i])))
       ran_off.emplace_back(HullParams::kNames[i]);
   if (!Solved(sum) || !res->bias.allFinite()) {
     res->failure = HullFitFailure::kSolver;
@@ -731,6 +905,13 @@ void DiagnoseFailure(ShootingProblem* sp, const std::vector<IdentificationLog>& 
         sum.status == HullIdentificationSummary::Status::kFailure
             ? "Ceres failed (" + sum.termination + "): " + sum.message
             : "the fit diverged: the cost or the bias is not finite (" + sum.message + ")";
+  } else if (sum.status == HullIdentificationSummary::Status::kNoConvergence) {
+    // A θ short of the optimum is no estimate, and its covariance is not
+    // the estimate's: the issue-16 rule "no fit exits 0 unconverged".
+    res->failure = HullFitFailure::kSolver;
+    res->failure_message =
+        "Ceres stopped at solver.max_iterations = " + std::to_string(o.max_iterations) +
+        " before converging (" + sum.message + "): raise it or give a better `initial`";
   } else if (!ran_off.empty() || (!sum.covariance_ok && HasFreeParameters(*res, o))) {
     MarkUndetermined(sp, logs, o, ran_off, res);
   }
@@ -746,13 +927,14 @@ void CorrelationsAndWarnings(const ParameterCovariance& cov, const HullIdentifie
                              HullIdentificationResult* res) {
   res->correlation.setIdentity();
   if (!res->summary.covariance_ok) return;
-  const auto& C = cov.log_theta;
+  const auto& C = cov.q;
+  const std::array<bool, P> held = Held(*res);
   for (int i = 0; i < P; ++i)
     for (int j = 0; j < P; ++j)
-      if (i != j && !res->fixed[i] && !res->fixed[j])
+      if (i != j && !held[i] && !held[j])
         res->correlation(i, j) = C(i, j) / std::sqrt(C(i, i) * C(j, j));
   for (int i = 0; i < P; ++i) {
-    if (res->fixed[i]) continue;
+    if (held[i]) continue;
     const double rel = res->std_dev[i] / res->theta[i];
     if (rel > o.warn_relative_std) {
       res->flag[i] = "poorly excited";
@@ -810,15 +992,16 @@ void ComputeNrmse(const std::vector<IdentificationLog>& logs, const std::vector<
     s += plan.starts.size();
     Vec6d x0 = Eigen::Map<const Vec6d>(first.state);
     const std::vector<Vec6d> x_est =
-        SimulateSamples(logs[l], 0, plan.est_end, theta, res->bias, x0, o.substeps);
+        SimulateSamples(logs[l], 0, plan.est_end, theta, res->bias, x0, o.substeps, plan.max_speed);
     Accumulate(logs[l], plan, 0, x_est, 0, &est, &res->samples_estimation);
     if (plan.est_end + 1 < logs[l].size()) {
       const Vec6d xl = Eigen::Map<const Vec6d>(last.state);
-      const Vec6d xe =
-          SimulateSamples(logs[l], last.first, plan.est_end, theta, res->bias, xl, o.substeps)
-              .back();
-      const std::vector<Vec6d> x_val = SimulateSamples(logs[l], plan.est_end, logs[l].size() - 1,
-                                                       theta, res->bias, xe, o.substeps);
+      const Vec6d xe = SimulateSamples(logs[l], last.first, plan.est_end, theta, res->bias, xl,
+                                       o.substeps, plan.max_speed)
+                           .back();
+      const std::vector<Vec6d> x_val =
+          SimulateSamples(logs[l], plan.est_end, logs[l].size() - 1, theta, res->bias, xe,
+                          o.substeps, plan.max_speed);
       Accumulate(logs[l], plan, plan.est_end, x_val, 1, &val, &res->samples_validation);
     }
   }
@@ -837,24 +1020,39 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
                                       const HullIdentifierOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   Validate(logs, o);
-  const std::vector<LogPlan> plans = PlanLogs(logs, o);
+  std::vector<LogPlan> plans = PlanLogs(logs, o);
   HullIdentificationResult res;
   res.used = UsedChannels(plans);
 
   // 1. Start; 2. the segments, in the problem.
   const std::vector<SmoothedLog> smoothed = SmoothLogs(logs, o);
+  SetMaxSpeeds(smoothed, &plans);
   const EquationErrorResult ee = EquationErrorStart(logs, smoothed, plans, o);
-  const HullParams start = StartingTheta(ee, o, &res);
-  res.initial = start;
+  HullParams start = StartingTheta(ee, o, &res);
+  for (int i = 0; i < P; ++i) {
+    res.lower_bound[i] = o.lower[i].value_or(0.0);
+    res.upper_bound[i] = o.upper[i].value_or(std::numeric_limits<double>::infinity());
+  }
   ShootingProblem sp(logs, plans, smoothed, start, o);
   if (o.estimate_bias) sp.set_bias(ee.bias);
   res.has_bias = o.estimate_bias;
 
-  // 3.–4. Fit, with σ re-estimation.
+  // 3.–4. Fit, with σ re-estimation, from a start whose cost is finite.
   std::array<double, kIdentChannels> sigma = FirstNoiseStd(logs, plans, o, &res);
   sp.SetNoiseStd(sigma, res.used);
+  if (!FindFiniteStart(&sp, o, &res))
+    res.warnings.push_back("the cost is not finite at the start nor at any scanned alternative");
+  res.initial = sp.theta();
+  for (int i = 0; i < P; ++i)
+    if (o.fixed[i]) res.initial[i] = *o.fixed[i];
   const ceres::Solver::Summary cs = Fit(&sp, o, &sigma, &res);
   TakeFit(cs, sp, o, sigma, &res);
+  res.exact_fit = AtNoiseFloor(sp, res.noise_estimated, sigma);
+  if (res.exact_fit)
+    res.warnings.push_back(
+        "the fit is exact to the data: every estimated noise std is at its floor (1e-9 of the "
+        "channel's RMS); std and intervals are those of noise at that floor, i.e. the data "
+        "determine the parameters to about that precision");
 
   // 5. Covariance, then what it says about the fit.
   const ParameterCovariance cov = ComputeCovariance(&sp, o, &res);
