@@ -73,6 +73,23 @@ Siso Controller(const DiscreteEso<double>& eso, const ObserverSpec& spec, const 
   return s;
 }
 
+// The PID of equations.md §15 at r = 0 (e = −p), no limit active, as U =
+// −C(z) p with state [I, q]: I⁺ = I − Ki Ts p, q⁺ = a q − (a − 1) c p,
+// U = I + q − (Kp + c) p, c = Kd (1 − a)/Ts. q_k = a D_k−1 + c p_k−1 is the
+// filter state of ChannelPid (D_k = q_k − c p_k), the realisation
+// ChannelPidClosedLoop uses; C is the negative of that U map.
+Siso PidController(const PidGains& g, double Ts) {
+  const double a = 1.0 / (1.0 + g.omegaf * Ts);
+  const double c = g.kd * (1.0 - a) / Ts;
+  Siso s;
+  s.A = Eigen::Matrix2d{{1.0, 0.0}, {0.0, a}};
+  s.B = Eigen::Vector2d(-g.ki * Ts, -(a - 1.0) * c);
+  // U = −(C x + D p): C = −[1, 1], D = Kp + c.
+  s.C = Eigen::RowVector2d(-1.0, -1.0);
+  s.D = g.kp + c;
+  return s;
+}
+
 // ZOH of g/s² from U to p: g Ts² (z + 1) / (2 (z − 1)²).
 cd Plant(double g, double Ts, cd z) {
   return g * Ts * Ts * (z + 1.0) / (2.0 * (z - 1.0) * (z - 1.0));
@@ -140,25 +157,16 @@ double Refine(F f, double a, double b) {
   return std::sqrt(a * b);
 }
 
-}  // namespace
-
-std::complex<double> ChannelLoopGain(const DiscreteEso<double>& eso, const ObserverSpec& spec,
-                                     const ChannelLaw& law, double kappa, double Ts, double omega) {
-  const cd z = std::polar(1.0, omega * Ts);
-  return Controller(eso, spec, law, Ts).At(z) * Plant(kappa * law.b0, Ts, z);
-}
-
-LoopMargins AnalyzeChannelLoop(const DiscreteEso<double>& eso, const ObserverSpec& spec,
-                               const ChannelLaw& law, double kappa, double Ts,
-                               const LoopAnalysisOptions& options) {
-  const Siso c = Controller(eso, spec, law, Ts);
-  const double g = kappa * law.b0;
+// The margins of the loop C(z) P(z) with plant gain g; `stable` is the
+// closed loop's spectral radius test, computed by the caller.
+LoopMargins Analyze(const Siso& c, double g, double Ts, bool stable,
+                    const LoopAnalysisOptions& options) {
   const auto L = [&](double w) {
     const cd z = std::polar(1.0, w * Ts);
     return c.At(z) * Plant(g, Ts, z);
   };
   LoopMargins m;
-  m.closed_loop_stable = SpectralRadius(ChannelClosedLoop(eso, spec, law, kappa, Ts)) < 1.0;
+  m.closed_loop_stable = stable;
 
   const double w_hi = std::numbers::pi / Ts * (1.0 - 1e-9), w_lo = 1e-4 * w_hi;
   const int N = std::max(options.grid_points, 16);
@@ -211,6 +219,33 @@ LoopMargins AnalyzeChannelLoop(const DiscreteEso<double>& eso, const ObserverSpe
   }
   m.noise_h2 = m.closed_loop_stable ? H2Norm(Close(c, g, Ts)) : kInf;
   return m;
+}
+
+}  // namespace
+
+std::complex<double> ChannelLoopGain(const DiscreteEso<double>& eso, const ObserverSpec& spec,
+                                     const ChannelLaw& law, double kappa, double Ts, double omega) {
+  const cd z = std::polar(1.0, omega * Ts);
+  return Controller(eso, spec, law, Ts).At(z) * Plant(kappa * law.b0, Ts, z);
+}
+
+LoopMargins AnalyzeChannelLoop(const DiscreteEso<double>& eso, const ObserverSpec& spec,
+                               const ChannelLaw& law, double kappa, double Ts,
+                               const LoopAnalysisOptions& options) {
+  const bool stable = SpectralRadius(ChannelClosedLoop(eso, spec, law, kappa, Ts)) < 1.0;
+  return Analyze(Controller(eso, spec, law, Ts), kappa * law.b0, Ts, stable, options);
+}
+
+std::complex<double> PidChannelLoopGain(const PidGains& gains, double kappa, double Ts,
+                                        double omega) {
+  const cd z = std::polar(1.0, omega * Ts);
+  return PidController(gains, Ts).At(z) * Plant(kappa, Ts, z);
+}
+
+LoopMargins AnalyzePidChannelLoop(const PidGains& gains, double kappa, double Ts,
+                                  const LoopAnalysisOptions& options) {
+  const bool stable = SpectralRadius(ChannelPidClosedLoop(gains, kappa, Ts)) < 1.0;
+  return Analyze(PidController(gains, Ts), kappa, Ts, stable, options);
 }
 
 }  // namespace usvtune

@@ -11,6 +11,7 @@
 #include <complex>
 
 #include "core/control/control_law.h"
+#include "core/control/pid_law.h"
 #include "core/estimation/eso_design.h"
 
 namespace usvtune {
@@ -50,5 +51,14 @@ LoopMargins AnalyzeChannelLoop(const DiscreteEso<double>& eso, const ObserverSpe
 // L(e^{jωTs}) of the same loop, for plots and checks.
 std::complex<double> ChannelLoopGain(const DiscreteEso<double>& eso, const ObserverSpec& spec,
                                      const ChannelLaw& law, double kappa, double Ts, double omega);
+
+// The same for one channel of the PID baseline (equations.md §15, §16.5):
+// the PID at r = 0 without its limits (the back-calculation term is then
+// zero) as C(z) with state [I, q], in series with the ZOH of κ/s² (the
+// PID's U is an acceleration mapped through the nominal model, b0 = 1).
+LoopMargins AnalyzePidChannelLoop(const PidGains& gains, double kappa, double Ts,
+                                  const LoopAnalysisOptions& options = {});
+std::complex<double> PidChannelLoopGain(const PidGains& gains, double kappa, double Ts,
+                                        double omega);
 
 }  // namespace usvtune

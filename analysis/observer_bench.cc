@@ -53,7 +53,10 @@ BenchResult EvaluateBenchSamples(const BenchRun& run, const RunStatus& status,
     m.rms_error = c.rms_error;
     m.iae = c.iae;
     m.effort = c.effort;
-    m.fhat_error_rms = RmsDifferenceFrom(f_hat, f, t, run.steady_start, Ts);
+    // The PID estimates no disturbance (it logs f̂ = 0): no estimation error.
+    m.fhat_error_rms = run.config.controller.type == ControllerOptions::Type::kPid
+                           ? std::numeric_limits<double>::quiet_NaN()
+                           : RmsDifferenceFrom(f_hat, f, t, run.steady_start, Ts);
     m.rate_rms = RateRms(tau, Ts);
     m.noise_gain = NoiseGain(p_hat, p, t, run.steady_start, Ts, run.config.noise.std[i]);
     m.peak_tau_1s = PeakAbsUntil(tau, t, 1.0, Ts);

@@ -43,11 +43,11 @@ struct ChannelBenchMetrics {
   double max_steady_error = 0.0;  // max |e| for t ≥ steady_start (Table 3) [m or rad]
   double rms_error = 0.0;         // over the whole run [m or rad]
   double iae = 0.0;               // ∫ |e| dt [m s or rad s]
-  double fhat_error_rms = 0.0;    // RMS(f̂ − f) for t ≥ steady_start [m/s² or rad/s²]
-  double effort = 0.0;            // ∫ τ² dt [N² s or (N m)² s]
-  double rate_rms = 0.0;          // RMS(Δτ/Ts) [N/s or N m/s]
-  double noise_gain = 0.0;        // std(p̂ − p) / σ for t ≥ steady_start; NaN without noise
-  double peak_tau_1s = 0.0;       // max |τ| for t ≤ 1 s [N or N m]
+  double fhat_error_rms = 0.0;  // RMS(f̂ − f) for t ≥ steady_start [m/s² or rad/s²]; NaN for a PID
+  double effort = 0.0;          // ∫ τ² dt [N² s or (N m)² s]
+  double rate_rms = 0.0;        // RMS(Δτ/Ts) [N/s or N m/s]
+  double noise_gain = 0.0;   // std(p̂ − p) / σ for t ≥ steady_start; NaN without noise
+  double peak_tau_1s = 0.0;  // max |τ| for t ≤ 1 s [N or N m]
 };
 
 // A run that left the bounds (status.stable false) has no complete steady

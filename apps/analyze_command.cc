@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -40,24 +41,27 @@ constexpr const char* kName = "usvtune analyze";
 // of the gains file applied to it. Throws ConfigError.
 std::vector<AnalyzedController> Controllers(const LoadedConfig& config, const AnalyzeFlags& flags) {
   const Scenario& base = config.scenario;
-  if (base.controller.type != ControllerOptions::Type::kAdrc)
+  if (base.controller.type == ControllerOptions::Type::kOpenLoop)
     throw ConfigError(flags.config +
-                      ": controller.type: the loop analysis needs an ADRC controller");
-  std::vector<std::pair<ObserverKind, std::optional<Gains>>> list;
+                      ": controller.type: the loop analysis needs an ADRC or PID controller");
+  std::vector<std::pair<ControllerVariant, std::optional<Gains>>> list;
   if (flags.gains.empty()) {
     if (!flags.variant.empty())
       throw ConfigError("--variant " + flags.variant +
                         ": selects a variant of a --gains file; without --gains the config's "
                         "controller is analysed");
-    list.emplace_back(base.controller.adrc.observer, std::nullopt);
+    list.emplace_back(base.controller.type == ControllerOptions::Type::kPid
+                          ? ControllerVariant::Pid()
+                          : ControllerVariant::Adrc(base.controller.adrc.observer),
+                      std::nullopt);
   } else {
     const TunedGains tuned = LoadTunedGainsFile(flags.gains);
     if (!flags.variant.empty()) {
-      const std::vector<ObserverKind> v = ParseVariantList(flags.variant);
-      if (v.size() != 1) throw ConfigError("--variant " + flags.variant + ": name one observer");
+      const std::vector<ControllerVariant> v = ParseVariantList(flags.variant);
+      if (v.size() != 1) throw ConfigError("--variant " + flags.variant + ": name one variant");
       if (!tuned.by_variant.count(v[0]))
-        throw ConfigError(flags.gains + ": variants: holds no " + ObserverName(v[0]) +
-                          " (--variant " + flags.variant + ")");
+        throw ConfigError(flags.gains + ": variants: holds no " + v[0].name() + " (--variant " +
+                          flags.variant + ")");
       list.emplace_back(v[0], tuned.by_variant.at(v[0]));
     } else {
       for (const auto& [kind, gains] : tuned.by_variant) list.emplace_back(kind, gains);
@@ -67,13 +71,21 @@ std::vector<AnalyzedController> Controllers(const LoadedConfig& config, const An
   for (const auto& [kind, gains] : list) {
     Scenario s = base;
     if (gains) GainSpace(kind, GainSpaceOptions{}).Apply(*gains, &s);
-    const AdrcOptions& o = s.controller.adrc;
     AnalyzedController c;
-    c.observer = kind;
-    c.has_omegad = IsHarmonicVariant(kind);
-    c.gains.omega0 = o.omega0;
-    c.gains.omegac = o.omegac;
-    for (int i = 0; i < 3; ++i) c.gains.omegad[i] = o.omegad[i].empty() ? 0.0 : o.omegad[i][0];
+    c.variant = kind;
+    c.has_omegad = kind.has_omegad();
+    if (kind.is_pid()) {
+      // The gains as analysed; explicit Kp, Ki, Kd have no ωc (NaN).
+      const PidOptions& p = s.controller.pid;
+      c.gains.omegac = p.omegac;
+      if (p.gains) c.gains.omegac.fill(std::numeric_limits<double>::quiet_NaN());
+      c.gains.omegaf = p.omegaf;
+    } else {
+      const AdrcOptions& o = s.controller.adrc;
+      c.gains.omega0 = o.omega0;
+      c.gains.omegac = o.omegac;
+      for (int i = 0; i < 3; ++i) c.gains.omegad[i] = o.omegad[i].empty() ? 0.0 : o.omegad[i][0];
+    }
     c.channels = AnalyzeScenarioLoops(s);
     out.push_back(std::move(c));
   }
@@ -215,7 +227,8 @@ Subcommand AddAnalyzeCommand(CLI::App& parent) {
   auto flags = std::make_shared<AnalyzeFlags>();
   CLI::App* cmd = parent.add_subcommand(
       "analyze",
-      "Loop margins of the linearized discrete ADRC loop, per channel (equations.md §16): gain "
+      "Loop margins of the linearized discrete ADRC or PID loop, per channel (equations.md §16): "
+      "gain "
       "margins (upper, lower), phase margin, delay margin, Ms, Mt, the noise-to-control gains "
       "and the closed-loop spectral radius, of the config's controller or of a tuned gains "
       "file's variants.");

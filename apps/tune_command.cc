@@ -108,6 +108,13 @@ std::string GainText(const TunedVariant& r, const std::string& name,
   return cell(0) + "/" + cell(1) + "/" + cell(2);
 }
 
+// The fourth column: ωd of HESO/NHESO, "f=" and ωf of the PID (its
+// derivative filter, equations.md §15), "-" otherwise.
+std::string FourthGain(const TunedVariant& r) {
+  if (r.variant.is_pid()) return "f=" + GainText(r, "omegaf", r.gains.omegaf);
+  return r.has_omegad ? GainText(r, "omegad", r.gains.omegad) : "-";
+}
+
 std::string Table(const std::vector<TunedVariant>& results) {
   std::ostringstream out;
   char line[256];
@@ -119,9 +126,8 @@ std::string Table(const std::vector<TunedVariant>& results) {
     const auto& ch = r.metrics.channel;
     std::snprintf(
         line, sizeof(line), "%-7s %-20s %-20s %-14s %12.6g %12.6g %9.3g %9.3g %9.3g %6ld %s\n",
-        ObserverName(r.variant), GainText(r, "omega0", r.gains.omega0).c_str(),
-        GainText(r, "omegac", r.gains.omegac).c_str(),
-        r.has_omegad ? GainText(r, "omegad", r.gains.omegad).c_str() : "-", r.cost.value,
+        r.variant.name(), r.variant.is_pid() ? "-" : GainText(r, "omega0", r.gains.omega0).c_str(),
+        GainText(r, "omegac", r.gains.omegac).c_str(), FourthGain(r).c_str(), r.cost.value,
         r.baseline_cost, ch[0].max_steady_error, ch[1].max_steady_error, ch[2].max_steady_error,
         r.search.evaluations, r.cost.all_stable() ? TuneStatusName(r.search.status) : "UNSTABLE");
     out << line;
@@ -154,8 +160,7 @@ std::string MarginTable(const std::vector<TunedVariant>& results, const MarginCo
                 "GMlo_dB", "DM_s", "Ms", c.active() ? " constraints" : "");
   out << line;
   for (const TunedVariant& r : results) {
-    std::snprintf(line, sizeof(line), "  %-7s %8.3g %8.3g %8.3g %9.3g %8.3g%s\n",
-                  ObserverName(r.variant),
+    std::snprintf(line, sizeof(line), "  %-7s %8.3g %8.3g %8.3g %9.3g %8.3g%s\n", r.variant.name(),
                   Smallest(r, [](const LoopMargins& m) { return m.phase_margin_deg; }),
                   Smallest(r, [](const LoopMargins& m) { return m.gain_margin_db; }),
                   -Smallest(r, [](const LoopMargins& m) { return -m.gain_reduction_margin_db; }),
@@ -171,8 +176,7 @@ std::string MarginTable(const std::vector<TunedVariant>& results, const MarginCo
 void WarnOnBound(const std::vector<TunedVariant>& results) {
   for (const TunedVariant& r : results)
     for (const BoundHit& h : r.on_bound)
-      std::cerr << "usvtune tune: warning: " << ObserverName(r.variant) << " " << h.Warning()
-                << "\n";
+      std::cerr << "usvtune tune: warning: " << r.variant.name() << " " << h.Warning() << "\n";
 }
 
 // --config-out, else <out stem>_config.json beside --out, else none.
@@ -198,8 +202,9 @@ Subcommand AddTuneCommand(CLI::App& parent) {
       ->type_name("FILE")
       ->check(NonEmptyPath());
   cmd->add_option("--variants", flags->variants,
-                  "Comma-separated observers to tune (default: the config's tune.variants, "
-                  "else all six): LESO,GESO,HESO,NLESO,NGESO,NHESO")
+                  "Comma-separated variants to tune (default: the config's tune.variants, "
+                  "else the six observers): LESO,GESO,HESO,NLESO,NGESO,NHESO and PID (the "
+                  "baseline: omegac and the derivative filter omegaf)")
       ->type_name("LIST")
       ->check(NonEmptyList());
   cmd->add_option("--set", flags->sets,
@@ -286,13 +291,13 @@ int RunTune(const TuneFlags& flags) {
 
   ProgressPrinter progress(flags.quiet);
   options.stop = &StopSignals::stop_flag();
-  options.begin = [&progress](ObserverKind v) { progress.Begin(ObserverName(v)); };
+  options.begin = [&progress](ControllerVariant v) { progress.Begin(v.name()); };
   options.progress = [&progress](const TuneProgress& p) { progress(p); };
-  options.end = [&progress](ObserverKind, const TuneSummary& s) { progress.End(s); };
+  options.end = [&progress](ControllerVariant, const TuneSummary& s) { progress.End(s); };
   std::vector<Scenario> scenarios;
   for (const LoadedConfig& c : config->scenarios) scenarios.push_back(c.scenario);
   const TuneVariantsSummary results =
-      TuneVariants(scenarios, config->base.scenario.controller.adrc, options);
+      TuneVariants(scenarios, config->base.scenario.controller, options);
   const TunedVariant* best = results.best();
 
   // The default config file is of a finished tune only: the best-so-far
@@ -317,7 +322,7 @@ int RunTune(const TuneFlags& flags) {
             << ErrorCriterionName(config->cost.criterion) << ")\n"
             << Table(results.variants) << MarginTable(results.variants, config->constraints);
   WarnOnBound(results.variants);
-  if (best) std::cout << "best: " << ObserverName(best->variant) << "\n";
+  if (best) std::cout << "best: " << best->variant.name() << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
   if (config_file && best) std::cout << "wrote " << config_out << "\n";
   if (results.interrupted) {

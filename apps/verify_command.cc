@@ -193,8 +193,8 @@ Subcommand AddVerifyCommand(CLI::App& parent) {
       ->type_name("FILE")
       ->check(NonEmptyPath());
   cmd->add_option("--variant", flags->variant,
-                  "The observer to verify (LESO, GESO, HESO, NLESO, NGESO, NHESO; default: the "
-                  "config's)")
+                  "The variant to verify (LESO, GESO, HESO, NLESO, NGESO, NHESO, or PID for the "
+                  "baseline; default: the config's controller)")
       ->type_name("NAME");
   cmd->add_option("--samples", flags->samples, "Number of draws, in place of uncertainty.samples")
       ->type_name("N");

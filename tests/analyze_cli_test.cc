@@ -131,6 +131,53 @@ TEST_F(CliAnalyze, TableIsAnalyzeChannelLoopOfEachGainsVariant) {
   EXPECT_EQ(ParseTable(one.out).count("LESO x"), 0u);
 }
 
+// The PID baseline (equations.md §16.5): its rows are AnalyzePidChannelLoop
+// of the gains, for a pid config and for a gains file's PID entry.
+std::vector<double> ExpectedPidRow(const Scenario& s, const PidGains& g, int i) {
+  const double Ts = s.sim.Ts, kappa = s.nominal[i] / s.plant[i];
+  const LoopMargins m = AnalyzePidChannelLoop(g, kappa, Ts);
+  const double rho = SpectralRadius(ChannelPidClosedLoop(g, kappa, Ts));
+  return {m.gain_margin_db,
+          m.gain_reduction_margin_db,
+          m.phase_margin_deg,
+          m.delay_margin_s,
+          m.delay_margin_s / Ts,
+          m.ms,
+          m.mt,
+          m.noise_hinf * s.nominal[i],
+          m.noise_h2 * s.nominal[i],
+          rho};
+}
+
+TEST_F(CliAnalyze, TableIsTheLoopOfThePid) {
+  const std::string pid_paper = std::string(USVTUNE_SOURCE_DIR) + "/configs/pid_paper.json";
+  const Result r = Run({"analyze", "--config", pid_paper});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Scenario s = LoadConfigFile(pid_paper).scenario;
+  auto rows = ParseTable(r.out);
+  ASSERT_EQ(rows.size(), 3u) << r.out;
+  for (int i = 0; i < 3; ++i)
+    ExpectRowsEqual(rows.at(std::string("PID ") + kChannels[i]),
+                    ExpectedPidRow(s, PidGains::FromBandwidth(2, 100), i), kChannels[i]);
+
+  WriteWork("pid.json", R"({"variants": [
+    {"observer": "PID", "gains": {"omegac": [1.5, 2, 3], "omegaf": [40, 60, 80]}}]})");
+  const Result g = Run({"analyze", "--config", kTunePaper, "--gains", "pid.json"});
+  ASSERT_EQ(g.status, 0) << g.err;
+  const Scenario base = LoadConfigFile(kTunePaper).scenario;
+  rows = ParseTable(g.out);
+  ASSERT_EQ(rows.size(), 3u) << g.out;
+  const double wc[] = {1.5, 2, 3}, wf[] = {40, 60, 80};
+  for (int i = 0; i < 3; ++i)
+    ExpectRowsEqual(rows.at(std::string("PID ") + kChannels[i]),
+                    ExpectedPidRow(base, PidGains::FromBandwidth(wc[i], wf[i]), i), kChannels[i]);
+  // A file holding only the PID has no LESO to analyse.
+  const Result bad =
+      Run({"analyze", "--config", kTunePaper, "--gains", "pid.json", "--variant", "LESO"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("pid.json: variants: holds no LESO"), std::string::npos) << bad.err;
+}
+
 TEST_F(CliAnalyze, BadInputExits2AndWritesNothing) {
   WriteWork("g.json", kGains);
   WriteWork("bad.json", R"({"variants": [{"observer": "LESO", "gains": {"omega0": [1]}}]})");

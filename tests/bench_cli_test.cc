@@ -193,6 +193,42 @@ TEST_F(CliBench, TunedGainsReplaceTheSharedOnes) {
   EXPECT_NE(Slurp(Work("out/report.md")).find("tuned, from `tuned.json`"), std::string::npos);
 }
 
+// The PID baseline as a bench column: its rows in results.csv agree with
+// `simulate` of the same pid controller, its f̂ error is undefined (no
+// observer), and report.md lists it in the tables.
+TEST_F(CliBench, PidColumnAgreesWithSimulateAndIsInTheReport) {
+  WriteWork("bench_pid.json", R"({"base": "scenario.json", "variants": ["LESO",
+      {"name": "PID", "controller": {"type": "pid", "omegac": 2, "omegaf": 50}}],
+    "scenarios": [{"name": "calm"}]})");
+  const Result b = RunLine("bench --config bench_pid.json --out out --no-plots --quiet");
+  ASSERT_EQ(b.status, 0) << b.err;
+  const std::map<std::string, std::string> results = ReadResults(Work("out/results.csv"));
+  WriteWork("pid.json", R"({
+  "vessel": {"preset": "paper", "plant_scale": 1.2},
+  "disturbance": [
+    {"type": "sinusoid", "amplitude": [3, 3, 1], "omega": 1, "phase": [0, -1.0471975511965976, 0]},
+    {"type": "bias", "value": [0, 0, 3]}
+  ],
+  "reference": {"type": "paper"},
+  "controller": {"type": "pid", "omegac": 2, "omegaf": 50},
+  "sim": {"T": 4, "Ts": 0.01, "steady_start": 2,
+          "initial_state": [0, 10, 0.09999833334166665, 0.5, 0, 0]}
+})");
+  const Result s = RunLine("simulate --config pid.json --summary sim.json --quiet");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const json summary = json::parse(Slurp(Work("sim.json")));
+  for (const char* ch : {"x", "y", "psi"}) {
+    // The bench and simulate share one accumulator: the same bits.
+    EXPECT_EQ(std::stod(results.at(std::string("calm,PID,") + ch + ",rms_error")),
+              summary["channels"][ch]["rms_error"].get<double>())
+        << ch;
+    EXPECT_EQ(results.at(std::string("calm,PID,") + ch + ",fhat_error_rms"), "nan") << ch;
+  }
+  const std::string report = Slurp(Work("out/report.md"));
+  EXPECT_NE(report.find("| PID (PID) | – | 2 | ωf 50 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("\n| PID |"), std::string::npos) << report;  // Table 3 row
+}
+
 TEST_F(CliBench, MissingPlotScriptIsReportedOnceAndEverythingElseWritten) {
   ::setenv("USVTUNE_PLOT_SCRIPT", (dir_ / "no_such_plot_bench.py").c_str(), 1);
   const Result r = RunLine("bench --config bench.json --out out --quiet");

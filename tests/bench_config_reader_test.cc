@@ -65,6 +65,47 @@ TEST(BenchConfigReader, CustomVariantMergesItsController) {
   EXPECT_EQ(a.omegac[0], 2.0);
 }
 
+TEST(BenchConfigReader, PidVariantRunsAPidWithTheScenariosActuation) {
+  const BenchConfig c = Load(R"("variants": ["LESO", "PID",
+      {"name": "PIDslow", "controller": {"type": "pid", "omegac": 1, "omegaf": 30}}],
+    "scenarios": [{"name": "a", "config": {"controller": {"tau_max": [20, 20, 5]}}}],
+    "studies": {"omega0_sweep": {"scenario": "a", "omega0": [5, 10]}})");
+  ASSERT_EQ(c.scenarios[0].variants, (std::vector<std::string>{"LESO", "PID", "PIDslow"}));
+  const ControllerOptions& pid = c.runs[1].config.controller;
+  EXPECT_EQ(pid.type, ControllerOptions::Type::kPid);
+  EXPECT_EQ(pid.pid.omegac, (std::array<double, 3>{2, 2, 2}));  // PidOptions defaults
+  EXPECT_EQ(*pid.tau_max, Eigen::Vector3d(20, 20, 5));
+  const ControllerOptions& slow = c.runs[2].config.controller;
+  EXPECT_EQ(slow.type, ControllerOptions::Type::kPid);
+  EXPECT_EQ(slow.pid.omegac[1], 1.0);
+  EXPECT_EQ(slow.pid.omegaf[1], 30.0);
+  // The ω0 sweep varies the observer: only LESO is swept.
+  ASSERT_EQ(c.omega0_sweep.size(), 2u);
+  EXPECT_EQ(c.omega0_sweep[0].variant, "LESO");
+  // With tuned gains the PID takes the file's PID entry; the observers theirs.
+  const TunedGains tuned = ReadTunedGainsText(R"({"variants": [
+      {"observer": "LESO", "gains": {"omega0": [20, 20, 20], "omegac": [1, 1, 1]}},
+      {"observer": "PID", "gains": {"omegac": [3, 3, 3], "omegaf": [70, 70, 70]}}]})",
+                                              "t.json");
+  const BenchConfig t =
+      Load(R"("variants": ["LESO", "PID"], "scenarios": [{"name": "a"}])", &tuned);
+  EXPECT_EQ(t.runs[1].config.controller.pid.omegac[0], 3.0);
+  EXPECT_EQ(t.runs[1].config.controller.pid.omegaf[0], 70.0);
+  EXPECT_EQ(t.runs[0].config.controller.adrc.omega0[0], 20.0);
+}
+
+TEST(BenchConfigReader, PidInAnObserverStudyIsRefused) {
+  try {
+    Load(R"("variants": ["LESO", "PID"], "scenarios": [{"name": "a"}],
+      "studies": {"omega0_sweep": {"scenario": "a", "omega0": [5], "variants": ["PID"]}})");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.json: studies.omega0_sweep.variants[0]"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(BenchConfigReader, TunedGainsReplaceTheSharedOnesButNotAVariantsOwn) {
   const TunedGains tuned = ReadTunedGainsText(R"({"variants": [
       {"observer": "HESO", "gains": {"omega0": [30, 31, 32], "omegac": [1, 1, 1],
@@ -187,6 +228,21 @@ TEST(BenchConfigReader, ShippedBenchPaperConfig) {
   EXPECT_EQ(c.runs[c.scenarios[1].first_run].config.noise.std, Eigen::Vector3d(0.01, 0.01, 0.001));
   EXPECT_TRUE(c.runs[c.scenarios[4].first_run].config.controller.tau_max.has_value());
   EXPECT_EQ(c.harmonic_scenarios, (std::vector<std::string>{"paper", "waves"}));
+  // The PID baseline is in every scenario of the main matrix, with its
+  // configured gains and the scenario's limits, and in no study.
+  for (const BenchScenarioInfo& s : c.scenarios) {
+    SCOPED_TRACE(s.name);
+    const auto it = std::find(s.variants.begin(), s.variants.end(), "PID");
+    ASSERT_NE(it, s.variants.end());
+    const ControllerOptions& pid =
+        c.runs[s.first_run + (it - s.variants.begin())].config.controller;
+    EXPECT_EQ(pid.type, ControllerOptions::Type::kPid);
+    EXPECT_EQ(pid.pid.omegac[0], 2.0);
+    EXPECT_EQ(pid.pid.omegaf[2], 50.0);
+    EXPECT_EQ(pid.tau_max.has_value(), c.runs[s.first_run].config.controller.tau_max.has_value());
+  }
+  for (const Omega0SweepPoint& p : c.omega0_sweep) EXPECT_NE(p.variant, "PID");
+  for (const DiscretizationPoint& p : c.discretization) EXPECT_NE(p.variant, "PID");
   EXPECT_FALSE(c.omega0_sweep.empty());
   std::vector<double> ts;
   for (const DiscretizationPoint& p : c.discretization)

@@ -76,6 +76,12 @@ TEST_F(CliTune, ConfigErrorsExit2AndWriteNothing) {
       {{"--set", "tune.critrion=ISE"}, "did you mean \"criterion\""},
       {{"--set", "tune.scenarios=[{\"name\": \"a\", \"set\": [\"sim.T=-1\"]}]"}, "sim.T"},
       {{"--variants", "LESO,HES"}, "HES"},
+      // The PID's derivative-filter box (equations.md §15).
+      {{"--variants", "PID", "--set", "tune.bounds.omegaf=[100, 10]"},
+       "tune.bounds.omegaf: [100, 10]: lower bound must be < upper bound"},
+      {{"--variants", "PID", "--set", "tune.bounds.omegaf=[0, 10]"}, "tune.bounds.omegaf"},
+      {{"--variants", "PID", "--set", "tune.bounds.omegaf=[-5, 10]"}, "tune.bounds.omegaf"},
+      {{"--variants", "LESO,PIDD"}, "did you mean \"PID\""},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args = Short({"--out", out});

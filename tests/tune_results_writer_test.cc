@@ -76,7 +76,7 @@ TEST(TuneResultsWriter, GainsReadBackBitForBit) {
   const TunedGains read = LoadTunedGainsFile(path);
   ASSERT_EQ(read.by_variant.size(), 2u);
   for (const TunedVariant& r : t.results.variants) {
-    const char* name = ObserverName(r.variant);
+    const char* name = r.variant.name();
     ASSERT_EQ(read.by_variant.count(r.variant), 1u) << name;
     const Gains& g = read.by_variant.at(r.variant);
     EXPECT_TRUE(SameBits(g.omega0, r.gains.omega0)) << name;
@@ -93,7 +93,7 @@ TEST(TuneResultsWriter, BestConfigRunsTheBestGains) {
   const nlohmann::ordered_json doc = TuneResultsToJson(t.results, t.config, "tune.json");
   const TunedVariant* best = t.results.best();
   ASSERT_NE(best, nullptr);
-  EXPECT_EQ(doc["best"]["observer"], ObserverName(best->variant));
+  EXPECT_EQ(doc["best"]["observer"], best->variant.name());
   EXPECT_EQ(doc["best"]["cost"].get<double>(), best->cost.value);
 
   const LoadedConfig run = LoadConfigText(doc["best_config"].dump(), "best_config", ".");
@@ -119,7 +119,7 @@ TEST(TuneResultsWriter, ScenarioSetHasOneNamedBreakdownEach) {
   for (std::size_t v = 0; v < t.results.variants.size(); ++v) {
     const TunedVariant& r = t.results.variants[v];
     const auto& j = doc["variants"][v];
-    EXPECT_EQ(j["observer"], ObserverName(r.variant));
+    EXPECT_EQ(j["observer"], r.variant.name());
     EXPECT_EQ(j["cost"].get<double>(), r.cost.value);
     EXPECT_EQ(j["default_cost"].get<double>(), r.baseline_cost);
     EXPECT_EQ(j["evaluations"].get<long>(), r.search.evaluations);

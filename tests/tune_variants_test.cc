@@ -67,13 +67,13 @@ TEST(TuneVariants, EveryVariantEndsNoWorseThanItsBaseline) {
   const GainSpaceOptions box;
   for (std::size_t i = 0; i < s.variants.size(); ++i) {
     const TunedVariant& r = s.variants[i];
-    const char* name = ObserverName(r.variant);
+    const char* name = r.variant.name();
     EXPECT_EQ(r.variant, o.variants[i]);
     EXPECT_LE(r.cost.value, r.baseline_cost) << name << ": " << r.search.BriefReport();
     // The cost reported is that of the gains reported, on every scenario.
     EXPECT_EQ(r.cost.value, r.search.cost) << name;
     ASSERT_EQ(r.cost.scenarios.size(), set.size()) << name;
-    EXPECT_EQ(r.has_omegad, IsHarmonicVariant(r.variant)) << name;
+    EXPECT_EQ(r.has_omegad, r.variant.has_omegad()) << name;
     for (int c = 0; c < 3; ++c) {
       EXPECT_GE(r.gains.omega0[c], box.omega0.lo * (1 - 1e-12)) << name;
       EXPECT_LE(r.gains.omega0[c], box.omega0.hi * (1 + 1e-12)) << name;
@@ -95,8 +95,7 @@ TEST(TuneVariants, EveryVariantEndsNoWorseThanItsBaseline) {
   const TunedVariant* best = s.best();
   ASSERT_NE(best, nullptr);
   for (const TunedVariant& r : s.variants) EXPECT_LE(best->cost.value, r.cost.value);
-  EXPECT_NE(s.BriefReport().find(ObserverName(best->variant)), std::string::npos)
-      << s.BriefReport();
+  EXPECT_NE(s.BriefReport().find(best->variant.name()), std::string::npos) << s.BriefReport();
 }
 
 TEST(TuneVariants, SetStopFlagReturnsTheStartPointInterrupted) {

@@ -126,6 +126,41 @@ TEST_F(CliVerify, TunedGainsOfTheChosenVariant) {
   EXPECT_NE(r.err.find("no tuned gains for HESO"), std::string::npos) << r.err;
 }
 
+// The PID baseline (equations.md §15): --variant PID makes the controller
+// a pid one with the config's limits and takes the tuned PID entry; a
+// config with a pid controller runs as it is; and a file holding only the
+// PID, given for the config's ADRC observer, is a config error.
+TEST_F(CliVerify, PidBaselineFromTunedGainsAndFromItsConfig) {
+  WriteWork("tuned.json", R"({"variants": [
+    {"observer": "PID", "gains": {"omegac": [1.5, 1.5, 1.5], "omegaf": [40, 40, 40]}}]})");
+  ASSERT_EQ(RunLine("verify -c verify.json --gains tuned.json --variant PID --samples 3 --out out "
+                    "--no-plots -q")
+                .status,
+            0);
+  const json v = json::parse(Slurp(Work("out/verify.json")));
+  EXPECT_EQ(v["scenario"]["controller"]["type"], "pid");
+  EXPECT_EQ(v["scenario"]["controller"]["omegac"], json({1.5, 1.5, 1.5}));
+  EXPECT_EQ(v["scenario"]["controller"]["omegaf"], json({40.0, 40.0, 40.0}));
+  EXPECT_EQ(v["scenario"]["controller"]["tau_max"], json({20.0, 20.0, 5.0}));
+  EXPECT_FALSE(v["scenario"]["controller"].contains("observer"));
+
+  json pid = Config();
+  pid["controller"] = {{"type", "pid"}, {"omegac", 2}, {"omegaf", 50}, {"tau_max", {20, 20, 5}}};
+  WriteWork("verify_pid.json", pid.dump(2));
+  const Result own = RunLine("verify -c verify_pid.json --samples 3 --out own --no-plots -q");
+  ASSERT_EQ(own.status, 0) << own.err;
+  const json o = json::parse(Slurp(Work("own/verify.json")));
+  EXPECT_EQ(o["scenario"]["controller"]["type"], "pid");
+  EXPECT_EQ(o["scenario"]["controller"]["omegaf"], json({50.0, 50.0, 50.0}));
+
+  const Result r = RunLine("verify -c verify.json --gains tuned.json --out bad -q");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("tuned.json: no tuned gains for HESO; the file holds PID"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(Work("bad")));
+}
+
 // The config's relative vessel.params_file is read from the config's
 // directory with --gains too, not from the working directory.
 TEST_F(CliVerify, TunedGainsOnAConfigWithARelativeParamsFile) {

@@ -77,6 +77,10 @@ PAPER_COLORS = {"LESO": "#1f77b4", "GESO": "#ff7f0e", "HESO": "#2ca02c",
                 "NLESO": "#9467bd", "NGESO": "#8c564b", "NHESO": "#d62728"}
 CUSTOM_COLORS = ("#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#000080",
                  "#808000", "#800000", "#008080")
+# The PID baseline (the "PID" variant, equations.md §15): dark grey
+# dash-dot, apart from every observer's colour and from the black reference.
+PID_NAME = "PID"
+PID_STYLE = dict(color="#404040", linestyle="-.", linewidth=1.6, zorder=2)
 REFERENCE_STYLE = dict(color="black", linestyle=":", linewidth=1.6)
 TRUE_F_STYLE = dict(color="black", linestyle="-", linewidth=2.2, zorder=1)
 # Under noise the estimates are bands that would hide a true f beneath
@@ -307,6 +311,7 @@ class Styles:
 
     def __init__(self, names):
         self.color = dict(PAPER_COLORS)
+        self.color[PID_NAME] = PID_STYLE["color"]
         k = 0
         for v in names:
             if v not in self.color:
@@ -314,6 +319,8 @@ class Styles:
                 k += 1
 
     def line(self, v):
+        if is_pid(v):
+            return dict(PID_STYLE)
         # N-variants (NLESO, NGESO, NHESO and custom ones built on them) dashed,
         # thinner and on top: an N-variant often tracks its base variant to a
         # few per cent, and the wider solid line then still shows beneath.
@@ -778,11 +785,16 @@ def figure_inputs(plt, s, styles):
                              lambda ch, _: TAU_LABEL[ch], steady_log=False)
 
 
+def is_pid(v):
+    """The PID baseline's label: it has no observer, hence no f-hat."""
+    return v == PID_NAME
+
+
 def observer_pairs(variants):
     """Columns of the estimates figure: each observer beside its N-form."""
     cols, used = [], set()
     for v in variants:
-        if v in used:
+        if v in used or is_pid(v):
             continue
         partner = "N" + v
         if not v.startswith("N") and partner in variants:

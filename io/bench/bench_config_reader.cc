@@ -38,9 +38,21 @@ constexpr std::array<std::string_view, 2> kForms = {"current", "predictive"};
 
 struct VariantDef {
   std::string name;
-  ObserverKind observer = ObserverKind::kLeso;
-  json controller;  // merged over the scenario's controller
+  ObserverKind observer = ObserverKind::kLeso;  // ADRC only
+  bool pid = false;                             // the PID baseline (equations.md §15): no observer
+  json controller;                              // merged over the scenario's controller
 };
+
+// A controller object of another type: only what ADRC and PID share
+// (mapping, feedforward, limits) carries over.
+void SetControllerType(const std::string& type, json* ctl) {
+  if (!ctl->is_object()) *ctl = json::object();
+  if (ctl->value("type", std::string("adrc")) == type) return;
+  json out = {{"type", type}};
+  for (const char* key : {"mapping", "feedforward", "tau_max", "tau_rate_max"})
+    if (ctl->contains(key)) out[key] = (*ctl)[key];
+  *ctl = std::move(out);
+}
 
 struct ScenarioDef {
   std::string name;
@@ -250,18 +262,24 @@ class BenchReader {
   std::vector<VariantDef> DefaultVariants() const {
     std::vector<VariantDef> v;
     for (std::string_view name : kObservers)
-      v.push_back({std::string(name), static_cast<ObserverKind>(v.size()), json::object()});
+      v.push_back({std::string(name), static_cast<ObserverKind>(v.size()), false, json::object()});
     return v;
   }
 
   std::vector<VariantDef> ReadVariants(const JsonNode& node) {
-    r_.ExpectArray(node, "an array of observer names or {\"name\", \"controller\"} objects");
+    r_.ExpectArray(node,
+                   "an array of observer names, \"PID\" or {\"name\", \"controller\"} objects");
     if (node.value->empty()) r_.Fail(node.path, "needs at least one variant");
     std::vector<VariantDef> out;
     for (std::size_t i = 0; i < node.value->size(); ++i) {
       const JsonNode v{&(*node.value)[i], node.path.Index(i)};
       VariantDef def;
-      if (v.value->is_string()) {
+      if (v.value->is_string() && v.value->get<std::string>() == ControllerVariant::kPidName) {
+        // The PID with the scenario's PID gains (PidOptions defaults).
+        def.pid = true;
+        def.name = ControllerVariant::kPidName;
+        def.controller = json::object();
+      } else if (v.value->is_string()) {
         def.observer = static_cast<ObserverKind>(r_.Choice(v, kObservers, 0));
         def.name = ObserverName(def.observer);
         def.controller = json::object();
@@ -273,12 +291,18 @@ class BenchReader {
         CheckLabel(r_.Child(v, "name"), def.name);
         const JsonNode c = r_.Child(v, "controller");
         r_.ExpectObject(c, "an object merged over the scenario's controller");
-        r_.Require(c, "observer");
-        def.observer = static_cast<ObserverKind>(r_.Choice(r_.Child(c, "observer"), kObservers, 0));
+        const JsonNode type = r_.Child(c, "type");
+        def.pid = type.present() && type.value->is_string() && *type.value == "pid";
+        if (!def.pid) {
+          r_.Require(c, "observer");
+          def.observer =
+              static_cast<ObserverKind>(r_.Choice(r_.Child(c, "observer"), kObservers, 0));
+        }
         def.controller = *c.value;
       } else {
         r_.Fail(v.path, JsonReader::Show(*v.value) + " must be an observer name (" +
-                            JoinNames(kObservers) + ") or a {\"name\", \"controller\"} object");
+                            JoinNames(kObservers) +
+                            "), \"PID\" or a {\"name\", \"controller\"} object");
       }
       for (const VariantDef& other : out)
         if (other.name == def.name)
@@ -338,7 +362,21 @@ class BenchReader {
     r_.Require(node, values);
     const ScenarioDef& s = FindScenario(r_.Child(node, "scenario"), scenarios);
     const JsonNode own = r_.Child(node, "variants");
-    return {s, own.present() ? ReadVariants(own) : defaults};
+    // The studies vary observer settings (ω0, the form): the PID, which
+    // has no observer, is left out of the bench's list and refused in a
+    // study's own.
+    std::vector<VariantDef> out;
+    if (own.present()) {
+      out = ReadVariants(own);
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (out[i].pid)
+          r_.Fail(own.path.Index(i),
+                  Quoted(out[i].name) + " is a PID, which has no observer for this study to vary");
+    } else {
+      for (const VariantDef& v : defaults)
+        if (!v.pid) out.push_back(v);
+    }
+    return {s, std::move(out)};
   }
 
   void ReadSweep(const JsonNode& node, const std::vector<ScenarioDef>& scenarios,
@@ -407,8 +445,14 @@ class BenchReader {
     json& ctl = doc["controller"];
     if (!ctl.is_object() && !ctl.is_null())
       throw ConfigError(label + ": controller: " + JsonReader::Show(ctl) + " must be an object");
-    if (tuned_) ApplyTunedGains(v, &ctl);
-    ctl["observer"] = ObserverName(v.observer);
+    if (v.pid) {
+      SetControllerType("pid", &ctl);
+      if (tuned_) ApplyTunedGains(v, &ctl);
+    } else {
+      SetControllerType("adrc", &ctl);
+      if (tuned_) ApplyTunedGains(v, &ctl);
+      ctl["observer"] = ObserverName(v.observer);
+    }
     ctl.merge_patch(v.controller);
     if (study) {
       json& sim = doc["sim"];
@@ -421,9 +465,10 @@ class BenchReader {
       anchors.push_back({KeyPath("controller", "input_csv"), base_dir_});
     const LoadedConfig cfg = ReadConfig(doc, label, base_dir_, anchors);
     AddRunInputs(doc, anchors, cfg.resolved);
-    if (cfg.scenario.controller.type != ControllerOptions::Type::kAdrc)
-      throw ConfigError(label +
-                        ": controller.type: the bench compares observers; it needs \"adrc\"");
+    const auto type = cfg.scenario.controller.type;
+    if (type != (v.pid ? ControllerOptions::Type::kPid : ControllerOptions::Type::kAdrc))
+      throw ConfigError(label + ": controller.type: the bench compares the observers' ADRC and " +
+                        "the PID; this variant needs \"" + (v.pid ? "pid" : "adrc") + "\"");
     BenchRun run;
     run.scenario = s.name;
     run.variant = v.name;
@@ -435,15 +480,27 @@ class BenchReader {
   // The variant's tuned ω0, ωc (and ωd for a harmonic observer) into the
   // run's controller.
   void ApplyTunedGains(const VariantDef& v, json* ctl) const {
-    const auto it = tuned_->by_variant.find(v.observer);
+    const ControllerVariant key =
+        v.pid ? ControllerVariant::Pid() : ControllerVariant::Adrc(v.observer);
+    const auto it = tuned_->by_variant.find(key);
+    // A gains file without a PID (a tune of the observers only) leaves the
+    // PID at its configured gains: the baseline stays in the comparison.
+    if (it == tuned_->by_variant.end() && v.pid) return;
     if (it == tuned_->by_variant.end()) {
       std::vector<std::string_view> have;
-      for (const auto& [kind, g] : tuned_->by_variant) have.push_back(ObserverName(kind));
-      throw ConfigError(tuned_->source + ": no tuned gains for " + ObserverName(v.observer) +
+      for (const auto& [kind, g] : tuned_->by_variant) have.push_back(kind.name());
+      throw ConfigError(tuned_->source + ": no tuned gains for " + key.name() +
                         " (needed by variant " + Quoted(v.name) + "); the file holds " +
                         JoinNames(have));
     }
     const Gains& g = it->second;
+    if (v.pid) {
+      // (15.4) from ωc: explicit gains and a tracking time would override it.
+      for (const char* k : {"kp", "ki", "kd", "tt"}) ctl->erase(k);
+      (*ctl)["omegac"] = g.omegac;
+      (*ctl)["omegaf"] = g.omegaf;
+      return;
+    }
     (*ctl)["omega0"] = g.omega0;
     (*ctl)["omegac"] = g.omegac;
     if (IsHarmonicVariant(v.observer)) (*ctl)["omegad"] = g.omegad;

@@ -7,7 +7,8 @@
 //     "gains": "shared",                               the scenarios' own gains
 //                                                      (or `--gains tuned.json`)
 //     "variants": ["LESO", …, {"name": "HESO[1+2]",
-//                              "controller": {"observer": "HESO", "omegad": [1, 2]}}],
+//                              "controller": {"observer": "HESO", "omegad": [1, 2]}},
+//                  "PID" | {"name": "PID", "controller": {"type": "pid", "omegac": 2, …}}],
 //     "threads": n,                                    0: all cores
 //     "scenarios": [{"name": "paper", "config": {…}, "set": ["path=value", …],
 //                    "variants": [… only for this scenario]}, …],
@@ -31,7 +32,11 @@
 // With tuned gains (io/tuning/tuned_gains_reader.h), every run of observer K takes
 // ω0, ωc (and ωd for HESO/NHESO) from the tuned entry for K, unless the
 // variant's own "controller" sets them; a variant whose observer has no
-// entry is a ConfigError.
+// entry is a ConfigError. A PID variant (equations.md §15) runs a "pid"
+// controller with the scenario's actuation; it takes ωc and ωf from the
+// file's PID entry if there is one, else keeps its configured gains. The
+// ω0 sweep and the discretization study vary the observer and leave the
+// PID out.
 #pragma once
 
 #include <Eigen/Core>

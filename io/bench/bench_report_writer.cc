@@ -252,11 +252,25 @@ void WriteReportIntro(const BenchConfig& c, const BenchTiming& timing, std::ostr
 void WriteGainsTable(const BenchConfig& c, const BenchScenarioInfo& s, std::ostream& md) {
   md << "Gains per variant [rad/s] (x / y / ψ where the channels differ):\n\n"
      << "| variant | ω0 | ωc | ωd |\n|---|---|---|---|\n";
+  bool pid = false;
   for (std::size_t v = 0; v < s.variants.size(); ++v) {
-    const AdrcOptions& g = c.runs[s.first_run + v].config.controller.adrc;
+    const ControllerOptions& ctl = c.runs[s.first_run + v].config.controller;
+    if (ctl.type == ControllerOptions::Type::kPid) {
+      // No observer: ωc of (15.4) (or the explicit gains), ωf in the ωd column.
+      const PidOptions& p = ctl.pid;
+      md << "| " << RowName(s.variants[v]) << " (PID) | – | "
+         << (p.gains ? std::string("Kp ") + PerChannel(p.gains->kp) : PerChannel(p.omegac))
+         << " | ωf " << PerChannel(p.omegaf) << " |\n";
+      pid = true;
+      continue;
+    }
+    const AdrcOptions& g = ctl.adrc;
     md << "| " << RowName(s.variants[v]) << " | " << PerChannel(g.omega0) << " | "
        << PerChannel(g.omegac) << " | " << OmegadText(g) << " |\n";
   }
+  if (pid)
+    md << "\nThe PID (equations.md §15) has no observer: its ωc sets Kp, Ki, Kd by (15.4), ωf "
+          "is its derivative filter, and its RMS(f̂ − f) is undefined (`nan`).\n";
   md << "\n";
 }
 

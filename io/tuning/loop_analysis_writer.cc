@@ -39,12 +39,17 @@ ordered_json LoopAnalysisToJson(const std::vector<AnalyzedController>& analysed,
       {"gains", gains_path.empty() ? ordered_json(nullptr) : ordered_json(gains_path)},
       {"variants", ordered_json::array()}};
   for (const AnalyzedController& c : analysed) {
-    ordered_json gains = {{"omega0", Triple(c.gains.omega0)}, {"omegac", Triple(c.gains.omegac)}};
-    if (c.has_omegad) gains["omegad"] = Triple(c.gains.omegad);
+    ordered_json gains = ordered_json::object();
+    if (c.variant.is_pid()) {
+      gains = {{"omegac", Triple(c.gains.omegac)}, {"omegaf", Triple(c.gains.omegaf)}};
+    } else {
+      gains = {{"omega0", Triple(c.gains.omega0)}, {"omegac", Triple(c.gains.omegac)}};
+      if (c.has_omegad) gains["omegad"] = Triple(c.gains.omegad);
+    }
     ordered_json channels = ordered_json::object();
     for (int i = 0; i < 3; ++i) channels[kChannels[i]] = ChannelJson(c.channels[i]);
     doc["variants"].push_back(
-        {{"observer", ObserverName(c.observer)}, {"gains", gains}, {"channels", channels}});
+        {{"observer", c.variant.name()}, {"gains", gains}, {"channels", channels}});
   }
   return doc;
 }
@@ -68,10 +73,9 @@ void WriteFrequencyResponseCsv(std::ostream& out, const std::vector<AnalyzedCont
         else
           phase += std::remainder(arg - last, 2.0 * std::numbers::pi);
         last = arg;
-        std::snprintf(line, sizeof(line), "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                      ObserverName(c.observer), kChannels[i], w, std::abs(L),
-                      phase * 180.0 / std::numbers::pi, std::abs(1.0 / (1.0 + L)),
-                      std::abs(L / (1.0 + L)));
+        std::snprintf(line, sizeof(line), "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g\n", c.variant.name(),
+                      kChannels[i], w, std::abs(L), phase * 180.0 / std::numbers::pi,
+                      std::abs(1.0 / (1.0 + L)), std::abs(L / (1.0 + L)));
         out << line;
       }
     }
@@ -91,10 +95,9 @@ std::string LoopAnalysisTable(const std::vector<AnalyzedController>& analysed) {
       std::snprintf(line, sizeof(line),
                     "%-7s %-3s %11.6g %11.6g %11.6g %11.6g %11.6g %11.6g %11.6g %11.6g %11.6g "
                     "%11.6g\n",
-                    ObserverName(c.observer), kChannels[i], m.gain_margin_db,
-                    m.gain_reduction_margin_db, m.phase_margin_deg, m.delay_margin_s,
-                    m.delay_margin_s / a.loop.Ts, m.ms, m.mt, m.noise_hinf * a.m_hat,
-                    m.noise_h2 * a.m_hat, a.spectral_radius);
+                    c.variant.name(), kChannels[i], m.gain_margin_db, m.gain_reduction_margin_db,
+                    m.phase_margin_deg, m.delay_margin_s, m.delay_margin_s / a.loop.Ts, m.ms, m.mt,
+                    m.noise_hinf * a.m_hat, m.noise_h2 * a.m_hat, a.spectral_radius);
       out << line;
     }
   return out.str();

@@ -29,7 +29,7 @@
 namespace usvtune {
 
 struct AnalyzedController {
-  ObserverKind observer = ObserverKind::kLeso;
+  ControllerVariant variant;  // an observer's ADRC or the PID
   Gains gains;
   bool has_omegad = false;
   std::array<ChannelAnalysis, 3> channels;

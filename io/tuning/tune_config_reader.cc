@@ -39,7 +39,7 @@ constexpr std::array<std::string_view, 19> kTuneKeys = {"variants",
 constexpr std::array<std::string_view, 2> kConstraintKeys = {"min_phase_margin_deg",
                                                              "min_gain_margin_db"};
 constexpr std::array<std::string_view, 3> kWeightKeys = {"error", "effort", "rate"};
-constexpr std::array<std::string_view, 3> kBoundKeys = {"omega0", "omegac", "omegad"};
+constexpr std::array<std::string_view, 4> kBoundKeys = {"omega0", "omegac", "omegad", "omegaf"};
 constexpr std::array<std::string_view, 3> kGlobalKeys = {"algorithm", "evaluations",
                                                          "local_algorithm"};
 constexpr std::array<std::string_view, 3> kLocalKeys = {"algorithm", "evaluations", "xtol_rel"};
@@ -47,8 +47,13 @@ constexpr std::array<std::string_view, 2> kScenarioKeys = {"name", "set"};
 // Same order as ErrorCriterion, Aggregate, ObserverKind.
 constexpr std::array<std::string_view, 3> kCriteria = {"ISE", "IAE", "ITAE"};
 constexpr std::array<std::string_view, 3> kAggregates = {"mean", "max", "cvar"};
-constexpr std::array<std::string_view, 6> kObservers = {"LESO",  "GESO",  "HESO",
-                                                        "NLESO", "NGESO", "NHESO"};
+// The six observers in ObserverKind order, then the PID baseline.
+constexpr std::array<std::string_view, 7> kVariants = {"LESO",  "GESO",  "HESO", "NLESO",
+                                                       "NGESO", "NHESO", "PID"};
+
+ControllerVariant VariantAt(std::size_t i) {
+  return i == 6 ? ControllerVariant::Pid() : ControllerVariant::Adrc(static_cast<ObserverKind>(i));
+}
 
 std::vector<std::string_view> Names(std::span<const NamedAlgorithm> list) {
   std::vector<std::string_view> v;
@@ -75,7 +80,8 @@ constexpr long long kMaxEvaluations = 100000000;
 
 // The index of `kind` in `list`, if there: a variant tuned twice would only
 // cost time and make the results ambiguous.
-std::optional<std::size_t> FindDuplicate(const std::vector<ObserverKind>& list, ObserverKind kind) {
+std::optional<std::size_t> FindDuplicate(const std::vector<ControllerVariant>& list,
+                                         ControllerVariant kind) {
   for (std::size_t i = 0; i < list.size(); ++i)
     if (list[i] == kind) return i;
   return std::nullopt;
@@ -152,6 +158,7 @@ class TuneReader {
     g.omega0 = ReadBounds(r_.Child(b, "omega0"), g.omega0);
     g.omegac = ReadBounds(r_.Child(b, "omegac"), g.omegac);
     g.omegad = ReadBounds(r_.Child(b, "omegad"), g.omegad);
+    g.omegaf = ReadBounds(r_.Child(b, "omegaf"), g.omegaf);
   }
 
   // The loop-margin constraints (equations.md §16.4).
@@ -222,7 +229,8 @@ class TuneReader {
             {"bounds",
              {{"omega0", {g.omega0.lo, g.omega0.hi}},
               {"omegac", {g.omegac.lo, g.omegac.hi}},
-              {"omegad", {g.omegad.lo, g.omegad.hi}}}},
+              {"omegad", {g.omegad.lo, g.omegad.hi}},
+              {"omegaf", {g.omegaf.lo, g.omegaf.hi}}}},
             {"constraints",
              {{"min_phase_margin_deg", config.constraints.min_phase_margin_deg},
               {"min_gain_margin_db", config.constraints.min_gain_margin_db}}},
@@ -278,23 +286,23 @@ class TuneReader {
   }
 
   void ReadVariants(const JsonNode& node, TuneConfig* out) {
-    r_.ExpectArray(node, "an array of observer names");
+    r_.ExpectArray(node, "an array of variant names (the six observers, PID)");
     if (!node.present()) return;
     out->variants.clear();
     for (std::size_t i = 0; i < node.value->size(); ++i) {
       const JsonNode element{&(*node.value)[i], node.path.Index(i)};
-      const auto kind = static_cast<ObserverKind>(r_.Choice(element, kObservers, 0));
+      const ControllerVariant kind = VariantAt(r_.Choice(element, kVariants, 0));
       if (const auto dup = FindDuplicate(out->variants, kind))
-        r_.Fail(element.path, "\"" + std::string(ObserverName(kind)) +
-                                  "\" is listed twice (also [" + std::to_string(*dup) + "])");
+        r_.Fail(element.path, "\"" + std::string(kind.name()) + "\" is listed twice (also [" +
+                                  std::to_string(*dup) + "])");
       out->variants.push_back(kind);
     }
-    if (out->variants.empty()) r_.Fail(node.path, "[] must name at least one observer");
+    if (out->variants.empty()) r_.Fail(node.path, "[] must name at least one variant");
   }
 
-  static json VariantNames(const std::vector<ObserverKind>& v) {
+  static json VariantNames(const std::vector<ControllerVariant>& v) {
     json a = json::array();
-    for (ObserverKind k : v) a.push_back(ObserverName(k));
+    for (ControllerVariant k : v) a.push_back(k.name());
     return a;
   }
 
@@ -303,28 +311,28 @@ class TuneReader {
 
 }  // namespace
 
-std::vector<ObserverKind> ParseVariantList(const std::string& list) {
-  std::vector<ObserverKind> out;
+std::vector<ControllerVariant> ParseVariantList(const std::string& list) {
+  std::vector<ControllerVariant> out;
   std::stringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
     bool found = false;
-    for (std::size_t i = 0; i < kObservers.size(); ++i)
-      if (kObservers[i] == item) {
-        const auto kind = static_cast<ObserverKind>(i);
+    for (std::size_t i = 0; i < kVariants.size(); ++i)
+      if (kVariants[i] == item) {
+        const ControllerVariant kind = VariantAt(i);
         if (FindDuplicate(out, kind))
           throw ConfigError("--variants: \"" + item + "\" is listed twice in \"" + list + "\"");
         out.push_back(kind);
         found = true;
       }
     if (!found) {
-      std::string msg = "--variants: \"" + item + "\" is not one of " + JoinNames(kObservers);
-      if (const auto best = ClosestMatch(item, kObservers))
+      std::string msg = "--variants: \"" + item + "\" is not one of " + JoinNames(kVariants);
+      if (const auto best = ClosestMatch(item, kVariants))
         msg += "; did you mean \"" + *best + "\"?";
       throw ConfigError(msg);
     }
   }
-  if (out.empty()) throw ConfigError("--variants: names no observer");
+  if (out.empty()) throw ConfigError("--variants: names no variant");
   return out;
 }
 
@@ -363,12 +371,14 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
   for (const ConfigOverride& o : parsed) ApplyOverride(o, &document);
 
   TuneConfig out;
-  out.variants = {ObserverKind::kLeso,  ObserverKind::kGeso,  ObserverKind::kHeso,
-                  ObserverKind::kNleso, ObserverKind::kNgeso, ObserverKind::kNheso};
+  // Default: the six observers (the PID is tuned when listed).
+  for (std::size_t i = 0; i < 6; ++i) out.variants.push_back(VariantAt(i));
   const std::vector<PathAnchor> cli = CommandLineAnchors(parsed);
   out.base = ReadConfig(document, source, base_dir, cli);
-  if (out.base.scenario.controller.type != ControllerOptions::Type::kAdrc)
-    throw ConfigError(source + ": controller.type: tuning needs an \"adrc\" controller");
+  // The controller holds the start gains: the ADRC ones for the
+  // observers, the PID's for the PID (equations.md §12.3).
+  if (out.base.scenario.controller.type == ControllerOptions::Type::kOpenLoop)
+    throw ConfigError(source + ": controller.type: tuning needs an \"adrc\" or \"pid\" controller");
   TuneReader reader(source);
   const JsonNode root = reader.reader().Root(document);
   const JsonNode tune = reader.reader().Child(root, "tune");
@@ -405,9 +415,9 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
     LoadedConfig c = ReadConfig(
         doc, source + " (tune.scenarios[" + std::to_string(i) + "] \"" + list[i].first + "\")",
         base_dir, anchors);
-    if (c.scenario.controller.type != ControllerOptions::Type::kAdrc)
+    if (c.scenario.controller.type == ControllerOptions::Type::kOpenLoop)
       throw ConfigError(source + ": tune.scenarios[" + std::to_string(i) +
-                        "]: tuning needs an \"adrc\" controller");
+                        "]: tuning needs an \"adrc\" or \"pid\" controller");
     out.scenario_names.push_back(list[i].first);
     out.scenarios.push_back(std::move(c));
     names.push_back({{"name", list[i].first}, {"set", list[i].second}});

@@ -3,13 +3,14 @@
 // keys, types, ranges; messages "<file>: tune.<path>: <value> <rule>"):
 //
 //   "tune": {
-//     "variants": ["LESO", …],            observers to tune (default all six)
+//     "variants": ["LESO", …, "PID"],      variants to tune (default the six observers)
 //     "criterion": "ISE" | "IAE" | "ITAE",
 //     "weights": {"error", "effort", "rate"},   w_e, w_u, w_du ≥ 0
 //     "Q": number | [3], "R": number | [3],    per-channel weights ≥ 0
 //     "penalty": P > 0, "min_bandwidth_ratio": k ≥ 0 (ω0 ≥ k ωc; 0 off),
 //     "per_channel": bool,
-//     "bounds": {"omega0": [lo, hi], "omegac": [lo, hi], "omegad": [lo, hi]},
+//     "bounds": {"omega0": [lo, hi], "omegac": [lo, hi], "omegad": [lo, hi],
+//                "omegaf": [lo, hi] (PID derivative filter)},
 //     "constraints": {"min_phase_margin_deg": PM ∈ [0, 180), "min_gain_margin_db": GM ≥ 0}
 //                    (loop margins, equations.md §16.4; 0 or absent: off),
 //     "global": {"algorithm", "evaluations", "local_algorithm"},
@@ -31,6 +32,7 @@
 
 #include "analysis/robust_cost.h"
 #include "core/estimation/eso_design.h"
+#include "core/sim/controller_variant.h"
 #include "core/sim/cost.h"
 #include "io/config_reader.h"
 #include "optimizers/tuning/gain_space.h"
@@ -43,7 +45,7 @@ struct TuneConfig {
   LoadedConfig base;  // the config as written (after --set)
   std::vector<std::string> scenario_names;
   std::vector<LoadedConfig> scenarios;  // the robust set; at least one
-  std::vector<ObserverKind> variants;
+  std::vector<ControllerVariant> variants;
   CostOptions cost;
   RobustCostOptions robust;
   GainSpaceOptions gains;
@@ -59,8 +61,8 @@ TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
                               const std::filesystem::path& base_dir,
                               std::span<const std::string> overrides = {});
 
-// Parses "LESO,GESO" (the --variants flag); throws ConfigError naming the
+// Parses "LESO,GESO,PID" (the --variants flag); throws ConfigError naming the
 // bad entry and the valid ones.
-std::vector<ObserverKind> ParseVariantList(const std::string& list);
+std::vector<ControllerVariant> ParseVariantList(const std::string& list);
 
 }  // namespace usvtune

@@ -50,8 +50,13 @@ ordered_json HistoryJson(const TuneSummary& s) {
 }
 
 ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
-  ordered_json gains = {{"omega0", Triple(r.gains.omega0)}, {"omegac", Triple(r.gains.omegac)}};
-  if (r.has_omegad) gains["omegad"] = Triple(r.gains.omegad);
+  ordered_json gains = ordered_json::object();
+  if (r.variant.is_pid()) {
+    gains = {{"omegac", Triple(r.gains.omegac)}, {"omegaf", Triple(r.gains.omegaf)}};
+  } else {
+    gains = {{"omega0", Triple(r.gains.omega0)}, {"omegac", Triple(r.gains.omegac)}};
+    if (r.has_omegad) gains["omegad"] = Triple(r.gains.omegad);
+  }
   ordered_json scen = ordered_json::array();
   for (std::size_t i = 0; i < r.cost.scenarios.size(); ++i)
     scen.push_back(
@@ -60,7 +65,7 @@ ordered_json VariantJson(const TunedVariant& r, const TuneConfig& config) {
   LoadedConfig first = config.scenarios.front();
   GainSpace(r.variant, config.gains).Apply(r.gains, &first.scenario);
   const ordered_json summary = SummaryToJson(r.metrics, first);
-  return {{"observer", ObserverName(r.variant)},
+  return {{"observer", r.variant.name()},
           {"gains", gains},
           {"cost", r.cost.value},
           {"default_cost", r.baseline_cost},
@@ -89,11 +94,31 @@ nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config) {
   nlohmann::json c = config.base.resolved;
   c.erase("tune");
   nlohmann::json& ctl = c["controller"];
-  ctl["observer"] = ObserverName(r.variant);
-  ctl["omega0"] = std::vector<double>(r.gains.omega0.begin(), r.gains.omega0.end());
-  ctl["omegac"] = std::vector<double>(r.gains.omegac.begin(), r.gains.omegac.end());
-  if (r.has_omegad)
-    ctl["omegad"] = std::vector<double>(r.gains.omegad.begin(), r.gains.omegad.end());
+  const auto vec = [](const std::array<double, 3>& a) {
+    return std::vector<double>(a.begin(), a.end());
+  };
+  if (r.variant.is_pid()) {
+    // A PID by bandwidth (15.4), with the base's mapping and limits.
+    nlohmann::json pid = {{"type", "pid"},
+                          {"omegac", vec(r.gains.omegac)},
+                          {"omegaf", vec(r.gains.omegaf)},
+                          {"tt", nullptr}};
+    for (const char* key : {"mapping", "feedforward", "tau_max", "tau_rate_max"})
+      if (ctl.contains(key)) pid[key] = ctl[key];
+    ctl = std::move(pid);
+    return c;
+  }
+  if (ctl.value("type", "adrc") != "adrc") {
+    // A PID base config: an ADRC controller with the base's actuation.
+    nlohmann::json adrc = {{"type", "adrc"}};
+    for (const char* key : {"mapping", "feedforward", "tau_max", "tau_rate_max"})
+      if (ctl.contains(key)) adrc[key] = ctl[key];
+    ctl = std::move(adrc);
+  }
+  ctl["observer"] = ObserverName(r.variant.observer());
+  ctl["omega0"] = vec(r.gains.omega0);
+  ctl["omegac"] = vec(r.gains.omegac);
+  if (r.has_omegad) ctl["omegad"] = vec(r.gains.omegad);
   return c;
 }
 
@@ -106,7 +131,7 @@ ordered_json TuneResultsToJson(const TuneVariantsSummary& results, const TuneCon
                       {"variants", ordered_json::array()}};
   for (const TunedVariant& r : results.variants) doc["variants"].push_back(VariantJson(r, config));
   if (const TunedVariant* best = results.best()) {
-    doc["best"] = {{"observer", ObserverName(best->variant)}, {"cost", best->cost.value}};
+    doc["best"] = {{"observer", best->variant.name()}, {"cost", best->cost.value}};
     doc["best_config"] = BestConfig(*best, config);
   }
   return doc;

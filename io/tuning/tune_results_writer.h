@@ -5,7 +5,8 @@
 //   { "config": the config path, "interrupted": bool, "seed": n,
 //     "tune": the resolved tune section,
 //     "variants": [ { "observer", "gains": {"omega0": [3], "omegac": [3],
-//                                           "omegad": [3] (HESO/NHESO only)},
+//                                           "omegad": [3] (HESO/NHESO only)}
+//                              or for "observer": "PID" {"omegac": [3], "omegaf": [3]},
 //                     "cost", "default_cost" (the baseline), "stable",
 //                     "breakdown": the terms of J (one scenario) or
 //                                  [{"name", "breakdown"}, …] (a set),
@@ -38,7 +39,8 @@
 
 namespace usvtune {
 
-// The base config (without "tune") with the variant's observer and gains:
+// The base config (without "tune") with the variant's controller and
+// gains (a "pid" controller for the PID, by bandwidth):
 // what `usvtune simulate -c` runs, the results' "best_config" and the file
 // `tune --config-out` writes.
 nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config);

@@ -9,8 +9,9 @@
 namespace usvtune {
 namespace {
 
-constexpr std::array<std::string_view, 6> kObservers = {"LESO",  "GESO",  "HESO",
-                                                        "NLESO", "NGESO", "NHESO"};
+// The six observers in ObserverKind order, then the PID.
+constexpr std::array<std::string_view, 7> kVariants = {"LESO",  "GESO",  "HESO", "NLESO",
+                                                       "NGESO", "NHESO", "PID"};
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
 
@@ -32,22 +33,36 @@ TunedGains ReadTunedGainsText(std::string_view text, const std::string& source) 
     r.ExpectObject(v);
     r.Require(v, "observer");
     r.Require(v, "gains");
-    const auto kind = static_cast<ObserverKind>(r.Choice(r.Child(v, "observer"), kObservers, 0));
+    const int index = r.Choice(r.Child(v, "observer"), kVariants, 0);
+    const ControllerVariant kind = index == 6
+                                       ? ControllerVariant::Pid()
+                                       : ControllerVariant::Adrc(static_cast<ObserverKind>(index));
     if (out.by_variant.count(kind))
-      r.Fail(v.path.Key("observer"), std::string("\"") + ObserverName(kind) + "\" is listed twice");
+      r.Fail(v.path.Key("observer"), std::string("\"") + kind.name() + "\" is listed twice");
     const JsonNode g = r.Child(v, "gains");
     r.ExpectObject(g);
-    r.Require(g, "omega0");
-    r.Require(g, "omegac");
     const Eigen::Vector3d none = Eigen::Vector3d::Ones();
+    const auto read = [&](const char* key) {
+      return ToArray(r.Vector3(r.Child(g, key), none, Bound::kPositive, true));
+    };
     Gains gains;
-    gains.omega0 = ToArray(r.Vector3(r.Child(g, "omega0"), none, Bound::kPositive, true));
-    gains.omegac = ToArray(r.Vector3(r.Child(g, "omegac"), none, Bound::kPositive, true));
-    const bool harmonic = IsHarmonicVariant(kind);
-    if (harmonic) r.Require(g, "omegad");
-    gains.omegad = ToArray(r.Vector3(r.Child(g, "omegad"), none, Bound::kPositive, true));
+    gains.omega0 = gains.omegad = gains.omegaf = ToArray(none);
+    if (kind.is_pid()) {
+      // (15.4): ωc and the derivative filter ωf.
+      r.Require(g, "omegac");
+      r.Require(g, "omegaf");
+      gains.omegac = read("omegac");
+      gains.omegaf = read("omegaf");
+    } else {
+      r.Require(g, "omega0");
+      r.Require(g, "omegac");
+      gains.omega0 = read("omega0");
+      gains.omegac = read("omegac");
+      if (kind.has_omegad()) r.Require(g, "omegad");
+      gains.omegad = read("omegad");
+    }
     out.by_variant[kind] = gains;
-    out.has_omegad[kind] = harmonic;
+    out.has_omegad[kind] = kind.has_omegad();
   }
   return out;
 }

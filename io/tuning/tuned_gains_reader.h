@@ -1,6 +1,7 @@
 // Reads the gains out of the results file that `usvtune tune --out` writes
 // (io/tuning/tune_results_writer.h): for each entry of "variants", its "observer" and
-// "gains" {"omega0": [3], "omegac": [3], "omegad": [3] (HESO/NHESO only)}.
+// "gains" {"omega0": [3], "omegac": [3], "omegad": [3] (HESO/NHESO only)},
+// or for "observer": "PID" {"omegac": [3], "omegaf": [3]}.
 // The rest of the file (costs, breakdowns, best_config, …) is ignored, so
 // that a results file from a newer tune still reads. Errors are
 // ConfigErrors naming the file and the JSON path, e.g.

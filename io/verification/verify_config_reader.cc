@@ -13,8 +13,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 6> kObserverNames = {"LESO",  "GESO",  "HESO",
-                                                            "NLESO", "NGESO", "NHESO"};
 constexpr std::array<std::string_view, 2> kModels = {"nominal", "drawn"};
 constexpr std::array<std::string_view, 2> kKinds = {"uniform", "normal"};
 constexpr std::array<std::string_view, 2> kUniformKeys = {"type", "range"};
@@ -115,20 +113,37 @@ class UncertaintyReader {
   fs::path base_dir_;
 };
 
-// The variant's tuned ω0, ωc (and ωd) into the document's controller.
-void ApplyGains(const TunedGains& tuned, ObserverKind kind, json* doc) {
+// The variant's tuned ω0, ωc (and ωd), or the PID's ωc and ωf, into the
+// document's controller.
+void ApplyGains(const TunedGains& tuned, ControllerVariant kind, json* doc) {
   const auto it = tuned.by_variant.find(kind);
   if (it == tuned.by_variant.end()) {
     std::string have;
     for (const auto& [k, g] : tuned.by_variant)
-      have += (have.empty() ? "" : ", ") + std::string(ObserverName(k));
-    throw ConfigError(tuned.source + ": no tuned gains for " + ObserverName(kind) +
-                      "; the file holds " + (have.empty() ? "none" : have));
+      have += (have.empty() ? "" : ", ") + std::string(k.name());
+    throw ConfigError(tuned.source + ": no tuned gains for " + kind.name() + "; the file holds " +
+                      (have.empty() ? "none" : have));
   }
   json& ctl = (*doc)["controller"];
+  if (kind.is_pid()) {
+    for (const char* key : {"kp", "ki", "kd", "tt"}) ctl.erase(key);  // (15.4) from ωc
+    ctl["omegac"] = it->second.omegac;
+    ctl["omegaf"] = it->second.omegaf;
+    return;
+  }
   ctl["omega0"] = it->second.omega0;
   ctl["omegac"] = it->second.omegac;
-  if (IsHarmonicVariant(kind)) ctl["omegad"] = it->second.omegad;
+  if (kind.has_omegad()) ctl["omegad"] = it->second.omegad;
+}
+
+// The controller object for `type` ("adrc" or "pid"), keeping what both
+// kinds share (mapping, feedforward, limits) when the type changes.
+void SetControllerType(const std::string& type, json* ctl) {
+  if (ctl->value("type", std::string("adrc")) == type) return;
+  json out = {{"type", type}};
+  for (const char* key : {"mapping", "feedforward", "tau_max", "tau_rate_max"})
+    if (ctl->contains(key)) out[key] = (*ctl)[key];
+  *ctl = std::move(out);
 }
 
 json ScenarioDocument(const json& document, const std::string& source, const fs::path& base_dir,
@@ -136,21 +151,26 @@ json ScenarioDocument(const json& document, const std::string& source, const fs:
   json doc = document;
   doc.erase("uncertainty");
   if (options.variant) {
-    bool known = false;
-    for (std::string_view n : kObserverNames) known |= n == *options.variant;
-    if (!known)
+    const std::optional<ControllerVariant> v = ParseControllerVariant(*options.variant);
+    if (!v)
       throw ConfigError("--variant: \"" + *options.variant +
-                        "\" is not one of LESO, GESO, HESO, NLESO, NGESO, NHESO");
+                        "\" is not one of LESO, GESO, HESO, NLESO, NGESO, NHESO, PID");
     if (!doc.contains("controller") || !doc["controller"].is_object())
       doc["controller"] = json::object();
-    doc["controller"]["observer"] = *options.variant;
+    SetControllerType(v->is_pid() ? "pid" : "adrc", &doc["controller"]);
+    if (!v->is_pid()) doc["controller"]["observer"] = *options.variant;
   }
   if (!options.tuned) return doc;
   // The config's own directory: its params_file and input_csv are read here too.
   const LoadedConfig plain = ReadConfig(doc, source, base_dir);
-  if (plain.scenario.controller.type != ControllerOptions::Type::kAdrc)
-    throw ConfigError(source + ": controller.type: --gains needs an \"adrc\" controller");
-  ApplyGains(*options.tuned, plain.scenario.controller.adrc.observer, &doc);
+  const ControllerOptions& c = plain.scenario.controller;
+  if (c.type == ControllerOptions::Type::kOpenLoop)
+    throw ConfigError(source +
+                      ": controller.type: --gains needs an \"adrc\" or \"pid\" controller");
+  ApplyGains(*options.tuned,
+             c.type == ControllerOptions::Type::kPid ? ControllerVariant::Pid()
+                                                     : ControllerVariant::Adrc(c.adrc.observer),
+             &doc);
   return doc;
 }
 

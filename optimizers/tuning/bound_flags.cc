@@ -7,19 +7,16 @@ namespace usvtune {
 namespace {
 
 // The gain name and bounds of entry i of the decision vector
-// (GainSpace's order: ω0, ωc[, ωd] per set, sets per channel x, y, ψ).
+// (GainSpace's order: the set's entries, sets per channel x, y, ψ).
 std::pair<std::string, GainBounds> Entry(const GainSpace& space, std::size_t i) {
-  const GainSpaceOptions& o = space.options();
-  const std::size_t per_set = space.has_omegad() ? 3 : 2;
-  static const char* const kNames[] = {"omega0", "omegac", "omegad"};
-  const GainBounds bounds[] = {o.omega0, o.omegac, o.omegad};
-  const std::size_t k = i % per_set;
-  std::string name = kNames[k];
-  if (o.per_channel) {
+  const std::size_t per_set = static_cast<std::size_t>(space.set_size());
+  const GainEntry& e = space.entries()[i % per_set];
+  std::string name = e.name;
+  if (space.options().per_channel) {
     static const char* const kChannels[] = {"x", "y", "psi"};
     name += std::string(".") + kChannels[i / per_set];
   }
-  return {name, bounds[k]};
+  return {name, e.bounds};
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ namespace usvtune {
 inline constexpr double kBoundRelativeTolerance = 1e-3;  // of the log10 range
 
 struct BoundHit {
-  std::string gain;    // "omega0", "omegac", "omegad"; "omega0.y" when per channel
+  std::string gain;    // "omega0", "omegac", "omegad", "omegaf"; "omega0.y" when per channel
   bool upper = false;  // the upper bound (else the lower)
   double value = 0.0;  // the gain [rad/s]
   GainBounds bounds;   // its search bounds [rad/s]

@@ -1,5 +1,5 @@
-// The loop margins of a scenario's ADRC controller, channel by channel
-// (analysis/loop_analysis.h, equations.md §16), with the plant/nominal
+// The loop margins of a scenario's ADRC or PID controller, channel by
+// channel (analysis/loop_analysis.h, equations.md §16), with the plant/nominal
 // input-gain ratio κ_i = m̂_ii / m_ii of the scenario, as the cost's
 // spectral-radius pre-check takes it (core/sim/cost.h). The reference
 // feedforward does not enter the loop (the analysis is at r = 0), and the
@@ -8,6 +8,7 @@
 
 #include <array>
 #include <complex>
+#include <optional>
 
 #include "analysis/loop_analysis.h"
 #include "core/control/control_law.h"
@@ -16,8 +17,11 @@
 
 namespace usvtune {
 
-// One channel's linear loop: what AnalyzeChannelLoop and ChannelLoopGain take.
+// One channel's linear loop: what AnalyzeChannelLoop and ChannelLoopGain
+// take, or with `pid` set the PID's (AnalyzePidChannelLoop; eso, spec and
+// law are then unused).
 struct ChannelLoop {
+  std::optional<PidGains> pid;
   DiscreteEso<double> eso;
   ObserverSpec spec;
   ChannelLaw law;
@@ -29,7 +33,8 @@ struct ChannelLoop {
   double SpectralRadius() const;                  // of the closed loop; < 1: stable
 };
 
-// Channel i (x, y, ψ) of the scenario's ADRC controller, at its first ωd.
+// Channel i (x, y, ψ) of the scenario's ADRC controller, at its first ωd,
+// or of its PID. Throws std::invalid_argument for an open-loop controller.
 ChannelLoop ScenarioChannelLoop(const Scenario& scenario, int i);
 
 std::array<LoopMargins, 3> ScenarioLoopMargins(const Scenario& scenario,

@@ -38,14 +38,6 @@ RunSummary UndefinedMetrics() {
   return m;
 }
 
-// The start's gains as the config holds them: the baseline is the cost
-// of what the user would run without tuning, not of its clamped image.
-Gains StartGains(const AdrcOptions& start) {
-  Gains g{start.omega0, start.omegac, {}};
-  for (int c = 0; c < 3; ++c) g.omegad[c] = start.omegad[c].empty() ? 1.0 : start.omegad[c][0];
-  return g;
-}
-
 // The search's objective (equations.md §12, §16.4): the robust cost, and
 // with margin constraints the penalty J_c for a stable candidate that
 // misses them. An unstable set then costs at least P, so that it ranks
@@ -76,7 +68,7 @@ bool TuneVariantsOptions::IsValid(std::string* error) const {
     return false;
   std::ostringstream why;
   if (variants.empty())
-    why << "variants: the list is empty; name at least one observer";
+    why << "variants: the list is empty; name at least one controller variant";
   else if (!(max_time_s >= 0.0 && std::isfinite(max_time_s)))
     why << "max_time_s = " << max_time_s << " must be >= 0 and finite";
   else if (!(steady_start_s >= 0.0 && std::isfinite(steady_start_s)))
@@ -98,7 +90,7 @@ std::string TuneVariantsSummary::BriefReport() const {
   s << variants.size() << " variant" << (variants.size() == 1 ? "" : "s") << " tuned in "
     << wall_time_s << " s";
   if (const TunedVariant* b = best())
-    s << "; best " << ObserverName(b->variant) << ": cost " << b->cost.value << " (baseline "
+    s << "; best " << b->variant.name() << ": cost " << b->cost.value << " (baseline "
       << b->baseline_cost << ")";
   if (interrupted) s << "; interrupted";
   return s.str();
@@ -112,18 +104,28 @@ double TimeBudgetShare(double total_s, double used_s, std::size_t variants_left)
 
 TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios, const AdrcOptions& start,
                                  const TuneVariantsOptions& options) {
+  ControllerOptions c;
+  c.adrc = start;
+  return TuneVariants(scenarios, c, options);
+}
+
+TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios,
+                                 const ControllerOptions& start,
+                                 const TuneVariantsOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("TuneVariantsOptions: " + why);
   if (scenarios.empty()) throw std::invalid_argument("TuneVariants: the scenario set is empty");
 
   const auto t0 = Clock::now();
   const std::size_t n = options.variants.size();
-  const Gains start_gains = StartGains(start);
   TuneVariantsSummary out;
   for (std::size_t v = 0; v < n && !out.interrupted; ++v) {
     TunedVariant r;
     r.variant = options.variants[v];
     const GainSpace space(r.variant, options.gains);
+    // The start's gains as the config holds them: the baseline is the cost
+    // of what the user would run without tuning, not of its clamped image.
+    const Gains start_gains = ControllerGains(start, r.variant);
     r.has_omegad = space.has_omegad();
     const Scenario& margin_scenario =
         options.margin_scenario ? *options.margin_scenario : scenarios.front();
@@ -141,7 +143,7 @@ TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios, const Adrc
     tuner.stop = options.stop;
     tuner.progress = options.progress;
     if (options.begin) options.begin(r.variant);
-    r.search = Tune(cost, space.lower(), space.upper(), space.Encode(start), tuner);
+    r.search = Tune(cost, space.lower(), space.upper(), space.Encode(start_gains), tuner);
     if (options.end) options.end(r.variant, r.search);
 
     r.gains = space.Decode(r.search.x);

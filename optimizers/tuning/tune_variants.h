@@ -1,7 +1,7 @@
-// Tunes a list of observer variants, one after another, on one scenario
-// set: for each, the robust cost of equations.md §11–§12.1 over the gain
-// space of §12.2, searched as in §12.3 from the same start gains. What
-// `usvtune tune` runs; it sees scenarios and cost options, never a file.
+// Tunes a list of controller variants (the six observers, the PID), one after another, on one
+// scenario set: for each, the robust cost of equations.md §11–§12.1 over the gain space of §12.2,
+// searched as in §12.3 from the same start gains. What `usvtune tune` runs; it sees scenarios and
+// cost options, never a file.
 //
 // The start gains are also each variant's baseline: the cost they give
 // unclamped, as the config holds them, which the search (starting from
@@ -23,6 +23,7 @@
 
 #include "analysis/robust_cost.h"
 #include "core/estimation/eso_design.h"
+#include "core/sim/controller_variant.h"
 #include "core/sim/cost.h"
 #include "core/sim/gains.h"
 #include "core/sim/run_metrics.h"
@@ -36,10 +37,10 @@
 namespace usvtune {
 
 struct TuneVariantsOptions {
-  std::vector<ObserverKind> variants;  // tuned in this order; at least one
-  CostOptions cost;                    // J of one run (equations.md §11)
-  RobustCostOptions robust;            // the aggregate over the scenarios (§12.1)
-  GainSpaceOptions gains;              // the search box (§12.2)
+  std::vector<ControllerVariant> variants;  // tuned in this order; at least one
+  CostOptions cost;                         // J of one run (equations.md §11)
+  RobustCostOptions robust;                 // the aggregate over the scenarios (§12.1)
+  GainSpaceOptions gains;                   // the search box (§12.2)
   // Loop-margin constraints (§16.4), enforced by a penalty in the search;
   // the margins are those of `margin_scenario` (default: the first of the
   // set) at the candidate's gains.
@@ -55,9 +56,9 @@ struct TuneVariantsOptions {
   // Reporting, all optional: `begin` before a variant's search, `progress`
   // after each of its evaluations (the callee rate-limits its output),
   // `end` once its search is over, before its result is evaluated.
-  std::function<void(ObserverKind)> begin;
+  std::function<void(ControllerVariant)> begin;
   std::function<void(const TuneProgress&)> progress;
-  std::function<void(ObserverKind, const TuneSummary&)> end;
+  std::function<void(ControllerVariant, const TuneSummary&)> end;
 
   // The nested options' messages are passed on as they are (they name
   // their own fields).
@@ -65,7 +66,7 @@ struct TuneVariantsOptions {
 };
 
 struct TunedVariant {
-  ObserverKind variant = ObserverKind::kLeso;
+  ControllerVariant variant;
   bool has_omegad = false;         // ωd was searched (HESO, NHESO)
   double baseline_cost = 0.0;      // robust cost at the start gains
   Gains gains;                     // the best point found
@@ -98,8 +99,13 @@ double TimeBudgetShare(double total_s, double used_s, std::size_t variants_left)
 
 // Tunes options.variants over `scenarios` (each tuned variant's gains
 // applied to every one of them), starting from the gains of `start` (its
-// first ωd per channel, 1 rad/s if none). Throws std::invalid_argument
+// first ωd per channel, 1 rad/s if none; for the PID the ωc and ωf of
+// its PidOptions, see ControllerGains). Throws std::invalid_argument
 // for invalid options or an empty scenario set; never for a bad candidate.
+TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios,
+                                 const ControllerOptions& start,
+                                 const TuneVariantsOptions& options);
+// The same with the ADRC start gains `start` and the PidOptions defaults.
 TuneVariantsSummary TuneVariants(std::span<const Scenario> scenarios, const AdrcOptions& start,
                                  const TuneVariantsOptions& options);
 
