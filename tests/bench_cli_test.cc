@@ -225,8 +225,10 @@ TEST_F(CliBench, PidColumnAgreesWithSimulateAndIsInTheReport) {
     EXPECT_EQ(results.at(std::string("calm,PID,") + ch + ",fhat_error_rms"), "nan") << ch;
   }
   const std::string report = Slurp(Work("out/report.md"));
-  EXPECT_NE(report.find("| PID (PID) | – | 2 | ωf 50 |"), std::string::npos) << report;
-  EXPECT_NE(report.find("\n| PID |"), std::string::npos) << report;  // Table 3 row
+  EXPECT_NE(report.find("| PID | – | 2 | ωf 50 |"), std::string::npos) << report;  // gains
+  const std::size_t table3 = report.find("Max |e| over the steady window");
+  ASSERT_NE(table3, std::string::npos) << report;
+  EXPECT_NE(report.find("\n| PID |", table3), std::string::npos) << report;
 }
 
 TEST_F(CliBench, MissingPlotScriptIsReportedOnceAndEverythingElseWritten) {

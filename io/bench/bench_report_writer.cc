@@ -258,7 +258,8 @@ void WriteGainsTable(const BenchConfig& c, const BenchScenarioInfo& s, std::ostr
     if (ctl.type == ControllerOptions::Type::kPid) {
       // No observer: ωc of (15.4) (or the explicit gains), ωf in the ωd column.
       const PidOptions& p = ctl.pid;
-      md << "| " << RowName(s.variants[v]) << " (PID) | – | "
+      const std::string& name = s.variants[v];
+      md << "| " << (name == "PID" ? name : name + " (PID)") << " | – | "
          << (p.gains ? std::string("Kp ") + PerChannel(p.gains->kp) : PerChannel(p.omegac))
          << " | ωf " << PerChannel(p.omegaf) << " |\n";
       pid = true;
