@@ -32,7 +32,7 @@ std::vector<Scenario> ShortSet() {
   return {a, b};
 }
 
-TuneVariantsOptions SmallBudget(std::vector<ObserverKind> variants) {
+TuneVariantsOptions SmallBudget(std::vector<ControllerVariant> variants) {
   TuneVariantsOptions o;
   o.variants = std::move(variants);
   o.cost.criterion = ErrorCriterion::kItae;
@@ -55,9 +55,9 @@ AdrcOptions ExactStart() {
 TEST(TuneVariants, EveryVariantEndsNoWorseThanItsBaseline) {
   const std::vector<Scenario> set = ShortSet();
   TuneVariantsOptions o = SmallBudget({std::begin(kAll), std::end(kAll)});
-  std::vector<ObserverKind> begun, ended;
-  o.begin = [&](ObserverKind v) { begun.push_back(v); };
-  o.end = [&](ObserverKind v, const TuneSummary&) { ended.push_back(v); };
+  std::vector<ControllerVariant> begun, ended;
+  o.begin = [&](ControllerVariant v) { begun.push_back(v); };
+  o.end = [&](ControllerVariant v, const TuneSummary&) { ended.push_back(v); };
   const TuneVariantsSummary s = TuneVariants(set, PaperScenario().controller.adrc, o);
 
   ASSERT_EQ(s.variants.size(), 6u) << s.BriefReport();
@@ -129,7 +129,7 @@ TEST(TuneVariants, StopDuringAVariantEndsTheListAfterIt) {
       SmallBudget({ObserverKind::kLeso, ObserverKind::kGeso, ObserverKind::kHeso});
   o.stop = &stop;
   int begun = 0;
-  o.begin = [&](ObserverKind) { ++begun; };
+  o.begin = [&](ControllerVariant) { ++begun; };
   // As a SIGINT handler would, a few evaluations into the second variant.
   o.progress = [&](const TuneProgress& p) {
     if (begun == 2 && p.evaluations == 5) stop = true;

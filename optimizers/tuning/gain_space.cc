@@ -84,6 +84,12 @@ std::vector<double> GainSpace::Encode(const Gains& start) const {
   return x;
 }
 
+std::vector<double> GainSpace::Encode(const AdrcOptions& adrc) const {
+  ControllerOptions c;
+  c.adrc = adrc;
+  return Encode(ControllerGains(c, ControllerVariant::Adrc(adrc.observer)));
+}
+
 void GainSpace::Apply(const Gains& g, Scenario* scenario) const {
   ControllerOptions& ctl = scenario->controller;
   if (variant_.is_pid()) {

@@ -55,6 +55,8 @@ class GainSpace {
   Gains Decode(const std::vector<double>& x) const;
   // The entries of `g` (its ω0, ωc, ωd or ωc, ωf), clamped into the bounds.
   std::vector<double> Encode(const Gains& g) const;
+  // The same for the ADRC gains of `adrc` (its first ωd per channel).
+  std::vector<double> Encode(const AdrcOptions& adrc) const;
   // Writes the variant and the gains into a scenario's controller: an ADRC
   // variant makes it an ADRC controller, the PID a PID by bandwidth (15.4)
   // with the default tracking time; the mapping, feedforward and limits
