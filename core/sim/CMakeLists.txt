@@ -2,5 +2,5 @@
 # its metrics and the cost of a run.
 usvtune_library(usvtune_sim EXPORT sim
   SOURCES cost.cc paper_scenario.cc scenario.cc simulator.cc
-  HEADERS cost.h gains.h paper_scenario.h plant_stepper.h run_metrics.h scenario.h simulator.h
+  HEADERS controller_variant.h cost.h gains.h paper_scenario.h plant_stepper.h run_metrics.h scenario.h simulator.h
   LINKS usvtune_model usvtune_estimation usvtune_control)
