@@ -32,7 +32,7 @@ std::vector<Scenario> ShortSet() {
   return {a, b};
 }
 
-TuneVariantsOptions SmallBudget(std::vector<ObserverKind> variants) {
+TuneVariantsOptions SmallBudget(std::vector<ControllerVariant> variants) {
   TuneVariantsOptions o;
   o.variants = std::move(variants);
   o.cost.criterion = ErrorCriterion::kItae;
@@ -55,9 +55,9 @@ AdrcOptions ExactStart() {
 TEST(TuneVariants, EveryVariantEndsNoWorseThanItsBaseline) {
   const std::vector<Scenario> set = ShortSet();
   TuneVariantsOptions o = SmallBudget({std::begin(kAll), std::end(kAll)});
-  std::vector<ObserverKind> begun, ended;
-  o.begin = [&](ObserverKind v) { begun.push_back(v); };
-  o.end = [&](ObserverKind v, const TuneSummary&) { ended.push_back(v); };
+  std::vector<ControllerVariant> begun, ended;
+  o.begin = [&](ControllerVariant v) { begun.push_back(v); };
+  o.end = [&](ControllerVariant v, const TuneSummary&) { ended.push_back(v); };
   const TuneVariantsSummary s = TuneVariants(set, PaperScenario().controller.adrc, o);
 
   ASSERT_EQ(s.variants.size(), 6u) << s.BriefReport();
@@ -67,13 +67,13 @@ TEST(TuneVariants, EveryVariantEndsNoWorseThanItsBaseline) {
   const GainSpaceOptions box;
   for (std::size_t i = 0; i < s.variants.size(); ++i) {
     const TunedVariant& r = s.variants[i];
-    const char* name = ObserverName(r.variant);
+    const char* name = r.variant.name();
     EXPECT_EQ(r.variant, o.variants[i]);
     EXPECT_LE(r.cost.value, r.baseline_cost) << name << ": " << r.search.BriefReport();
     // The cost reported is that of the gains reported, on every scenario.
     EXPECT_EQ(r.cost.value, r.search.cost) << name;
     ASSERT_EQ(r.cost.scenarios.size(), set.size()) << name;
-    EXPECT_EQ(r.has_omegad, IsHarmonicVariant(r.variant)) << name;
+    EXPECT_EQ(r.has_omegad, r.variant.has_omegad()) << name;
     for (int c = 0; c < 3; ++c) {
       EXPECT_GE(r.gains.omega0[c], box.omega0.lo * (1 - 1e-12)) << name;
       EXPECT_LE(r.gains.omega0[c], box.omega0.hi * (1 + 1e-12)) << name;
@@ -95,8 +95,7 @@ TEST(TuneVariants, EveryVariantEndsNoWorseThanItsBaseline) {
   const TunedVariant* best = s.best();
   ASSERT_NE(best, nullptr);
   for (const TunedVariant& r : s.variants) EXPECT_LE(best->cost.value, r.cost.value);
-  EXPECT_NE(s.BriefReport().find(ObserverName(best->variant)), std::string::npos)
-      << s.BriefReport();
+  EXPECT_NE(s.BriefReport().find(best->variant.name()), std::string::npos) << s.BriefReport();
 }
 
 TEST(TuneVariants, SetStopFlagReturnsTheStartPointInterrupted) {
@@ -130,7 +129,7 @@ TEST(TuneVariants, StopDuringAVariantEndsTheListAfterIt) {
       SmallBudget({ObserverKind::kLeso, ObserverKind::kGeso, ObserverKind::kHeso});
   o.stop = &stop;
   int begun = 0;
-  o.begin = [&](ObserverKind) { ++begun; };
+  o.begin = [&](ControllerVariant) { ++begun; };
   // As a SIGINT handler would, a few evaluations into the second variant.
   o.progress = [&](const TuneProgress& p) {
     if (begun == 2 && p.evaluations == 5) stop = true;
