@@ -44,9 +44,13 @@ include(GNUInstallDirs)
 # <name> SOURCES … HEADERS … [PRIVATE_HEADERS …] LINKS …). Downstream code
 # links usvtune::<name> and includes <usvtune/<folder>/<header>>; only
 # HEADERS are installed. LINKS are PUBLIC: a part's headers include those
-# of the parts it links.
+# of the parts it links. STD (default 20) is the C++ standard the part
+# requires of its users (the runtime asks only for 17).
 function(usvtune_library target)
-  cmake_parse_arguments(ARG "" "EXPORT" "SOURCES;HEADERS;PRIVATE_HEADERS;LINKS" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXPORT;STD" "SOURCES;HEADERS;PRIVATE_HEADERS;LINKS" ${ARGN})
+  if(NOT ARG_STD)
+    set(ARG_STD 20)
+  endif()
   # Without sources: a header-only (INTERFACE) library.
   if(ARG_SOURCES)
     add_library(${target} ${ARG_SOURCES} ${ARG_HEADERS} ${ARG_PRIVATE_HEADERS})
@@ -63,7 +67,7 @@ function(usvtune_library target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} ${scope} ${ARG_LINKS})
-  target_compile_features(${target} ${scope} cxx_std_20)
+  target_compile_features(${target} ${scope} cxx_std_${ARG_STD})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT})
   install(TARGETS ${target} EXPORT usvtuneTargets)
   file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
@@ -71,6 +75,7 @@ function(usvtune_library target)
 endfunction()
 
 # In dependency order: each part links only parts above it.
+add_subdirectory(runtime)
 add_subdirectory(core)
 add_subdirectory(analysis)
 add_subdirectory(optimizers)

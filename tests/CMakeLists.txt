@@ -66,6 +66,14 @@ usvtune_test(bench_config_reader_test LINKS usvtune_io_bench usvtune_io_tuning)
 usvtune_test(tune_results_writer_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(input_limits_test
   LINKS usvtune_io_bench usvtune_io_identification usvtune_io_tuning usvtune_testing)
+# runtime/: the header as firmware compiles it (C++17, -Werror,
+# -fno-exceptions, no GoogleTest, no Eigen), run as a plain program.
+add_executable(runtime_cxx17_check runtime_cxx17_check.cc)
+target_link_libraries(runtime_cxx17_check PRIVATE usvtune_runtime)
+set_target_properties(runtime_cxx17_check PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                                     CXX_EXTENSIONS OFF)
+target_compile_options(runtime_cxx17_check PRIVATE -Wall -Wextra -Werror -fno-exceptions)
+add_test(NAME runtime_cxx17_check COMMAND runtime_cxx17_check)
 # the command-line tool
 usvtune_test(analyze_cli_test CLI LINKS usvtune_io usvtune_analysis usvtune_testing)
 usvtune_test(bench_cli_test CLI LINKS usvtune_io usvtune_testing)
