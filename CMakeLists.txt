@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
-project(usvtune VERSION 0.1.0 LANGUAGES CXX)
+# C for the runtime's C API test program (tests/runtime_c_api_check.c).
+project(usvtune VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -4,3 +4,10 @@
 usvtune_library(usvtune_runtime EXPORT runtime
   HEADERS actuator_map.h adrc_controller.h adrc_law.h adrc_params.h eso_channels.h
   STD 17)
+# The C API over it (runtime/usvtune_runtime.h): an opaque handle, one
+# allocation at create, error codes, no exception across the boundary.
+usvtune_library(usvtune_runtime_c EXPORT runtime_c
+  SOURCES usvtune_runtime.cc
+  HEADERS usvtune_runtime.h
+  LINKS usvtune_runtime
+  STD 17)

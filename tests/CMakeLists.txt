@@ -41,6 +41,7 @@ usvtune_test(rk4_test LINKS usvtune_sim)
 usvtune_test(run_metrics_test LINKS usvtune_sim)
 usvtune_test(scenario_test LINKS usvtune_sim)
 usvtune_test(pid_closed_loop_test LINKS usvtune_sim)
+usvtune_test(runtime_test LINKS usvtune_sim usvtune_testing)
 # analysis, optimizers
 usvtune_test(bench_metrics_test LINKS usvtune_analysis)
 usvtune_test(cost_penalty_test LINKS usvtune_analysis)
@@ -74,6 +75,17 @@ set_target_properties(runtime_cxx17_check PROPERTIES CXX_STANDARD 17 CXX_STANDAR
                                                      CXX_EXTENSIONS OFF)
 target_compile_options(runtime_cxx17_check PRIVATE -Wall -Wextra -Werror -fno-exceptions)
 add_test(NAME runtime_cxx17_check COMMAND runtime_cxx17_check)
+# The C API from a C99 program, which runtime_c_api_test runs on cases it
+# writes from the C++ runtime.
+add_executable(runtime_c_api_check runtime_c_api_check.c)
+target_link_libraries(runtime_c_api_check PRIVATE usvtune_runtime_c m)
+set_target_properties(runtime_c_api_check PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                     C_EXTENSIONS OFF)
+target_compile_options(runtime_c_api_check PRIVATE -Wall -Wextra -Werror -pedantic)
+usvtune_test(runtime_c_api_test LINKS usvtune_runtime_c usvtune_sim usvtune_testing)
+target_compile_definitions(runtime_c_api_test PRIVATE
+  USVTUNE_C_API_CHECK="$<TARGET_FILE:runtime_c_api_check>")
+add_dependencies(runtime_c_api_test runtime_c_api_check)
 # the command-line tool
 usvtune_test(analyze_cli_test CLI LINKS usvtune_io usvtune_analysis usvtune_testing)
 usvtune_test(bench_cli_test CLI LINKS usvtune_io usvtune_testing)

@@ -30,8 +30,10 @@ void UsvtuneRecordEigenAssert(const char* what, const char* file, int line);
 
 #include "core/sim/paper_scenario.h"
 #include "core/sim/run_metrics.h"
+#include "core/sim/runtime_params.h"
 #include "core/sim/simulator.h"
 #include "io/run_log_writer.h"
+#include "runtime/adrc_controller.h"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -376,6 +378,39 @@ TEST(NoAllocationOpenLoop, CountIndependentOfHorizon) {
   std::printf("open loop, per run: %ld new, %ld delete, %ld Eigen malloc\n", long_c.news,
               long_c.deletes, long_c.eigen);
   EXPECT_EQ(short_c, long_c);
+}
+
+}  // namespace
+}  // namespace usvtune
+
+namespace usvtune {
+namespace {
+
+// The runtime controller alone (runtime/adrc_controller.h), as firmware
+// steps it, at the default capacity: constructed (allowed to allocate
+// nothing either, but outside the count), then 1,000 steps counted.
+TEST(NoAllocationRuntime, ControllerStepAllocatesNothing) {
+  for (const Config& cfg : AllConfigs()) {
+    Scenario s = PaperWithWavesAndWind(cfg.kind, cfg.form, 10.0);
+    s.controller.tau_max = Eigen::Vector3d(8.0, 8.0, 5.0);
+    const Simulator sim(s);
+    const runtime::AdrcParams<double> p =
+        AdrcRuntimeParams(s, {sim.design(0), sim.design(1), sim.design(2)});
+    runtime::AdrcController<double> controller(p);
+    double tau_sum = 0.0;
+    const Counts c = Counted([&] {
+      for (int k = 0; k < 1000; ++k) {
+        const double t = 0.01 * k;
+        const double y[3] = {0.5 * t, 10.0 + 0.1 * std::sin(t), 0.1};
+        const double r[3] = {0.5 * t, 10.0, 0.1}, rd[3] = {0.5, 0.0, 0.0}, rdd[3] = {};
+        double tau[3];
+        controller.Step(y, r, rd, rdd, tau);
+        tau_sum += tau[0] + tau[1] + tau[2];
+      }
+    });
+    EXPECT_EQ(c, Counts{}) << ObserverName(cfg.kind);
+    EXPECT_TRUE(std::isfinite(tau_sum));
+  }
 }
 
 }  // namespace

@@ -12,8 +12,8 @@ build tree in use is left alone) and, over the usvtune library targets,
 checks what each reaches through its links (transitively): no io, core,
 analysis or tuning target reaches Ceres; no core or io target reaches NLopt
 except io_tuning; the runtime (the embeddable controller, at the bottom of
-the layers) links nothing at all; estimation reaches only Eigen; no target
-links the `usvtune` executable. Exit 1 naming every broken rule."""
+the layers) links nothing at all and its C API only the runtime; estimation reaches only Eigen and the
+runtime; no target links the `usvtune` executable. Exit 1 naming every broken rule."""
 import os
 import re
 import subprocess
@@ -61,10 +61,12 @@ def main():
             errors.append(f"{lib} reaches Ceres")
         if nlopt and (p in core or (p.startswith("io") and p != "io_tuning")):
             errors.append(f"{lib} reaches NLopt")
+        if p == "runtime_c" and r - {"usvtune_runtime"}:
+            errors.append(f"{lib} links more than the runtime: {sorted(r)}")
         if p == "runtime" and r:
             errors.append(f"{lib} links something, the runtime must link nothing: {sorted(r)}")
-        if p == "estimation" and r - {"Eigen3::Eigen"}:
-            errors.append(f"{lib} links more than Eigen: {sorted(r)}")
+        if p == "estimation" and r - {"Eigen3::Eigen", "usvtune_runtime"}:
+            errors.append(f"{lib} links more than Eigen and the runtime: {sorted(r)}")
     # (The CLI tests depend on the executable to run it; they link no part of it.)
     for n in libs:
         if "usvtune" in reach(edges, n):

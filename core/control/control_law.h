@@ -3,8 +3,11 @@
 //   u0 = r̈ + Kp (r − p̂) + Kd (ṙ − v̂),   Kp = ωc²,  Kd = 2 ωc
 //   U  = (u0 − f̂) / b0
 //
-// `feedforward = false` drops r̈ and ṙ (the paper's bare PD).
+// `feedforward = false` drops r̈ and ṙ (the paper's bare PD). The arithmetic
+// is the runtime's (runtime/adrc_law.h), the one the closed loop runs.
 #pragma once
+
+#include "runtime/adrc_law.h"
 
 namespace usvtune {
 
@@ -20,10 +23,7 @@ struct ChannelLaw {
 
   double VirtualInput(double r, double rd, double rdd, double p_hat, double v_hat,
                       double f_hat) const {
-    const double ff_acc = feedforward ? rdd : 0.0;
-    const double ff_vel = feedforward ? rd : 0.0;
-    const double u0 = ff_acc + kp * (r - p_hat) + kd * (ff_vel - v_hat);
-    return (u0 - f_hat) / b0;
+    return runtime::AdrcVirtualInput(kp, kd, b0, feedforward, r, rd, rdd, p_hat, v_hat, f_hat);
   }
 };
 

@@ -6,17 +6,21 @@
 // τ_k ∈ [τ_k−1 − ṫ_max Ts, τ_k−1 + ṫ_max Ts], then the magnitude |τ_i| ≤ τ_max,i,
 // and return the virtual input of the force actually applied,
 // U_applied = J(ψ_meas) M̂⁻¹ τ_k (or M̂⁻¹ τ_k), which is what the observer is
-// fed so that it does not wind up.
+// fed so that it does not wind up. The arithmetic is the runtime's
+// (runtime/actuator_map.h), the one the ADRC loop runs; this is its Eigen
+// face for the PID loop, the analysis and the tests.
 #pragma once
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
+
+#include "runtime/actuator_map.h"
 
 namespace usvtune {
 
-enum class InputMapping { kRotated, kDiagonal };
+using runtime::InputMapping;
 
 // Either limit may be absent. Rates are per second; the mapper turns them
 // into a step per controller period.
@@ -30,19 +34,33 @@ struct MappedInput {
   Eigen::Vector3d u_applied;  // its virtual input, earth-frame channel units
 };
 
+// The runtime's map for a mapping, nominal masses and limits: an absent
+// limit is +∞ on every channel (a clamp that never binds).
+inline runtime::ActuatorMap<double> MakeActuatorMap(InputMapping mapping,
+                                                    const Eigen::Vector3d& nominal_mass,
+                                                    const ActuatorLimits& limits, double Ts) {
+  runtime::ActuatorMap<double> m;
+  m.mapping = mapping;
+  m.saturate = limits.tau_max.has_value();
+  m.rate_limited = limits.tau_rate_max.has_value();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    m.mass[i] = nominal_mass[i];
+    m.tau_max[i] = m.saturate ? (*limits.tau_max)[i] : inf;
+    m.tau_step[i] = m.rate_limited ? (*limits.tau_rate_max)[i] * Ts : inf;
+  }
+  return m;
+}
+
 class InputMapper {
  public:
   // Ts: the controller period over which the rate limit allows one step.
   InputMapper(InputMapping mapping, const Eigen::Vector3d& nominal_mass,
               const ActuatorLimits& limits = {}, double Ts = 0.0)
-      : mapping_(mapping),
-        mass_(nominal_mass),
-        saturate_(limits.tau_max.has_value()),
-        rate_limited_(limits.tau_rate_max.has_value()),
-        tau_max_(limits.tau_max.value_or(Eigen::Vector3d::Zero())),
-        tau_step_(limits.tau_rate_max.value_or(Eigen::Vector3d::Zero()) * Ts) {}
+      : map_(MakeActuatorMap(mapping, nominal_mass, limits, Ts)) {}
 
-  bool limited() const { return saturate_ || rate_limited_; }
+  bool limited() const { return map_.saturate || map_.rate_limited; }
+  const runtime::ActuatorMap<double>& map() const { return map_; }
 
   // tau_prev: the force applied in the previous period (zero before the
   // first, SPEC §10's τ_−1 = 0); only the rate limit reads it.
@@ -55,38 +73,12 @@ class InputMapper {
   MappedInput Map(const Eigen::Vector3d& u, double c, double s,
                   const Eigen::Vector3d& tau_prev = Eigen::Vector3d::Zero()) const {
     MappedInput out;
-    if (mapping_ == InputMapping::kRotated) {
-      out.tau_b =
-          mass_.cwiseProduct(Eigen::Vector3d(c * u[0] + s * u[1], -s * u[0] + c * u[1], u[2]));
-    } else {
-      out.tau_b = mass_.cwiseProduct(u);
-    }
-    out.u_applied = u;
-    if (!limited()) return out;
-    bool clipped = false;
-    for (int i = 0; i < 3; ++i) {
-      double applied = out.tau_b[i];
-      if (rate_limited_)
-        applied = std::clamp(applied, tau_prev[i] - tau_step_[i], tau_prev[i] + tau_step_[i]);
-      if (saturate_) applied = std::clamp(applied, -tau_max_[i], tau_max_[i]);
-      clipped |= applied != out.tau_b[i];
-      out.tau_b[i] = applied;
-    }
-    if (clipped) {
-      const Eigen::Vector3d a = out.tau_b.cwiseQuotient(mass_);
-      out.u_applied = mapping_ == InputMapping::kRotated
-                          ? Eigen::Vector3d(c * a[0] - s * a[1], s * a[0] + c * a[1], a[2])
-                          : a;
-    }
+    map_.Map(u.data(), c, s, tau_prev.data(), out.tau_b.data(), out.u_applied.data());
     return out;
   }
 
  private:
-  InputMapping mapping_;
-  Eigen::Vector3d mass_;
-  bool saturate_, rate_limited_;
-  Eigen::Vector3d tau_max_;
-  Eigen::Vector3d tau_step_;  // ṫ_max Ts
+  runtime::ActuatorMap<double> map_;
 };
 
 }  // namespace usvtune

@@ -26,10 +26,9 @@ Simulator::Simulator(const Scenario& scenario) : s_(scenario) {
           ChannelPid(s_.controller.pid.ChannelGains(i), s_.sim.Ts, s_.controller.feedforward);
   if (s_.controller.type != ControllerOptions::Type::kAdrc) return;
   const AdrcOptions& o = s_.controller.adrc;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 3; ++i)
     designs_[i] = DesignDiscreteEso<double>(o.ChannelSpec(i), o.omega0[i], s_.sim.Ts, o.form);
-    laws_[i] = ChannelLaw::FromBandwidth(o.omegac[i], o.b0, s_.controller.feedforward);
-  }
+  params_ = AdrcRuntimeParams(s_, designs_);
   n_ = static_cast<int>(designs_[0].Ad.rows());
 }
 

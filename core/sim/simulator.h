@@ -28,7 +28,9 @@
 #include "core/model/reference.h"
 #include "core/model/vessel_model.h"
 #include "core/sim/plant_stepper.h"
+#include "core/sim/runtime_params.h"
 #include "core/sim/scenario.h"
+#include "runtime/adrc_controller.h"
 
 namespace usvtune {
 
@@ -130,8 +132,8 @@ class Simulator {
   Scenario s_;
   DisturbanceSum disturbance_;
   std::array<DiscreteEso<double>, 3> designs_;
-  std::array<ChannelLaw, 3> laws_;
-  std::array<ChannelPid, 3> pids_;  // at their k = 0 state; each run copies them
+  runtime::AdrcParams<double> params_;  // SPEC §14's parameters of the designs
+  std::array<ChannelPid, 3> pids_;      // at their k = 0 state; each run copies them
   int n_ = 0;
 };
 
@@ -170,18 +172,18 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
   const AdrcOptions& o = s_.controller.adrc;
   const double Ts = s_.sim.Ts;
   const long K = s_.sim.steps();
-  const bool integral = IsIntegralVariant(o.observer);
   const Reference reference(s_.reference);
-  const Eigen::Vector3d mass(s_.nominal.m11, s_.nominal.m22, s_.nominal.m33);
-  const InputMapper mapper(s_.controller.mapping, mass, s_.controller.Limits(), Ts);
   const bool noisy = s_.noise.enabled();
+  const bool rotated = s_.controller.mapping == InputMapping::kRotated;
   Rng rng(s_.noise.seed);
 
-  EsoBank<N> eso(designs_, PositionIndex(o.observer));
+  // Steps 2, 3 and 5 are the embeddable controller's (runtime/adrc_controller.h),
+  // sized for N states: what is tuned here is what is deployed. It runs the
+  // time update of period k at the start of period k + 1.
+  runtime::AdrcController<double, N> controller(params_);
   PlantStepper plant(s_.plant, disturbance_, Ts, s_.sim.substeps);
   StepSample smp;
   smp.x = s_.sim.initial_state;
-  Eigen::Vector3d y_prev = Eigen::Vector3d::Zero(), y_int = Eigen::Vector3d::Zero();
   RunStatus status;
   for (long k = 0; k <= K; ++k) {
     const double t = static_cast<double>(k) * Ts;
@@ -189,33 +191,22 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     smp.t = t;
     // 1. Measure.
     smp.y = Measure(smp.x, noisy, rng);
-    if (integral && k > 0) y_int += 0.5 * Ts * (smp.y + y_prev);  // trapezoid, equations.md §8
-    const Eigen::Vector3d& y_obs = integral ? y_int : smp.y;
-    // 2. Measurement update.
-    if (k == 0) {
-      eso.Reset(smp.y);
-    } else if (eso.is_current()) {
-      eso.Correct(y_obs);
-    }
-    // 3. Control law and mapping.
+    // 2.–3. Measurement update, control law, mapping and limits.
     smp.ref = reference.Evaluate(t);
-    Eigen::Vector3d u;
-    for (int i = 0; i < 3; ++i) {
-      smp.p_hat[i] = eso.position(i);
-      smp.v_hat[i] = eso.velocity(i);
-      smp.f_hat[i] = eso.disturbance(i);
-      u[i] = laws_[i].VirtualInput(smp.ref.r[i], smp.ref.rd[i], smp.ref.rdd[i], smp.p_hat[i],
-                                   smp.v_hat[i], smp.f_hat[i]);
-    }
     // Noise-free, ψ_meas is ψ, whose sin/cos the plant step carried over.
-    double cos_psi, sin_psi;
-    // smp.tau_b still holds τ_k−1 (zero at k = 0), what the rate limit
-    // steps from (equations.md §14).
-    const MappedInput in = plant.CarriedHeading(t, smp.y[2], &cos_psi, &sin_psi)
-                               ? mapper.Map(u, cos_psi, sin_psi, smp.tau_b)
-                               : mapper.Map(u, smp.y[2], smp.tau_b);
-    smp.tau_b = in.tau_b;
-    smp.u_applied = in.u_applied;
+    double cos_psi = 1.0, sin_psi = 0.0;
+    if (rotated && !plant.CarriedHeading(t, smp.y[2], &cos_psi, &sin_psi)) {
+      cos_psi = std::cos(smp.y[2]);
+      sin_psi = std::sin(smp.y[2]);
+    }
+    controller.StepWithHeading(smp.y.data(), smp.ref.r.data(), smp.ref.rd.data(),
+                               smp.ref.rdd.data(), cos_psi, sin_psi, smp.tau_b.data());
+    for (int i = 0; i < 3; ++i) {
+      smp.p_hat[i] = controller.position(i);
+      smp.v_hat[i] = controller.velocity(i);
+      smp.f_hat[i] = controller.disturbance(i);
+      smp.u_applied[i] = controller.applied_virtual_input(i);
+    }
     using SinkType = std::remove_cvref_t<Sink>;
     if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
       smp.tau_w = Disturbance(t, smp.x);
@@ -230,11 +221,8 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
       return status;
     }
     if (k == K) break;
-    // 4. Plant over [t_k, t_k+1).
+    // 4. Plant over [t_k, t_k+1); 5. is the controller's next Step.
     smp.x = plant.Step(t, smp.x, smp.tau_b);
-    // 5. Time update.
-    eso.Advance(smp.u_applied, y_obs);
-    y_prev = smp.y;
   }
   return status;
 }
