@@ -44,6 +44,33 @@ BENCHMARK_CAPTURE(BM_Steps, NLESO, ObserverKind::kNleso);
 BENCHMARK_CAPTURE(BM_Steps, NGESO, ObserverKind::kNgeso);
 BENCHMARK_CAPTURE(BM_Steps, NHESO, ObserverKind::kNheso);
 
+// The same with a configs/tune_robust.json-like disturbance: 50-component
+// JONSWAP waves and a bias instead of eq. (36), and noise. Each Run
+// constructs its Simulator, as a cost evaluation does, so the disturbance
+// table's lookup is paid per run.
+void BM_StepsWaves(benchmark::State& state, ObserverKind kind) {
+  Scenario sc = PaperScenario(kind);
+  sc.sim.T = 10.0;
+  sc.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
+  WaveOptions w;
+  w.direction_rad = 0.5;
+  sc.disturbances = {w, BiasDisturbance{{1.0, 1.0, 0.5}}};
+  sc.noise.std = {0.01, 0.01, 0.002};
+  long steps = 0;
+  for (auto _ : state) {
+    const Simulator sim(sc);
+    ChecksumSink sink;
+    const RunStatus st = sim.Run(sink);
+    benchmark::DoNotOptimize(sink.sum);
+    if (!st.stable) state.SkipWithError("run went unstable");
+    steps += st.samples;
+  }
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_StepsWaves, HESO, ObserverKind::kHeso);
+BENCHMARK_CAPTURE(BM_StepsWaves, NHESO, ObserverKind::kNheso);
+
 // One whole configs/paper.json run with the summary metrics, design included.
 void BM_PaperRun(benchmark::State& state) {
   const Scenario sc = PaperScenario(ObserverKind::kHeso);

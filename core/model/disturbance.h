@@ -61,6 +61,28 @@ class DisturbanceSum {
   // calling sin/cos.
   Eigen::Vector3d Evaluate(double t, double cos_psi, double sin_psi, const Eigen::Vector3d& nu_b,
                            const Phasors* phasors) const {
+    Eigen::Vector3d tau = TimeForce(t, phasors);
+    for (const WindOptions& w : winds_) tau += WindForce(w, cos_psi, sin_psi, nu_b);
+    for (const WaveTrain& w : waves_) tau += w.Force(t, cos_psi, sin_psi);
+    return tau;
+  }
+
+  // Same, with what depends on t alone read from one stage of a
+  // DisturbanceTable: the time-only force stage[0..2], then the elevation
+  // of wave train w in stage[3 + w]. The same sums in the same order as
+  // Evaluate, so the same bits.
+  Eigen::Vector3d EvaluateTabulated(const double* stage, double cos_psi, double sin_psi,
+                                    const Eigen::Vector3d& nu_b) const {
+    Eigen::Vector3d tau(stage[0], stage[1], stage[2]);
+    for (const WindOptions& w : winds_) tau += WindForce(w, cos_psi, sin_psi, nu_b);
+    for (std::size_t j = 0; j < waves_.size(); ++j)
+      tau += waves_[j].ForceFromElevation(stage[3 + j], cos_psi, sin_psi);
+    return tau;
+  }
+
+  // The part of τ_w that depends on t alone (bias, polynomial, sinusoids),
+  // the sinusoids from `phasors` when not null (see Evaluate).
+  Eigen::Vector3d TimeForce(double t, const Phasors* phasors) const {
     Eigen::Vector3d tau = poly_d0_ + t * (poly_d1_ + t * poly_d2_);
     // A sin(ωt + φ) = (A cos φ) sin ωt + (A sin φ) cos ωt: one sin/cos
     // pair per distinct frequency, however many DOFs and terms share it.
@@ -76,10 +98,16 @@ class DisturbanceSum {
       }
       tau += sn * grp.sin_coeff + cs * grp.cos_coeff;
     }
-    for (const WindOptions& w : winds_) tau += WindForce(w, cos_psi, sin_psi, nu_b);
-    for (const WaveTrain& w : waves_) tau += w.Force(t, cos_psi, sin_psi);
     return tau;
   }
+
+  // Whether anything depends on time (what a DisturbanceTable would hold
+  // beyond a constant).
+  bool time_dependent() const {
+    return !sines_.empty() || !waves_.empty() || !poly_d1_.isZero(0.0) || !poly_d2_.isZero(0.0);
+  }
+  int wave_count() const { return static_cast<int>(waves_.size()); }
+  const WaveTrain& wave(int j) const { return waves_[j]; }
 
   // Whether Phasors can hold every group.
   bool phasable() const { return sines_.size() <= kMaxPhasedGroups; }

@@ -16,7 +16,10 @@ double JonswapShape(double omega, double omega_p, double gamma) {
   return std::pow(omega, -5) * std::exp(-1.25 * w4) * std::pow(gamma, peak);
 }
 
-WaveTrain::WaveTrain(const WaveOptions& options) : options_(options) {
+WaveTrain::WaveTrain(const WaveOptions& options)
+    : options_(options),
+      cos_dir_(std::cos(options.direction_rad)),
+      sin_dir_(std::sin(options.direction_rad)) {
   const double omega_p = 2.0 * std::numbers::pi / options.tp_s;
 
   // α such that 4 √m0 = H_s, m0 = ∫ S dω. The spectrum is negligible
@@ -57,16 +60,6 @@ double WaveTrain::Elevation(double t) const {
 
 Eigen::Vector3d WaveTrain::Force(double t, double psi) const {
   return Force(t, std::cos(psi), std::sin(psi));
-}
-
-Eigen::Vector3d WaveTrain::Force(double t, double cos_psi, double sin_psi) const {
-  const double zeta = Elevation(t);
-  const double cb = std::cos(options_.direction_rad), sb = std::sin(options_.direction_rad);
-  // β_r = β_wave − ψ
-  const double c_r = cb * cos_psi + sb * sin_psi;
-  const double s_r = sb * cos_psi - cb * sin_psi;
-  return {zeta * options_.gain[0] * c_r, zeta * options_.gain[1] * s_r,
-          zeta * options_.gain[2] * (2.0 * s_r * c_r)};
 }
 
 }  // namespace usvtune

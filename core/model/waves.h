@@ -34,7 +34,18 @@ class WaveTrain {
   double Elevation(double t) const;
   Eigen::Vector3d Force(double t, double psi) const;
   // Same, with the heading given as cos ψ, sin ψ.
-  Eigen::Vector3d Force(double t, double cos_psi, double sin_psi) const;
+  Eigen::Vector3d Force(double t, double cos_psi, double sin_psi) const {
+    return ForceFromElevation(Elevation(t), cos_psi, sin_psi);
+  }
+  // The force of elevation ζ at heading ψ: the only state-dependent factor,
+  // so a tabulated ζ(t) (core/model/disturbance_table.h) gives the same force.
+  Eigen::Vector3d ForceFromElevation(double zeta, double cos_psi, double sin_psi) const {
+    // β_r = β_wave − ψ
+    const double c_r = cos_dir_ * cos_psi + sin_dir_ * sin_psi;
+    const double s_r = sin_dir_ * cos_psi - cos_dir_ * sin_psi;
+    return {zeta * options_.gain[0] * c_r, zeta * options_.gain[1] * s_r,
+            zeta * options_.gain[2] * (2.0 * s_r * c_r)};
+  }
 
   const std::vector<double>& omegas() const { return omega_; }
   const std::vector<double>& amplitudes() const { return amplitude_; }
@@ -43,6 +54,7 @@ class WaveTrain {
  private:
   WaveOptions options_;
   double alpha_ = 0.0;
+  double cos_dir_ = 1.0, sin_dir_ = 0.0;  // of β_wave
   std::vector<double> omega_, amplitude_, phase_;
 };
 

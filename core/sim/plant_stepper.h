@@ -16,15 +16,24 @@
 // or two, they are recomputed exactly every kRefreshSteps steps, so the
 // drift stays within ~1e-14.
 //
+// Given a DisturbanceTable of the same grid (core/model/disturbance_table.h),
+// a step reads ζ(t) and the time-only force at its stage times from it
+// instead of summing them (equations.md §9.1, "Disturbance table"): the
+// table holds the values this class would compute, so the bits are the same.
+// Steps must then come in period order k = 0, 1, … at t = k Ts, as the
+// simulator's loops make them; any other call leaves the table for the
+// direct evaluation for the rest of the run.
+//
 // One PlantStepper serves one run: it lives on the stack of the run loop,
-// holds references to the hull and the disturbance (which must outlive it),
-// and allocates nothing and makes no virtual call.
+// holds references to the hull, the disturbance and the table (which must
+// outlive it), and allocates nothing and makes no virtual call.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
 
 #include "core/model/disturbance.h"
+#include "core/model/disturbance_table.h"
 #include "core/model/rk4.h"
 #include "core/model/vessel_model.h"
 
@@ -35,9 +44,14 @@ class PlantStepper {
   using State6 = Eigen::Matrix<double, 6, 1>;
 
   // h = Ts / substeps; substeps ≥ 1 (the scenario checks it).
-  PlantStepper(const HullParams& plant, const DisturbanceSum& disturbance, double Ts, int substeps)
+  // `table`, when not null, must be disturbance's table; one of another
+  // grid is ignored.
+  PlantStepper(const HullParams& plant, const DisturbanceSum& disturbance, double Ts, int substeps,
+               const DisturbanceTable* table = nullptr)
       : plant_(plant),
         disturbance_(disturbance),
+        table_(table && table->Ts() == Ts && table->substeps() == substeps ? table : nullptr),
+        Ts_(Ts),
         h_(Ts / substeps),
         substeps_(substeps),
         phased_(disturbance.phasable()) {
@@ -47,12 +61,22 @@ class PlantStepper {
   // x(t + Ts) from x(t) under τ_b held over [t, t + Ts).
   State6 Step(double t, const State6& x, const Eigen::Vector3d& tau_b) {
     State6 out = x;
+    const bool tabulated =
+        table_ && period_ < table_->periods() && t == static_cast<double>(period_) * Ts_;
+    if (table_ && !tabulated) {
+      // Out of order: the direct evaluation from here on, its phasors
+      // recomputed exactly at the next substep.
+      table_ = nullptr;
+      age_ = kRefreshSteps;
+    }
+    const long first_substep = period_ * substeps_;
+    ++period_;
     for (int i = 0; i < substeps_; ++i) {
       const double t0 = t + i * h_;
       const double psi0 = out[2];
       const bool reuse = CarriedAt(t0, psi0);
       if (!reuse) age_ = 0;
-      if (phased_) {
+      if (phased_ && !tabulated) {
         // The stage phasors at t0, t0 + h/2, t0 + h: the first is where the
         // previous step ended, or exact.
         if (reuse) {
@@ -74,7 +98,9 @@ class PlantStepper {
         const int stage = kStageOfCall[call++ & 3];
         const Eigen::Vector3d nu = xs.tail<3>();
         const Eigen::Vector3d tw =
-            disturbance_.Evaluate(ts, cs, sn, nu, phased_ ? &stage_[stage] : nullptr);
+            tabulated ? disturbance_.EvaluateTabulated(table_->Stage(first_substep + i, stage), cs,
+                                                       sn, nu)
+                      : disturbance_.Evaluate(ts, cs, sn, nu, phased_ ? &stage_[stage] : nullptr);
         return VesselDerivative<double>(plant_, cs, sn, nu, tau_b + tw);
       };
       out = Rk4Step(f, t0, out, h_);
@@ -97,7 +123,8 @@ class PlantStepper {
   }
 
  private:
-  static constexpr int kRefreshSteps = 32;
+  // The table reproduces this refresh sequence.
+  static constexpr int kRefreshSteps = DisturbanceTable::kRefreshSteps;
 
   // Whether the values carried from the last step hold at (t, ψ). k Ts and
   // (k−1) Ts + Ts may differ in the last bit; phasors 1 ulp of t apart are
@@ -127,6 +154,9 @@ class PlantStepper {
 
   const HullParams& plant_;
   const DisturbanceSum& disturbance_;
+  const DisturbanceTable* table_;
+  long period_ = 0;  // of the next Step, in the table's order
+  double Ts_;
   double h_;
   int substeps_;
   bool phased_;

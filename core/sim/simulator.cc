@@ -16,10 +16,16 @@ const char* RunFailureName(RunFailure f) {
   return "?";
 }
 
-Simulator::Simulator(const Scenario& scenario) : s_(scenario) {
+Simulator::Simulator(const Scenario& scenario, DisturbancePath path) : s_(scenario) {
   std::string error;
   if (!s_.IsValid(&error)) throw std::invalid_argument(error);
-  disturbance_ = DisturbanceSum(s_.disturbances);
+  if (path == DisturbancePath::kTabulated) {
+    SharedDisturbance shared = SharedDisturbanceFor(s_);
+    disturbance_ = std::move(shared.sum);
+    table_ = std::move(shared.table);
+  } else {
+    disturbance_ = std::make_shared<const DisturbanceSum>(s_.disturbances);
+  }
   if (s_.controller.type == ControllerOptions::Type::kPid)
     for (int i = 0; i < 3; ++i)
       pids_[i] =

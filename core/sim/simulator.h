@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
@@ -27,6 +28,7 @@
 #include "core/model/random.h"
 #include "core/model/reference.h"
 #include "core/model/vessel_model.h"
+#include "core/sim/disturbance_table_cache.h"
 #include "core/sim/plant_stepper.h"
 #include "core/sim/scenario.h"
 
@@ -85,8 +87,11 @@ concept WantsTrueDisturbance = requires {
 class Simulator {
  public:
   // Validates (throws std::invalid_argument naming the field) and designs
-  // the discrete observers once.
-  explicit Simulator(const Scenario& scenario);
+  // the discrete observers once. The disturbance's state-independent part
+  // comes from the process's shared table (core/sim/disturbance_table_cache.h)
+  // unless `path` is kDirect; both give the same result. The compiled
+  // disturbance is shared the same way (kDirect: compiled for this one).
+  explicit Simulator(const Scenario& scenario, DisturbancePath path = DisturbancePath::kTabulated);
 
   const Scenario& scenario() const { return s_; }
   const DiscreteEso<double>& design(int channel) const { return designs_[channel]; }
@@ -97,7 +102,7 @@ class Simulator {
 
   // τ_w(t, x) as the plant sees it (equations.md §3.1), evaluated directly.
   Eigen::Vector3d Disturbance(double t, const State6& x) const {
-    return disturbance_.Evaluate(t, x[2], x.tail<3>());
+    return disturbance_->Evaluate(t, x[2], x.tail<3>());
   }
 
  private:
@@ -128,7 +133,8 @@ class Simulator {
   RunFailure Check(const StepSample& s) const;
 
   Scenario s_;
-  DisturbanceSum disturbance_;
+  std::shared_ptr<const DisturbanceSum> disturbance_;  // never null
+  std::shared_ptr<const DisturbanceTable> table_;      // null: direct evaluation
   std::array<DiscreteEso<double>, 3> designs_;
   std::array<ChannelLaw, 3> laws_;
   std::array<ChannelPid, 3> pids_;  // at their k = 0 state; each run copies them
@@ -178,7 +184,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
   Rng rng(s_.noise.seed);
 
   EsoBank<N> eso(designs_, PositionIndex(o.observer));
-  PlantStepper plant(s_.plant, disturbance_, Ts, s_.sim.substeps);
+  PlantStepper plant(s_.plant, *disturbance_, Ts, s_.sim.substeps, table_.get());
   StepSample smp;
   smp.x = s_.sim.initial_state;
   Eigen::Vector3d y_prev = Eigen::Vector3d::Zero(), y_int = Eigen::Vector3d::Zero();
@@ -252,7 +258,7 @@ RunStatus Simulator::RunPid(Sink& sink) const {
   const bool noisy = s_.noise.enabled();
   Rng rng(s_.noise.seed);
   std::array<ChannelPid, 3> pid = pids_;
-  PlantStepper plant(s_.plant, disturbance_, Ts, s_.sim.substeps);
+  PlantStepper plant(s_.plant, *disturbance_, Ts, s_.sim.substeps, table_.get());
   StepSample smp;
   smp.x = s_.sim.initial_state;
   RunStatus status;
@@ -308,7 +314,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
   StepSample smp;
   smp.x = s_.sim.initial_state;
   RunStatus status;
-  PlantStepper plant(s_.plant, disturbance_, Ts, s_.sim.substeps);
+  PlantStepper plant(s_.plant, *disturbance_, Ts, s_.sim.substeps, table_.get());
   for (long k = 0; k <= K; ++k) {
     const double t = static_cast<double>(k) * Ts;
     smp.k = k;

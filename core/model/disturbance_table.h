@@ -1,0 +1,54 @@
+// The state-independent part of τ_w tabulated once per scenario at the RK4
+// stage times (equations.md §3.1 and §9.1, "Disturbance table").
+//
+// Per RK4 substep j (period k = j / substeps, substep i = j mod substeps,
+// t0 = k Ts + i h) the table holds, at the three stage times t0, t0 + h/2,
+// t0 + h, the time-only force (bias, polynomial and sinusoids summed as
+// DisturbanceSum::TimeForce does, from the same carried phasors the direct
+// step uses) and the elevation ζ of every wave train. The heading- and
+// velocity-dependent factors (wind, the wave's heading projection) stay
+// per-stage products, so a tabulated step gives the same bits as a direct
+// one. The table is immutable once built and shared read-only by every
+// simulator and thread of a campaign.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "core/model/disturbance.h"
+
+namespace usvtune {
+
+class DisturbanceTable {
+ public:
+  // The doubles of one stage: the time-only force, then one ζ per wave train.
+  static int Stride(const DisturbanceSum& sum) { return 3 + sum.wave_count(); }
+  // The bytes a table of `periods` periods of `substeps` substeps needs.
+  static std::size_t Bytes(const DisturbanceSum& sum, int substeps, long periods);
+
+  // Tabulates `sum` for periods k = 0 … periods − 1 of Ts, each of
+  // `substeps` RK4 substeps (substeps ≥ 1, periods ≥ 0).
+  DisturbanceTable(const DisturbanceSum& sum, double Ts, int substeps, long periods);
+
+  // Stage s ∈ {0: t0, 1: t0 + h/2, 2: t0 + h} of substep j.
+  const double* Stage(long j, int s) const {
+    return data_.data() + (static_cast<std::size_t>(j) * 3 + s) * stride_;
+  }
+  double Ts() const { return Ts_; }
+  int substeps() const { return substeps_; }
+  long periods() const { return periods_; }
+  std::size_t bytes() const { return data_.size() * sizeof(double); }
+
+  // Kept equal to PlantStepper's: the phasors are recomputed exactly every
+  // this many carried steps, and the table reproduces that sequence.
+  static constexpr int kRefreshSteps = 32;
+
+ private:
+  double Ts_;
+  int substeps_;
+  long periods_;
+  int stride_;
+  std::vector<double> data_;
+};
+
+}  // namespace usvtune

@@ -1,0 +1,133 @@
+#include "core/sim/disturbance_table_cache.h"
+
+#include <bit>
+#include <cstdint>
+#include <list>
+#include <mutex>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace usvtune {
+namespace {
+
+using Key = std::vector<std::uint64_t>;
+
+void Put(Key* key, double v) { key->push_back(std::bit_cast<std::uint64_t>(v)); }
+void Put(Key* key, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) Put(key, v[i]);
+}
+
+// Every bit the table depends on, each term tagged by its alternative.
+Key TableKey(const Scenario& s) {
+  Key key;
+  Put(&key, s.sim.Ts);
+  key.push_back(static_cast<std::uint64_t>(s.sim.substeps));
+  key.push_back(static_cast<std::uint64_t>(s.sim.steps()));
+  for (const DisturbanceTerm& term : s.disturbances) {
+    key.push_back(term.index());
+    std::visit(
+        [&key](const auto& d) {
+          using T = std::decay_t<decltype(d)>;
+          if constexpr (std::is_same_v<T, BiasDisturbance>) {
+            Put(&key, d.value);
+          } else if constexpr (std::is_same_v<T, SinusoidDisturbance>) {
+            Put(&key, d.amplitude);
+            Put(&key, d.omega);
+            Put(&key, d.phase);
+          } else if constexpr (std::is_same_v<T, PolynomialDisturbance>) {
+            Put(&key, d.d0);
+            Put(&key, d.d1);
+            Put(&key, d.d2);
+          } else if constexpr (std::is_same_v<T, WindOptions>) {
+            // Wind is state-dependent and not tabulated, but its fields
+            // stay in the key so that the key is the whole disturbance.
+            for (double v : {d.speed_m_s, d.direction_rad, d.rho_air, d.cx, d.cy, d.cn, d.length_m,
+                             d.frontal_area_m2, d.lateral_area_m2})
+              Put(&key, v);
+          } else {
+            static_assert(std::is_same_v<T, WaveOptions>);
+            for (double v : {d.hs_m, d.tp_s, d.gamma, d.direction_rad}) Put(&key, v);
+            Put(&key, d.gain);
+            key.push_back(static_cast<std::uint64_t>(d.components));
+            key.push_back(d.seed);
+          }
+        },
+        term);
+  }
+  return key;
+}
+
+struct Entry {
+  Key key;
+  SharedDisturbance value;
+  std::size_t bytes;
+};
+
+struct Cache {
+  std::mutex mutex;
+  std::list<Entry> entries;  // most recently used first
+  std::size_t bytes = 0;
+};
+
+Cache& TheCache() {
+  static Cache cache;
+  return cache;
+}
+
+// The entry of `key`, moved to the front; null if absent. Under the lock.
+const SharedDisturbance* Find(Cache& cache, const Key& key) {
+  for (auto it = cache.entries.begin(); it != cache.entries.end(); ++it) {
+    if (it->key != key) continue;
+    cache.entries.splice(cache.entries.begin(), cache.entries, it);
+    return &cache.entries.front().value;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+SharedDisturbance SharedDisturbanceFor(const Scenario& scenario) {
+  Key key = TableKey(scenario);
+  Cache& cache = TheCache();
+  {
+    const std::lock_guard<std::mutex> lock(cache.mutex);
+    if (const SharedDisturbance* found = Find(cache, key)) return *found;
+  }
+  // Built outside the lock, so that a Monte Carlo campaign's threads (one
+  // disturbance seed per run) build theirs in parallel. Two threads that
+  // race for the same key build equal values; the first inserted is kept.
+  SharedDisturbance built;
+  auto sum = std::make_shared<const DisturbanceSum>(scenario.disturbances);
+  const long periods = scenario.sim.steps();
+  if (sum->time_dependent() &&
+      DisturbanceTable::Bytes(*sum, scenario.sim.substeps, periods) <= kMaxDisturbanceTableBytes)
+    built.table = std::make_shared<const DisturbanceTable>(*sum, scenario.sim.Ts,
+                                                           scenario.sim.substeps, periods);
+  built.sum = std::move(sum);
+  const std::size_t bytes = built.table ? built.table->bytes() : 0;
+  const std::lock_guard<std::mutex> lock(cache.mutex);
+  if (const SharedDisturbance* found = Find(cache, key)) return *found;
+  cache.entries.push_front({std::move(key), built, bytes});
+  cache.bytes += bytes;
+  while (cache.bytes > kDisturbanceCacheBytes && cache.entries.size() > 1) {
+    cache.bytes -= cache.entries.back().bytes;
+    cache.entries.pop_back();
+  }
+  // Without tables, entries are small; still keep their number bounded.
+  while (cache.entries.size() > kMaxDisturbanceCacheEntries) {
+    cache.bytes -= cache.entries.back().bytes;
+    cache.entries.pop_back();
+  }
+  return built;
+}
+
+void ClearDisturbanceTableCache() {
+  Cache& cache = TheCache();
+  const std::lock_guard<std::mutex> lock(cache.mutex);
+  cache.entries.clear();
+  cache.bytes = 0;
+}
+
+}  // namespace usvtune
