@@ -455,6 +455,54 @@ class PlotBenchTest(unittest.TestCase):
                          [("LESO",), ("HESO[1,2]",), ("HESO", "NHESO")])
 
 
+class DecimationTest(unittest.TestCase):
+    def test_decimated_curve_is_within_one_pixel_of_the_full_one(self):
+        # Both curves drawn without antialiasing into the same panel at the
+        # script's DPI: every pixel one of them sets must lie within one
+        # pixel (8-neighbourhood) of a pixel the other sets.
+        sys.path.insert(0, os.path.dirname(os.path.abspath(SCRIPT)))
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import plot_bench
+        rng = np.random.default_rng(5)
+        t = np.linspace(0, 100, 10001)
+        cases = {
+            "noise band": np.sin(0.3 * t) + 0.2 * rng.standard_normal(len(t)),
+            "spikes": np.where(np.arange(len(t)) % 997 == 0, 3.0, 0.01 * np.sin(40 * t)),
+            "chirp": np.sin(0.02 * t * t),
+        }
+
+        def draw(ax_rect, width_in, series):
+            fig = plt.figure(figsize=(width_in, 3), dpi=plot_bench.DPI)
+            ax = fig.add_axes(ax_rect)
+            ax.set_axis_off()
+            ax.set_xlim(t[0], t[-1])
+            ax.set_ylim(-4, 4)
+            buckets = plot_bench.panel_buckets(ax)
+            ax.plot(*series(ax, buckets), color="black", linewidth=1.0, antialiased=False)
+            fig.canvas.draw()
+            img = np.asarray(fig.canvas.buffer_rgba())[:, :, 0] < 128
+            plt.close(fig)
+            return img, buckets
+
+        def near(a, b):
+            grown = b.copy()
+            for dy in (-1, 0, 1):
+                for dx in (-1, 0, 1):
+                    grown |= np.roll(np.roll(b, dy, axis=0), dx, axis=1)
+            return np.all(grown[a])
+
+        for width_in, rect in ((16, [0.05, 0.1, 0.9, 0.8]), (5, [0.1, 0.1, 0.3, 0.8])):
+            for name, v in cases.items():
+                full, _ = draw(rect, width_in, lambda ax, b: (t, v))
+                dec, buckets = draw(rect, width_in,
+                                    lambda ax, b: plot_bench.minmax_downsample(t, v, b))
+                self.assertLess(buckets, len(t), name)  # it does decimate
+                self.assertTrue(near(full, dec), f"{name}, {width_in} in: full not covered")
+                self.assertTrue(near(dec, full), f"{name}, {width_in} in: extra pixels")
+
+
 class FigureContentTest(unittest.TestCase):
     """What the figures draw, checked on the matplotlib objects."""
 

@@ -85,8 +85,10 @@ TRUE_F_ON_TOP_STYLE = dict(color="black", linestyle="-", linewidth=1.1, zorder=6
 STEADY_SHADE = dict(color="0.90", zorder=0, linewidth=0)
 
 DPI = 150
-# Samples per plotted series. A panel is < 1000 px wide, so 1500 min/max
-# pairs keep every peak and the width of a noise band.
+# Samples per plotted series when the panel is not known. A panel's series
+# gets two min/max buckets per pixel column of the panel (panel_buckets):
+# what a 150-dpi PNG can show of a 10,000-sample log, peaks and the width
+# of a noise band included (tests/plot_bench_test.py draws both).
 MAX_BUCKETS = 1500
 
 
@@ -350,6 +352,16 @@ def minmax_downsample(t, v, buckets=MAX_BUCKETS):
     idx = np.minimum(idx, n - 1)
     idx = np.unique(np.append(idx, n - 1))
     return t[idx], v[idx]
+
+
+def panel_buckets(ax):
+    """Two min/max buckets per pixel column of the panel `ax` at DPI: each
+    bucket is then at most half a column, so every column holds the
+    extremes of its own samples and the decimated line covers, to within
+    one pixel, what the full one draws."""
+    fig = ax.figure
+    px = ax.get_position().width * fig.get_figwidth() * DPI
+    return max(16, 2 * int(math.ceil(px)))
 
 
 def path_points(east, north, n_max=3000):
@@ -621,14 +633,15 @@ def figure_positions(plt, s, styles):
         lim = run_limits(s, lambda r: value(r["log"]))
         for v, run in s["runs"].items():
             log, st = run["log"], styles.line(v)
-            (h,) = ax.plot(*minmax_downsample(log["t"], value(log)), **st)
+            (h,) = ax.plot(*minmax_downsample(log["t"], value(log), panel_buckets(ax)), **st)
             if not run["stable"]:
                 mark_failure(ax, log["t"], value(log), st, lim)
             if ch == "x":
                 handles.append(h)
                 labels.append(variant_label(v, run))
         ref = 0 * first["t"] if diff else first[REF_COL[ch]]
-        (h,) = ax.plot(*minmax_downsample(first["t"], ref), **REFERENCE_STYLE, zorder=4)
+        (h,) = ax.plot(*minmax_downsample(first["t"], ref, panel_buckets(ax)), **REFERENCE_STYLE,
+                       zorder=4)
         if lim:
             ax.set_ylim(min(lim[0], float(ref.min())), max(lim[1], float(ref.max())))
         if ch == "x":
@@ -697,9 +710,9 @@ def channel_columns_figure(plt, s, styles, title, value_of, ylabel_of, steady_lo
             log, st = run["log"], styles.line(v)
             val = value_of(log, ch)
             st = dict(st, zorder=2)  # one zorder: the drawing order decides
-            (h,) = ax.plot(*minmax_downsample(log["t"], val), **st)
+            (h,) = ax.plot(*minmax_downsample(log["t"], val, panel_buckets(ax)), **st)
             w0 = log["t"] <= t_start
-            a0.plot(*minmax_downsample(log["t"][w0], val[w0], 800), **st)
+            a0.plot(*minmax_downsample(log["t"][w0], val[w0], panel_buckets(a0)), **st)
             if not run["stable"]:
                 mark_failure(ax, log["t"], val, st, lim)
                 mark_failure(a0, log["t"], val, st, lim0)
@@ -715,7 +728,7 @@ def channel_columns_figure(plt, s, styles, title, value_of, ylabel_of, steady_lo
                     if len(pos):
                         floor = min(floor, float(np.max(pos)))
                 else:
-                    az.plot(*minmax_downsample(log["t"][w], val[w], 800), **st)
+                    az.plot(*minmax_downsample(log["t"][w], val[w], panel_buckets(az)), **st)
         if lim:
             ax.set_ylim(*lim)
         if lim0:
@@ -826,13 +839,14 @@ def figure_estimates(plt, s, styles):
             if not all_failed:
                 shade_steady(ax, s, t_end)
             ref_log = longest_log(runs)
-            (h,) = ax.plot(*minmax_downsample(ref_log["t"], ref_log[F_COL[ch]]),
+            f_true = minmax_downsample(ref_log["t"], ref_log[F_COL[ch]], panel_buckets(ax))
+            (h,) = ax.plot(*f_true,
                            **(TRUE_F_ON_TOP_STYLE if s["noisy"] else TRUE_F_STYLE))
             handles["f"], labels["f"] = h, "true f"
             fitted = []
             for v, run in zip(group, runs):
                 log, st = run["log"], styles.line(v)
-                (h,) = ax.plot(*minmax_downsample(log["t"], log[FHAT_COL[ch]]),
+                (h,) = ax.plot(*minmax_downsample(log["t"], log[FHAT_COL[ch]], panel_buckets(ax)),
                                color=st["color"], linestyle=st["linestyle"], linewidth=1.0,
                                alpha=0.85, zorder=st["zorder"])
                 if not run["stable"]:
@@ -1177,12 +1191,15 @@ def main(argv):
     parser.add_argument("dir", metavar="DIR", help="the bench output directory")
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="do not list the written figures on stdout")
-    # One process by default: each forked worker repeats matplotlib's font and
-    # mathtext caches (about 20 % more CPU), which only pays on idle cores.
-    parser.add_argument("-j", "--jobs", type=int, default=1, metavar="N",
-                        help="draw with N processes (default 1; more pays only on "
-                             "idle cores)")
+    # One process per usable CPU by default: the figures are independent, and
+    # although each forked worker repeats matplotlib's font and mathtext
+    # caches (about 20 % more CPU in all), the wall time falls with the cores.
+    parser.add_argument("-j", "--jobs", type=int, default=None, metavar="N",
+                        help="draw with N processes (default: one per usable CPU)")
     args = parser.parse_args(argv)
+    if args.jobs is None:
+        args.jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+            os.cpu_count() or 1)
     if args.jobs < 1:
         parser.error("--jobs must be >= 1")
     try:
