@@ -34,6 +34,7 @@ void UsvtuneRecordEigenAssert(const char* what, const char* file, int line);
 #include "core/sim/simulator.h"
 #include "io/run_log_writer.h"
 #include "runtime/adrc_controller.h"
+#include "testing/variant_forms.h"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -169,23 +170,9 @@ Scenario PaperWithWavesAndWind(ObserverKind kind, ObserverForm form, double T) {
   return s;
 }
 
-struct Config {
-  ObserverKind kind;
-  ObserverForm form;
-};
-
-void PrintTo(const Config& c, std::ostream* os) {
-  *os << ObserverName(c.kind) << (c.form == ObserverForm::kCurrent ? "_current" : "_predictive");
-}
-
-std::vector<Config> AllConfigs() {
-  std::vector<Config> out;
-  for (ObserverKind k : {ObserverKind::kLeso, ObserverKind::kGeso, ObserverKind::kHeso,
-                         ObserverKind::kNleso, ObserverKind::kNgeso, ObserverKind::kNheso})
-    for (ObserverForm f : {ObserverForm::kCurrent, ObserverForm::kPredictive})
-      out.push_back({k, f});
-  return out;
-}
+using Config = testing::VariantForm;
+using testing::AllVariantForms;
+using testing::VariantFormTestName;
 
 class NoAllocation : public ::testing::TestWithParam<Config> {
  protected:
@@ -302,12 +289,8 @@ TEST_P(NoAllocation, StreamingLogSinkAllocatesNothing) {
   EXPECT_GT(buf.bytes(), 100 * log.rows());  // the rows really went out
 }
 
-INSTANTIATE_TEST_SUITE_P(AllVariants, NoAllocation, ::testing::ValuesIn(AllConfigs()),
-                         [](const ::testing::TestParamInfo<Config>& info) {
-                           return std::string(ObserverName(info.param.kind)) +
-                                  (info.param.form == ObserverForm::kCurrent ? "_current"
-                                                                             : "_predictive");
-                         });
+INSTANTIATE_TEST_SUITE_P(AllVariants, NoAllocation, ::testing::ValuesIn(AllVariantForms()),
+                         VariantFormTestName);
 
 TEST(NoAllocationTableReference, SplineReferenceRunAllocatesNothing) {
   // The csv reference: a binary search and a cubic per step, on a table
@@ -390,7 +373,7 @@ namespace {
 // steps it, at the default capacity: constructed (allowed to allocate
 // nothing either, but outside the count), then 1,000 steps counted.
 TEST(NoAllocationRuntime, ControllerStepAllocatesNothing) {
-  for (const Config& cfg : AllConfigs()) {
+  for (const Config& cfg : AllVariantForms()) {
     Scenario s = PaperWithWavesAndWind(cfg.kind, cfg.form, 10.0);
     s.controller.tau_max = Eigen::Vector3d(8.0, 8.0, 5.0);
     const Simulator sim(s);

@@ -21,6 +21,7 @@
 #include "core/sim/simulator.h"
 #include "runtime/adrc_controller.h"
 #include "testing/test_util.h"
+#include "testing/variant_forms.h"
 
 namespace usvtune {
 namespace {
@@ -29,23 +30,9 @@ using testing::CharPoly;
 using testing::RelNear;
 using testing::RepeatedRootPoly;
 
-struct Config {
-  ObserverKind kind;
-  ObserverForm form;
-};
-
-void PrintTo(const Config& c, std::ostream* os) {
-  *os << ObserverName(c.kind) << (c.form == ObserverForm::kCurrent ? "_current" : "_predictive");
-}
-
-std::vector<Config> AllConfigs() {
-  std::vector<Config> out;
-  for (ObserverKind k : {ObserverKind::kLeso, ObserverKind::kGeso, ObserverKind::kHeso,
-                         ObserverKind::kNleso, ObserverKind::kNgeso, ObserverKind::kNheso})
-    for (ObserverForm f : {ObserverForm::kCurrent, ObserverForm::kPredictive})
-      out.push_back({k, f});
-  return out;
-}
+using Config = testing::VariantForm;
+using testing::AllVariantForms;
+using testing::VariantFormTestName;
 
 // The paper scenario (masses ×1.2, eq. (36) disturbance) for one variant and
 // form, started on the reference: from the paper's 10 m sway offset GESO,
@@ -127,12 +114,8 @@ TEST_P(RuntimeVsSimulator, ReproducesWithLimitsAndNoise) {
   EXPECT_GT(Compare(s), 0) << "no sample on the limit: the clipping path was not compared";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllVariants, RuntimeVsSimulator, ::testing::ValuesIn(AllConfigs()),
-                         [](const ::testing::TestParamInfo<Config>& p) {
-                           std::ostringstream os;
-                           PrintTo(p.param, &os);
-                           return os.str();
-                         });
+INSTANTIATE_TEST_SUITE_P(AllVariants, RuntimeVsSimulator, ::testing::ValuesIn(AllVariantForms()),
+                         VariantFormTestName);
 
 // The simulator's loop (equations.md §9.2), noise-free, with the controller
 // in Real: the plant stays double, the controller sees y and r rounded to
@@ -272,12 +255,8 @@ TEST_P(RuntimeFloat, PaperLoopStableAndNearDouble) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllVariants, RuntimeFloat, ::testing::ValuesIn(AllConfigs()),
-                         [](const ::testing::TestParamInfo<Config>& p) {
-                           std::ostringstream os;
-                           PrintTo(p.param, &os);
-                           return os.str();
-                         });
+INSTANTIATE_TEST_SUITE_P(AllVariants, RuntimeFloat, ::testing::ValuesIn(AllVariantForms()),
+                         VariantFormTestName);
 
 // SPEC §14: the runtime parameters' A_d − L C A_d (current) or A_d − L C
 // (predictive), rebuilt from the plain arrays, has characteristic polynomial
@@ -285,7 +264,7 @@ INSTANTIATE_TEST_SUITE_P(AllVariants, RuntimeFloat, ::testing::ValuesIn(AllConfi
 // 1e-9 of (1 + β)ⁿ; a copy that dropped, transposed or mis-sized an entry
 // moves a coefficient by O(Ts) or more.
 TEST(RuntimeParams, ErrorDynamicsPolesAtBeta) {
-  for (const Config& c : AllConfigs()) {
+  for (const Config& c : AllVariantForms()) {
     SCOPED_TRACE(::testing::PrintToString(c));
     const Scenario s = OnReference(c);
     const Simulator sim(s);
