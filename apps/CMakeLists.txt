@@ -8,8 +8,11 @@ add_executable(usvtune
   bench_command.cc
   verify_command.cc
   analyze_command.cc
+  controller_source.cc
+  export_command.cc
+  replay_command.cc
   stop_signals.cc)
-target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench usvtune_io_verification
+target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench usvtune_io_verification usvtune_io_export
                                       usvtune_identification_solver CLI11::CLI11)
 target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
 # tools/plot_bench.py is installed beside the binary's tree, in

@@ -8,7 +8,9 @@
 #include "apps/analyze_command.h"
 #include "apps/bench_command.h"
 #include "apps/exit_codes.h"
+#include "apps/export_command.h"
 #include "apps/identify_command.h"
+#include "apps/replay_command.h"
 #include "apps/simulate_command.h"
 #include "apps/subcommand.h"
 #include "apps/tune_command.h"
@@ -35,7 +37,8 @@ int main(int argc, char** argv) {
 
   std::vector<Subcommand> commands = {AddSimulateCommand(app), AddTuneCommand(app),
                                       AddIdentifyCommand(app), AddBenchCommand(app),
-                                      AddVerifyCommand(app),   AddAnalyzeCommand(app)};
+                                      AddVerifyCommand(app),   AddAnalyzeCommand(app),
+                                      AddExportCommand(app),   AddReplayCommand(app)};
 
   try {
     app.parse(argc, argv);

@@ -90,6 +90,9 @@ usvtune_test(runtime_c_api_test LINKS usvtune_runtime_c usvtune_sim usvtune_test
 target_compile_definitions(runtime_c_api_test PRIVATE
   USVTUNE_C_API_CHECK="$<TARGET_FILE:runtime_c_api_check>")
 add_dependencies(runtime_c_api_test runtime_c_api_check)
+# io/export: the deployment files (controller file, C header, ROS 2, MATLAB)
+usvtune_test(controller_file_test LINKS usvtune_io_export usvtune_testing)
+usvtune_test(export_formats_test LINKS usvtune_io_export)
 # the command-line tool
 usvtune_test(analyze_cli_test CLI LINKS usvtune_io usvtune_analysis usvtune_testing)
 usvtune_test(bench_cli_test CLI LINKS usvtune_io usvtune_testing)
@@ -100,6 +103,30 @@ usvtune_test(identify_cli_test CLI LINKS usvtune_model usvtune_testing)
 usvtune_test(identify_outputs_cli_test CLI LINKS usvtune_testing)
 usvtune_test(input_defects_cli_test CLI LINKS usvtune_testing)
 usvtune_test(tune_cli_test CLI LINKS usvtune_testing)
+usvtune_test(export_cli_test CLI LINKS usvtune_io_export usvtune_testing)
+# The C header as firmware takes it: generated at build time by the real
+# `usvtune export`, compiled by a C99 program, compared with the JSON path.
+usvtune_test(export_c_header_test CLI LINKS usvtune_io_export usvtune_testing)
+if(TARGET usvtune)
+  set(usvtune_generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  set(usvtune_paper_header ${usvtune_generated_dir}/usvtune_paper_controller.h)
+  add_custom_command(OUTPUT ${usvtune_paper_header}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${usvtune_generated_dir}
+    COMMAND usvtune export --config ${PROJECT_SOURCE_DIR}/configs/paper.json --format c-header
+            --out ${usvtune_paper_header} --quiet
+    DEPENDS usvtune ${PROJECT_SOURCE_DIR}/configs/paper.json
+    COMMENT "usvtune export --format c-header (configs/paper.json)"
+    VERBATIM)
+  add_executable(c_header_check c_header_check.c ${usvtune_paper_header})
+  target_include_directories(c_header_check PRIVATE ${usvtune_generated_dir})
+  target_link_libraries(c_header_check PRIVATE usvtune_runtime_c m)
+  set_target_properties(c_header_check PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                  C_EXTENSIONS OFF)
+  target_compile_options(c_header_check PRIVATE -Wall -Wextra -Werror -pedantic)
+  target_compile_definitions(export_c_header_test PRIVATE
+    USVTUNE_C_HEADER_CHECK="$<TARGET_FILE:c_header_check>")
+  add_dependencies(export_c_header_test c_header_check)
+endif()
 
 # A test file that is not listed above is a configure error, not a test
 # that silently never runs.
