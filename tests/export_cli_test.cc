@@ -162,5 +162,32 @@ TEST_F(CliExport, ReplayOfASimulateLogReproducesItsTau) {
   }
 }
 
+// The firmware's path: the exported controller file, replayed on a log that
+// carries the reference derivatives, commands exactly what the config's
+// controller does on the same log (same parameters bit for bit, same
+// inputs, same code), so the two outputs are byte-identical.
+TEST_F(CliExport, ReplayOfTheExportedControllerFileMatchesTheConfig) {
+  ASSERT_EQ(Run({"export", "--config", kPaperJson, "--format", "json", "--out", "ctl.json"}).status,
+            0);
+  std::string log =
+      "t,x_meas,y_meas,psi_meas,xd,yd,psid,xd_dot,yd_dot,psid_dot,xd_ddot,yd_ddot,"
+      "psid_ddot\n";
+  for (int k = 0; k < 500; ++k) {
+    const double t = k * 0.01;
+    const double row[13] = {
+        t, 0.5 * t + 0.01 * std::sin(t), 1.0, 0.2, 0.5 * t, 0.0, 0.1, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < 13; ++i) log += (i ? "," : "") + std::to_string(row[i]);
+    log += "\n";
+  }
+  WriteWork("log.csv", log);
+  ASSERT_EQ(
+      Run({"replay", "--controller", "ctl.json", "--log", "log.csv", "--out", "a.csv"}).status, 0);
+  ASSERT_EQ(Run({"replay", "--config", kPaperJson, "--log", "log.csv", "--out", "b.csv"}).status,
+            0);
+  const std::string a = testing::Slurp(Work("a.csv"));
+  EXPECT_EQ(a, testing::Slurp(Work("b.csv")));
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 501);
+}
+
 }  // namespace
 }  // namespace usvtune
