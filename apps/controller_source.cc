@@ -50,8 +50,12 @@ ControllerSource LoadControllerSource(const ControllerSourceFlags& flags) {
   std::optional<ControllerVariant> variant;
   Gains gains;
   if (!flags.gains.empty()) {
-    const TunedGains tuned = LoadTunedGainsFile(flags.gains);
     const TunedFileConfig extra = LoadTunedFileConfig(flags.gains);
+    if (extra.kind)
+      throw ConfigError(flags.gains + ": kind: \"" + *extra.kind +
+                        "\": --gains expects the results file of usvtune tune --out, which has "
+                        "no kind (a controller file of usvtune export replays with --controller)");
+    const TunedGains tuned = LoadTunedGainsFile(flags.gains);
     std::string name = flags.variant;
     if (name.empty()) {
       if (!extra.best)

@@ -110,7 +110,8 @@ TEST_F(CliExport, BadInputsExit2AndWriteNothing) {
   ASSERT_EQ(Run({"export", "--config", kPaperJson, "--format", "json", "--out", "ctl.json"}).status,
             0);
   ExpectUsageErrorNothingWritten(
-      Run({"export", "--gains", "ctl.json", "--format", "json", "--out", "out.txt"}), "ctl.json");
+      Run({"export", "--gains", "ctl.json", "--format", "json", "--out", "out.txt"}),
+      "ctl.json: kind: \"usvtune.controller\": --gains expects the results file of usvtune tune");
   ExpectUsageErrorNothingWritten(
       Run({"export", "--gains", kPaperJson, "--format", "json", "--out", "out.txt"}), "variants");
   // Replay of a controller file of the wrong kind or version.

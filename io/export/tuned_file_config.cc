@@ -9,6 +9,7 @@ TunedFileConfig LoadTunedFileConfig(const std::string& path) {
   const nlohmann::json doc = ParseJsonStrict(ReadConfigFileText(path, "gains"), path);
   TunedFileConfig out;
   if (!doc.is_object()) return out;  // the gains reader says what is wrong
+  if (doc.contains("kind") && doc["kind"].is_string()) out.kind = doc["kind"].get<std::string>();
   if (doc.contains("best") && !doc["best"].is_null()) {
     const nlohmann::json& b = doc["best"];
     if (!b.is_object() || !b.contains("observer") || !b["observer"].is_string())

@@ -13,6 +13,10 @@ namespace usvtune {
 struct TunedFileConfig {
   std::optional<std::string> best;         // "best": {"observer": …}
   std::optional<std::string> best_config;  // its JSON text
+  // A top-level "kind" (a tune results file has none; a controller file of
+  // usvtune export has "usvtune.controller"), so that a file of the wrong
+  // kind is named as such.
+  std::optional<std::string> kind;
 };
 
 // Throws ConfigError when the file cannot be read or is not JSON, or when
