@@ -320,19 +320,22 @@ int RunBench(const BenchFlags& flags) {
     PrepareBenchDirectory(staging.path, c);
     // Each log is written by the worker that ran it, while the other
     // worker simulates.
-    const BenchLogCallback write_log = [&](std::size_t i, std::span<const StepSample> samples) {
-      if (StopSignals::stop_requested()) return;
-      AtomicFile f(BenchLogPath(staging.path, runs[i].scenario, runs[i].variant).string(),
-                   AtomicFile::Durability::kNoSync);
-      WriteBenchLogCsv(samples, f.stream());
-      f.Commit();
+    // The callback gets the index in its batch; `first` is where the batch starts in c.runs.
+    const auto write_log_from = [&](std::size_t first) -> BenchLogCallback {
+      return [&, first](std::size_t k, std::span<const StepSample> samples) {
+        if (StopSignals::stop_requested()) return;
+        AtomicFile f(BenchRunLogPath(staging.path, c, first + k).string(),
+                     AtomicFile::Durability::kNoSync);
+        WriteBenchLogCsv(samples, f.stream());
+        f.Commit();
+      };
     };
     const auto start = Clock::now();
-    results = RunObserverBench(runs.first(main_runs), options, write_log);
+    results = RunObserverBench(runs.first(main_runs), options, write_log_from(0));
     timing.matrix_s = std::chrono::duration<double>(Clock::now() - start).count();
     if (StopSignals::stop_requested()) return Stopped(flags.out);
     const std::vector<BenchResult> studies =
-        RunObserverBench(runs.subspan(main_runs), options, write_log);
+        RunObserverBench(runs.subspan(main_runs), options, write_log_from(main_runs));
     timing.total_s = std::chrono::duration<double>(Clock::now() - start).count();
     if (StopSignals::stop_requested()) return Stopped(flags.out);
     results.insert(results.end(), studies.begin(), studies.end());
@@ -343,7 +346,9 @@ int RunBench(const BenchFlags& flags) {
     return kExitFailure;
   }
   if (StopSignals::stop_requested()) return Stopped(flags.out);
-  const int plotted = flags.no_plots ? kExitOk : Plot(staging.path);
+  // The figures draw the main runs' logs: without logs there is nothing to draw.
+  const bool plots = !flags.no_plots && c.logs != BenchLogs::kNone;
+  const int plotted = plots ? Plot(staging.path) : kExitOk;
   if (StopSignals::stop_requested()) return Stopped(flags.out);
   try {
     SwapIntoPlace(staging.path, dir);
@@ -357,7 +362,9 @@ int RunBench(const BenchFlags& flags) {
                   timing.total_s);
     std::cout << "config: " << flags.config << " (" << c.runs.size() << " runs, " << times << ")\n"
               << FormatBenchSummary(c, results) << "wrote " << (dir / "report.md").string()
-              << ", results.csv, bench.json, logs/" << (flags.no_plots ? "" : ", figures/") << "\n";
+              << ", results.csv, bench.json" << (c.logs == BenchLogs::kNone ? "" : ", logs/")
+              << (c.logs == BenchLogs::kAll ? ", study_logs/" : "") << (plots ? ", figures/" : "")
+              << "\n";
   }
   return plotted;
 }

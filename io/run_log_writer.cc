@@ -1,7 +1,8 @@
 #include "io/run_log_writer.h"
 
-#include <charconv>
 #include <string>
+
+#include "io/shortest_number.h"
 
 namespace usvtune {
 
@@ -22,12 +23,10 @@ void WriteRunLogHeader(std::ostream& out) {
 }
 
 std::size_t FormatRunLogRow(const RunLogRow& row, char (&buf)[kRunLogRowChars]) {
-  // %.17g by to_chars: every double reads back to itself.
   char* p = buf;
-  char* const end = buf + kRunLogRowChars;
   for (int i = 0; i < kRunLogColumns; ++i) {
     if (i) *p++ = ',';
-    p = std::to_chars(p, end, row[i], std::chars_format::general, 17).ptr;
+    p = WriteShortestNumber(p, row[i]);
   }
   *p++ = '\n';
   return static_cast<std::size_t>(p - buf);

@@ -9,8 +9,8 @@
 // frame [N, N, N m], f̂ earth-frame channel units [m/s², m/s², rad/s²].
 // The last three are the measured pose y_k = η(t_k) + N_k (equations.md §4), what a
 // sensor would have logged: an identification experiment reads them.
-// Numbers are printed with 17 significant digits, so they read back to the
-// same double.
+// Each number is the shortest decimal that reads back to the same double
+// (io/shortest_number.h).
 #pragma once
 
 #include <array>
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/sim/simulator.h"
+#include "io/shortest_number.h"
 
 namespace usvtune {
 
@@ -57,7 +58,7 @@ void WriteRunLogHeader(std::ostream& out);
 
 // Room for one formatted row: 22 numbers of at most 24 characters
 // ("-1.2345678901234567e-308"), their commas and the newline.
-inline constexpr std::size_t kRunLogRowChars = kRunLogColumns * 25 + 1;
+inline constexpr std::size_t kRunLogRowChars = kRunLogColumns * (kShortestNumberChars + 1) + 1;
 
 // Formats `row` as one CSV line ending in '\n' into `buf`; returns its
 // length. No allocation, no locale (std::to_chars).

@@ -242,6 +242,45 @@ TEST_F(CliBench, MissingPlotScriptIsReportedOnceAndEverythingElseWritten) {
     EXPECT_TRUE(fs::is_regular_file(Work("out") / f)) << f;
 }
 
+// "logs": "none" writes no log and, as the figures draw the logs, does not
+// run the plot script (a missing one is not even reported); "all" adds one
+// log per study run, the same columns as a main run's.
+TEST_F(CliBench, LogsNoneAndAll) {
+  ::setenv("USVTUNE_PLOT_SCRIPT", (dir_ / "no_such_plot_bench.py").c_str(), 1);
+  const Result none = RunLine("bench --config bench.json --out none --set logs=none");
+  ::unsetenv("USVTUNE_PLOT_SCRIPT");
+  ASSERT_EQ(none.status, 0) << none.err;
+  EXPECT_EQ(none.err, "");
+  EXPECT_FALSE(fs::exists(Work("none/logs")));
+  EXPECT_FALSE(fs::exists(Work("none/figures")));
+  EXPECT_EQ(json::parse(Slurp(Work("none/bench.json")))["logs"], "none");
+  ASSERT_EQ(RunLine("bench --config bench.json --out drawn --no-plots --quiet").status, 0);
+  EXPECT_EQ(json::parse(Slurp(Work("drawn/bench.json")))["logs"], "drawn");
+  // The same numbers with or without logs.
+  EXPECT_EQ(Slurp(Work("none/results.csv")), Slurp(Work("drawn/results.csv")));
+
+  WriteWork("studies.json", R"({"base": "scenario.json", "variants": ["HESO"], "logs": "all",
+    "scenarios": [{"name": "calm"}],
+    "studies": {"omega0_sweep": {"scenario": "calm", "omega0": [5, 20]},
+                "discretization": {"scenario": "calm", "Ts": [0.005], "forms": ["predictive"]}}})");
+  ASSERT_EQ(RunLine("bench --config studies.json --out all --no-plots --quiet").status, 0);
+  const std::string header = Slurp(Work("all/logs/calm/HESO.csv")).substr(0, 300);
+  for (const char* f : {"omega0_sweep/HESO_omega0=5.csv", "omega0_sweep/HESO_omega0=20.csv",
+                        "discretization/predictive_Ts=0.005_HESO.csv"}) {
+    SCOPED_TRACE(f);
+    const fs::path log = Work("all/study_logs") / f;
+    ASSERT_TRUE(fs::is_regular_file(log));
+    EXPECT_EQ(Slurp(log).substr(0, header.find('\n')), header.substr(0, header.find('\n')));
+  }
+  // T = 4 s at Ts = 0.005: 801 rows and the header.
+  const std::string disc =
+      Slurp(Work("all/study_logs/discretization/predictive_Ts=0.005_HESO.csv"));
+  EXPECT_EQ(std::count(disc.begin(), disc.end(), '\n'), 802);
+  EXPECT_EQ(std::distance(fs::directory_iterator(Work("all/study_logs/omega0_sweep")),
+                          fs::directory_iterator()),
+            2);
+}
+
 // Each bad input: exit 2, a message naming the file and what is wrong, and
 // no output directory.
 struct BadCase {
@@ -273,6 +312,11 @@ TEST_F(CliBench, ConfigErrorsExit2AndWriteNothing) {
        R"({"base": "scenario.json", "scenarios": [{"name": "calm"}],
            "variants": [{"name": "HESO[1,2]", "controller": {"observer": "HESO", "omegad": [1, 2]}}]})",
        "", "variants[0].name: \"HESO[1,2]\" must not contain commas"},
+      {"bad logs mode",
+       R"({"base": "scenario.json", "scenarios": [{"name": "calm"}], "logs": "drwan"})", "",
+       "bad.json: logs: \"drwan\" is not one of"},
+      {"bad logs mode from --set", SmallBench(), "--set logs=some",
+       "bad.json: logs: \"some\" is not one of"},
       {"missing gains file", SmallBench(), "--gains missing.json",
        "missing.json: no such gains file"},
       {"gains file without the variant", SmallBench(), "--gains tuned.json",

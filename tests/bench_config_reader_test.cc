@@ -152,6 +152,38 @@ TEST(BenchConfigReader, StudiesBecomeRunsAfterTheMainMatrix) {
   EXPECT_EQ(d.config.controller.adrc.observer, ObserverKind::kGeso);
 }
 
+// "logs": which runs keep a per-step log. The figures draw the main matrix
+// only, so "drawn" (the default) is exactly the main runs.
+TEST(BenchConfigReader, LogsModeSelectsWhichRunsLog) {
+  const std::string rest = R"("variants": ["LESO", "HESO"], "scenarios": [{"name": "a"}],
+    "studies": {"omega0_sweep": {"scenario": "a", "omega0": [5]},
+                "discretization": {"scenario": "a", "Ts": [0.001], "variants": ["GESO"]}})";
+  const auto logged = [](const BenchConfig& c) {
+    std::vector<bool> v;
+    for (const BenchRun& r : c.runs) v.push_back(r.log);
+    return v;
+  };
+  // 2 main runs, 2 sweep runs, 2 discretization runs (both forms).
+  const BenchConfig drawn = Load(rest);
+  EXPECT_EQ(drawn.logs, BenchLogs::kDrawn);
+  EXPECT_EQ(logged(drawn), (std::vector<bool>{true, true, false, false, false, false}));
+  EXPECT_EQ(logged(Load(rest + R"(, "logs": "drawn")")), logged(drawn));
+  const BenchConfig all = Load(rest + R"(, "logs": "all")");
+  EXPECT_EQ(all.logs, BenchLogs::kAll);
+  EXPECT_EQ(logged(all), std::vector<bool>(6, true));
+  const BenchConfig none = Load(rest + R"(, "logs": "none")");
+  EXPECT_EQ(none.logs, BenchLogs::kNone);
+  EXPECT_EQ(logged(none), std::vector<bool>(6, false));
+  try {
+    Load(rest + R"(, "logs": "drwan")");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "b.json: logs: \"drwan\" is not one of all, drawn, none; did you mean \"drawn\"?");
+  }
+  EXPECT_THROW(Load(rest + R"(, "logs": true)"), ConfigError);
+}
+
 TEST(BenchConfigReader, ErrorsNameTheFileAndThePlace) {
   const auto message = [](const std::string& rest) {
     try {

@@ -20,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 6> kTopKeys = {"base",    "gains",     "variants",
-                                                      "threads", "scenarios", "studies"};
+constexpr std::array<std::string_view, 7> kTopKeys = {"base",      "gains",   "variants", "threads",
+                                                      "scenarios", "studies", "logs"};
 constexpr std::array<std::string_view, 4> kScenarioKeys = {"name", "config", "set", "variants"};
 constexpr std::array<std::string_view, 2> kVariantKeys = {"name", "controller"};
 constexpr std::array<std::string_view, 3> kStudyKeys = {"omega0_sweep", "discretization",
@@ -108,6 +108,8 @@ class BenchReader {
     r_.Choice(r_.Child(root, "gains"), kGainModes, 0);
     out.gains = tuned_ ? tuned_->source : "shared";
     out.threads = static_cast<int>(r_.Integer(r_.Child(root, "threads"), 0, 0, kMaxThreads));
+    out.logs = static_cast<BenchLogs>(
+        r_.Choice(r_.Child(root, "logs"), kBenchLogsNames, static_cast<int>(BenchLogs::kDrawn)));
 
     r_.Require(root, "base");
     const json base = ReadBase(r_.Child(root, "base"));
@@ -123,10 +125,14 @@ class BenchReader {
     const JsonNode harmonic = r_.Child(studies, "harmonic");
     if (harmonic.present()) ReadHarmonic(harmonic, &scenarios, &out);
     AddMainMatrix(scenarios, &out);
+    const std::size_t main_runs = out.runs.size();
     const JsonNode sweep = r_.Child(studies, "omega0_sweep");
     if (sweep.present()) ReadSweep(sweep, scenarios, variants, &out);
     const JsonNode disc = r_.Child(studies, "discretization");
     if (disc.present()) ReadDiscretization(disc, scenarios, variants, &out);
+    for (std::size_t i = 0; i < out.runs.size(); ++i)
+      out.runs[i].log =
+          out.logs == BenchLogs::kAll || (out.logs == BenchLogs::kDrawn && i < main_runs);
     out.inputs = std::move(inputs_);
     return out;
   }
@@ -183,7 +189,7 @@ class BenchReader {
     }
   }
 
-  // The main matrix, scenario by scenario; each run writes its log.
+  // The main matrix, scenario by scenario (Read sets which runs log).
   void AddMainMatrix(const std::vector<ScenarioDef>& scenarios, BenchConfig* out) {
     for (const ScenarioDef& s : scenarios) {
       BenchScenarioInfo info;
@@ -191,7 +197,6 @@ class BenchReader {
       info.first_run = out->runs.size();
       for (const VariantDef& v : s.variants) {
         out->runs.push_back(MakeRun(s, v, nullptr, ""));
-        out->runs.back().log = true;
         info.variants.push_back(v.name);
       }
       const BenchRun& first = out->runs[info.first_run];

@@ -10,6 +10,7 @@
 //                              "controller": {"observer": "HESO", "omegad": [1, 2]}},
 //                  "PID" | {"name": "PID", "controller": {"type": "pid", "omegac": 2, …}}],
 //     "threads": n,                                    0: all cores
+//     "logs": "drawn" | "all" | "none",                which runs keep a log
 //     "scenarios": [{"name": "paper", "config": {…}, "set": ["path=value", …],
 //                    "variants": [… only for this scenario]}, …],
 //     "studies": {
@@ -78,10 +79,19 @@ struct DiscretizationPoint {
   std::size_t run = 0;
 };
 
+// Which runs keep their full per-step log (the "logs" key). The figures
+// (tools/plot_bench.py) draw every run of the main matrix (the harmonic
+// variants included) and no study run: kDrawn, the default, keeps exactly
+// those; kAll adds one per study run (DIR/study_logs/); kNone writes no log
+// and so no figure.
+enum class BenchLogs { kAll, kDrawn, kNone };
+inline constexpr std::string_view kBenchLogsNames[3] = {"all", "drawn", "none"};
+
 struct BenchConfig {
   std::string source;  // the file, for messages and the report
   std::string gains;   // "shared", or the --gains file
   int threads = 0;
+  BenchLogs logs = BenchLogs::kDrawn;
   std::vector<BenchRun> runs;  // the main matrix first, then the studies
   std::vector<BenchScenarioInfo> scenarios;
   // Empty when the study is not configured.

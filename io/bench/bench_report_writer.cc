@@ -1,7 +1,6 @@
 #include "io/bench/bench_report_writer.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -11,6 +10,7 @@
 #include "core/estimation/eso_design.h"
 #include "io/atomic_file.h"
 #include "io/run_log_writer.h"
+#include "io/shortest_number.h"
 
 namespace usvtune {
 namespace {
@@ -21,18 +21,13 @@ constexpr const char* kChannels[3] = {"x", "y", "psi"};
 constexpr const char* kErrorColumns[3] = {"e_x [m]", "e_y [m]", "e_ψ [rad]"};
 constexpr const char* kFormNames[2] = {"current", "predictive"};
 
-// %.17g without locale; NaN always as "nan" (to_chars would keep its sign).
+// The shortest form that reads back to the same double (io/shortest_number.h).
 void AppendNumber(double x, std::string* line) {
-  if (std::isnan(x)) {
-    line->append("nan");
-    return;
-  }
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), x, std::chars_format::general, 17);
-  line->append(buf, res.ptr);
+  char buf[kShortestNumberChars];
+  line->append(buf, WriteShortestNumber(buf, x));
 }
 
-std::string Number17(double x) {
+std::string NumberText(double x) {
   std::string s;
   AppendNumber(x, &s);
   return s;
@@ -149,8 +144,8 @@ void WriteSweepCsv(const fs::path& path, const BenchConfig& c,
     for (int ch = 0; ch < 3; ++ch) {
       const BenchResult& r = results[p.run];
       // An unstable run has no steady error: nan, as in results.csv.
-      f.stream() << p.variant << ',' << Number17(p.omega0) << ',' << kChannels[ch] << ','
-                 << Number17(r.channel[ch].max_steady_error) << '\n';
+      f.stream() << p.variant << ',' << NumberText(p.omega0) << ',' << kChannels[ch] << ','
+                 << NumberText(r.channel[ch].max_steady_error) << '\n';
     }
   f.Commit();
 }
@@ -161,9 +156,9 @@ void WriteDiscretizationCsv(const fs::path& path, const BenchConfig& c,
   f.stream() << "form,Ts,variant,channel,max_steady_error\n";
   for (const DiscretizationPoint& p : c.discretization)
     for (int ch = 0; ch < 3; ++ch)
-      f.stream() << kFormNames[static_cast<int>(p.form)] << ',' << Number17(p.Ts) << ','
+      f.stream() << kFormNames[static_cast<int>(p.form)] << ',' << NumberText(p.Ts) << ','
                  << p.variant << ',' << kChannels[ch] << ','
-                 << Number17(results[p.run].channel[ch].max_steady_error) << '\n';
+                 << NumberText(results[p.run].channel[ch].max_steady_error) << '\n';
   f.Commit();
 }
 
@@ -218,6 +213,7 @@ nlohmann::ordered_json Manifest(const BenchConfig& c, std::span<const BenchResul
   return {
       {"config", c.source},
       {"gains", c.gains},
+      {"logs", kBenchLogsNames[static_cast<int>(c.logs)]},
       {"channels", {"x", "y", "psi"}},
       {"metrics", kBenchMetricNames},
       {"scenarios", scenarios},
@@ -453,10 +449,29 @@ fs::path BenchLogPath(const fs::path& dir, const std::string& scenario,
   return dir / "logs" / scenario / (variant + ".csv");
 }
 
+fs::path BenchRunLogPath(const fs::path& dir, const BenchConfig& c, std::size_t run) {
+  for (const Omega0SweepPoint& p : c.omega0_sweep)
+    if (p.run == run)
+      return dir / "study_logs" / "omega0_sweep" /
+             (p.variant + "_omega0=" + NumberText(p.omega0) + ".csv");
+  for (const DiscretizationPoint& p : c.discretization)
+    if (p.run == run)
+      return dir / "study_logs" / "discretization" /
+             (std::string(kFormNames[static_cast<int>(p.form)]) + "_Ts=" + NumberText(p.Ts) + "_" +
+              p.variant + ".csv");
+  return BenchLogPath(dir, c.runs[run].scenario, c.runs[run].variant);
+}
+
 void PrepareBenchDirectory(const fs::path& dir, const BenchConfig& config) {
-  std::error_code ec;
-  for (const BenchScenarioInfo& s : config.scenarios) {
-    const fs::path d = dir / "logs" / s.name;
+  std::vector<fs::path> dirs = {dir};
+  if (config.logs != BenchLogs::kNone)
+    for (const BenchScenarioInfo& s : config.scenarios) dirs.push_back(dir / "logs" / s.name);
+  if (config.logs == BenchLogs::kAll) {
+    if (!config.omega0_sweep.empty()) dirs.push_back(dir / "study_logs" / "omega0_sweep");
+    if (!config.discretization.empty()) dirs.push_back(dir / "study_logs" / "discretization");
+  }
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
     fs::create_directories(d, ec);
     if (ec || !fs::is_directory(d))
       throw OutputError(d.string() + ": cannot create the directory" +

@@ -5,12 +5,14 @@
 //                                  details, the studies
 //   DIR/results.csv                scenario,variant,channel,metric,value (the main runs)
 //   DIR/logs/<scenario>/<variant>.csv   the simulate log columns, then f_*, phat_*, vhat_*
+//                                  (unless "logs": "none")
+//   DIR/study_logs/<study>/…       the same for each study run ("logs": "all")
 //   DIR/bench.json                 manifest: scenarios, variants, windows, studies
 //   DIR/omega0_sweep.csv           variant,omega0,channel,max_steady_error
 //   DIR/discretization.csv         form,Ts,variant,channel,max_steady_error
 //
-// Numbers in the CSV files have 17 significant digits (they read back to the
-// same double); an undefined metric is `nan`. Every file is written
+// Numbers in the CSV files are the shortest decimal that reads back to the
+// same double (io/shortest_number.h); an undefined metric is `nan`. Every file is written
 // atomically (io/atomic_file.h). Figures (DIR/figures/) are the plot
 // script's.
 #pragma once
@@ -35,8 +37,15 @@ void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out);
 std::filesystem::path BenchLogPath(const std::filesystem::path& dir, const std::string& scenario,
                                    const std::string& variant);
 
-// Creates DIR and DIR/logs/<scenario>/ for every scenario; throws
-// OutputError.
+// The log of config.runs[run]: BenchLogPath for a main run; for a study
+// run (logs "all"), DIR/study_logs/omega0_sweep/<variant>_omega0=<ω0>.csv or
+// DIR/study_logs/discretization/<form>_Ts=<Ts>_<variant>.csv, the numbers
+// in their shortest form (distinct values, distinct names).
+std::filesystem::path BenchRunLogPath(const std::filesystem::path& dir, const BenchConfig& config,
+                                      std::size_t run);
+
+// Creates DIR and the log directories config.logs asks for (DIR/logs/<scenario>/
+// for every scenario, DIR/study_logs/<study>/); throws OutputError.
 void PrepareBenchDirectory(const std::filesystem::path& dir, const BenchConfig& config);
 
 struct BenchTiming {

@@ -1,0 +1,32 @@
+// Doubles in the CSV outputs (the run log, the bench logs and tables): the
+// shortest decimal that reads back to the same double (std::to_chars
+// without a precision, C++17 [charconv.to.chars]), with no locale and no
+// allocation. A per-step log is mostly short numbers (t = 0.05, an exact 0,
+// a saturated τ = 20): %.17g spent 17 digits on each and is what made the
+// logs large and slow (issue 12 point 5).
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+
+namespace usvtune {
+
+// The longest output: sign, 17 digits, the point and "e-308" (to_chars
+// picks the fixed form only when it is not longer than the scientific one).
+inline constexpr std::size_t kShortestNumberChars = 24;
+
+// Writes x at `first` and returns one past its last character; needs
+// kShortestNumberChars of room. NaN is always "nan" (to_chars would keep a
+// sign bit, which no reader needs); ±inf is "inf"/"-inf", -0 is "-0".
+inline char* WriteShortestNumber(char* first, double x) {
+  if (std::isnan(x)) {
+    first[0] = 'n';
+    first[1] = 'a';
+    first[2] = 'n';
+    return first + 3;
+  }
+  return std::to_chars(first, first + kShortestNumberChars, x).ptr;
+}
+
+}  // namespace usvtune
