@@ -14,6 +14,30 @@ option(USVTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USVTUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(USVTUNE_BUILD_APPS "Build the usvtune command-line tool" ON)
 option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Off by default on this branch: the whole suite has not yet been run with it
+# on (issue 12 point 4 asks for ON once it has; benchmarks/RESULTS.md).
+option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+
+if(USVTUNE_NATIVE)
+  # Every target of this project (libraries, apps, tests, benchmarks): the
+  # step loop is where the time goes (issue 12 point 4). Not PUBLIC on the
+  # installed targets: a downstream build picks its own -march.
+  # -ffp-contract=off: GCC would otherwise fuse a*b+c into an FMA (C++ is
+  # not covered by its ISO-mode default), and a native build would print
+  # other last digits than a generic one. With it, both builds compute the
+  # same doubles (GCC does not reorder floating-point sums without
+  # -ffast-math), so every pinned figure and test holds in both.
+  add_compile_options(-march=native -ffp-contract=off)
+  # With AVX, Eigen would align fixed-size types (Vector4d, Matrix3d, …) to
+  # 32 bytes, while Debian's Ceres is built for generic x86-64 and its inline
+  # Eigen templates assume 16. Both copies of an inline template are linked
+  # as one, and a struct with an Eigen member would have two layouts. Keep
+  # Eigen's generic-x86-64 alignment; the vector units still get AVX
+  # instructions (unaligned loads cost nothing on these cores). Exported on
+  # the libraries (usvtune_library) so a consumer of the installed headers
+  # sees the same layout.
+  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+endif()
 
 if(USVTUNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -68,6 +92,9 @@ function(usvtune_library target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} ${scope} ${ARG_LINKS})
+  if(USVTUNE_NATIVE)
+    target_compile_definitions(${target} ${scope} $<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=16>)
+  endif()
   target_compile_features(${target} ${scope} cxx_std_${ARG_STD})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT})
   install(TARGETS ${target} EXPORT usvtuneTargets)
