@@ -24,9 +24,11 @@ if(USVTUNE_NATIVE)
   # installed targets: a downstream build picks its own -march.
   # -ffp-contract=off: GCC would otherwise fuse a*b+c into an FMA (C++ is
   # not covered by its ISO-mode default), and a native build would print
-  # other last digits than a generic one. With it, both builds compute the
-  # same doubles (GCC does not reorder floating-point sums without
-  # -ffast-math), so every pinned figure and test holds in both.
+  # other last digits than a generic one. That is not enough for the same
+  # doubles everywhere: tests/disturbance_test Waves.ForceDirectionFactors
+  # fails natively (sin of a zero relative angle gives 2e-17, not 0), so
+  # some code path still differs (probably Eigen's AVX sin/cos); not yet
+  # found, which is one reason the option is off.
   add_compile_options(-march=native -ffp-contract=off)
   # With AVX, Eigen would align fixed-size types (Vector4d, Matrix3d, …) to
   # 32 bytes, while Debian's Ceres is built for generic x86-64 and its inline
