@@ -27,8 +27,8 @@ if(USVTUNE_NATIVE)
   # other last digits than a generic one. That is not enough for the same
   # doubles everywhere: tests/disturbance_test Waves.ForceDirectionFactors
   # fails natively (sin of a zero relative angle gives 2e-17, not 0), so
-  # some code path still differs (probably Eigen's AVX sin/cos); not yet
-  # found, which is one reason the option is off.
+  # something still differs (core/model/waves.h ForceFromElevation's exact
+  # cancellation); not yet found, which is one reason the option is off.
   add_compile_options(-march=native -ffp-contract=off)
   # With AVX, Eigen would align fixed-size types (Vector4d, Matrix3d, …) to
   # 32 bytes, while Debian's Ceres is built for generic x86-64 and its inline
