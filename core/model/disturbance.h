@@ -121,6 +121,22 @@ class DisturbanceSum {
     }
   }
 
+  // The phasors at the RK4 stage times t0, t0 + h/2, t0 + h of one step
+  // into stage[0..2]: the first carried from where the previous step ended
+  // (stage[2] on entry) when `carried`, else exact at t0; the others by the
+  // rotation `half_step` (FillPhasors at h/2). PlantStepper and
+  // DisturbanceTable both fill their stages here, so that a tabulated step
+  // and a direct one see the same phasors, hence the same bits.
+  void FillStagePhasors(double t0, bool carried, const Phasors& half_step, Phasors stage[3]) const {
+    if (carried) {
+      stage[0] = stage[2];
+    } else {
+      FillPhasors(t0, &stage[0]);
+    }
+    Advance(stage[0], half_step, &stage[1]);
+    Advance(stage[1], half_step, &stage[2]);
+  }
+
   // The phasors at t + Δt from those at t (`from`) and the rotation `by`
   // (FillPhasors at Δt), by angle addition, sin(a + b) = sin a cos b +
   // cos a sin b and cos(a + b) = cos a cos b − sin a sin b: exact but for

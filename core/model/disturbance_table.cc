@@ -16,11 +16,10 @@ DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int sub
   const bool phased = sum.phasable();
   DisturbanceSum::Phasors half_step{}, stage[3]{};
   if (phased) sum.FillPhasors(0.5 * h, &half_step);
-  // The carry rule of PlantStepper::Step, along the time grid the
-  // simulator steps (its heading always starts where the last step ended):
-  // phasors at t0 come from the last step's end while that is within
-  // 4e-16 |t0| and younger than kRefreshSteps, else exactly. The same
-  // phasors give the same rounding, hence the same bits.
+  // The carry rule of PlantStepper::Step (CarriesTo, FillStagePhasors),
+  // along the time grid the simulator steps (its heading always starts
+  // where the last step ended). The same phasors give the same rounding,
+  // hence the same bits.
   int age = kRefreshSteps;
   double t_end = 0.0;
   long j = 0;
@@ -28,17 +27,9 @@ DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int sub
     const double t = static_cast<double>(k) * Ts;
     for (int i = 0; i < substeps; ++i, ++j) {
       const double t0 = t + i * h;
-      const bool reuse = age < kRefreshSteps && std::abs(t0 - t_end) <= 4e-16 * std::abs(t0);
+      const bool reuse = CarriesTo(age, t_end, t0);
       if (!reuse) age = 0;
-      if (phased) {
-        if (reuse) {
-          stage[0] = stage[2];
-        } else {
-          sum.FillPhasors(t0, &stage[0]);
-        }
-        sum.Advance(stage[0], half_step, &stage[1]);
-        sum.Advance(stage[1], half_step, &stage[2]);
-      }
+      if (phased) sum.FillStagePhasors(t0, reuse, half_step, stage);
       // The stage times exactly as Rk4Step forms them.
       const double half = h / 2.0;
       const double ts[3] = {t0, t0 + half, t0 + h};

@@ -12,6 +12,7 @@
 // simulator and thread of a campaign.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -42,6 +43,14 @@ class DisturbanceTable {
   // Kept equal to PlantStepper's: the phasors are recomputed exactly every
   // this many carried steps, and the table reproduces that sequence.
   static constexpr int kRefreshSteps = 32;
+
+  // The time half of the carry rule that PlantStepper and the table share:
+  // values carried from a step that ended at t_end, `age` steps after their
+  // last exact refresh, still hold at t. k Ts and (k−1) Ts + Ts may differ
+  // in the last bit; phasors 1 ulp of t apart are the same to rounding.
+  static bool CarriesTo(int age, double t_end, double t) {
+    return age < kRefreshSteps && std::abs(t - t_end) <= 4e-16 * std::abs(t);
+  }
 
  private:
   double Ts_;

@@ -76,17 +76,7 @@ class PlantStepper {
       const double psi0 = out[2];
       const bool reuse = CarriedAt(t0, psi0);
       if (!reuse) age_ = 0;
-      if (phased_ && !tabulated) {
-        // The stage phasors at t0, t0 + h/2, t0 + h: the first is where the
-        // previous step ended, or exact.
-        if (reuse) {
-          stage_[0] = stage_[2];
-        } else {
-          disturbance_.FillPhasors(t0, &stage_[0]);
-        }
-        disturbance_.Advance(stage_[0], half_step_, &stage_[1]);
-        disturbance_.Advance(stage_[1], half_step_, &stage_[2]);
-      }
+      if (phased_ && !tabulated) disturbance_.FillStagePhasors(t0, reuse, half_step_, stage_);
       const double c0 = reuse ? cos_psi_ : std::cos(psi0);
       const double s0 = reuse ? sin_psi_ : std::sin(psi0);
       // Rk4Step evaluates f at t0, t0 + h/2, t0 + h/2, t0 + h, in that order.
@@ -126,11 +116,9 @@ class PlantStepper {
   // The table reproduces this refresh sequence.
   static constexpr int kRefreshSteps = DisturbanceTable::kRefreshSteps;
 
-  // Whether the values carried from the last step hold at (t, ψ). k Ts and
-  // (k−1) Ts + Ts may differ in the last bit; phasors 1 ulp of t apart are
-  // the same to rounding.
+  // Whether the values carried from the last step hold at (t, ψ).
   bool CarriedAt(double t, double psi) const {
-    return age_ < kRefreshSteps && psi == psi_end_ && std::abs(t - t_end_) <= 4e-16 * std::abs(t);
+    return psi == psi_end_ && DisturbanceTable::CarriesTo(age_, t_end_, t);
   }
 
   // cos and sin of ψ = ψ0 + δ from those of ψ0.
