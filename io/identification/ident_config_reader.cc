@@ -21,7 +21,7 @@ using nlohmann::ordered_json;
 constexpr long long kMaxSolverIterations = 1000000;
 constexpr long long kMaxSmoothingOrder = 20;
 
-constexpr std::array<std::string_view, 17> kTopKeys = {"segment_length", "holdout",
+constexpr std::array<std::string_view, 18> kTopKeys = {"segment_length", "holdout",
                                                        "substeps",       "channels",
                                                        "columns",        "noise_std",
                                                        "fixed",          "initial",
@@ -29,7 +29,11 @@ constexpr std::array<std::string_view, 17> kTopKeys = {"segment_length", "holdou
                                                        "loss",           "solver",
                                                        "smoothing",      "sampling_tolerance",
                                                        "warnings",       "lower",
-                                                       "upper"};
+                                                       "upper",          "actuators"};
+constexpr std::array<std::string_view, 5> kActuatorKeys = {"layout", "columns", "lever_arm",
+                                                           "matrix", "thrust_curve"};
+constexpr std::array<std::string_view, 2> kLayouts = {"twin", "matrix"};
+constexpr std::array<std::string_view, 2> kThrustCurveKeys = {"k1", "k2"};
 constexpr std::array<std::string_view, 2> kLossKeys = {"type", "scale"};
 constexpr std::array<std::string_view, 3> kLossTypes = {"none", "huber", "cauchy"};
 constexpr std::array<std::string_view, 5> kSolverKeys = {
@@ -93,6 +97,7 @@ class IdentReader {
     ReadSmoothing(r_.Child(root, "smoothing"));
     ReadSamplingTolerance(root);
     ReadWarnings(r_.Child(root, "warnings"));
+    ReadActuators(r_.Child(root, "actuators"));
     Validate();
     SetMinimumSamples();
     return std::move(out_);
@@ -227,6 +232,78 @@ class IdentReader {
     o().warn_correlation = r_.Number(r_.Child(w, "correlation"), o().warn_correlation);
     res()["warnings"] = {{"relative_std", o().warn_relative_std},
                          {"correlation", o().warn_correlation}};
+  }
+
+  // The actuator columns and their map to τ (equations.md §13.8).
+  void ReadActuators(const JsonNode& a) {
+    if (!a.present()) {
+      res()["actuators"] = nullptr;
+      return;
+    }
+    r_.ExpectObject(a);
+    r_.CheckKeys(a, kActuatorKeys);
+    r_.Require(a, "layout");
+    r_.Require(a, "columns");
+    const int layout = r_.Choice(r_.Child(a, "layout"), kLayouts, 0);
+    const JsonNode cols = r_.Child(a, "columns");
+    r_.ExpectArray(cols, "an array of actuator column names");
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < cols.value->size(); ++i) {
+      const JsonNode e{&(*cols.value)[i], cols.path.Index(i)};
+      names.push_back(r_.String(e, ""));
+      if (names.back().empty()) r_.Fail(e.path, "\"\" is not a column name");
+    }
+    ActuatorMapping m;
+    ordered_json out;
+    out["layout"] = kLayouts[layout];
+    out["columns"] = names;
+    const JsonNode lever = r_.Child(a, "lever_arm"), matrix = r_.Child(a, "matrix");
+    if (layout == 0) {
+      if (names.size() != 2)
+        r_.Fail(cols.path, "has " + std::to_string(names.size()) +
+                               " names; the twin layout needs 2 (left, right)");
+      if (matrix.present()) r_.Fail(matrix.path, "is for layout \"matrix\", not \"twin\"");
+      r_.Require(a, "lever_arm");
+      const double b = r_.Number(lever, 0.0, Bound::kPositive);
+      m = ActuatorMapping::Twin(names[0], names[1], b);
+      out["lever_arm"] = b;
+    } else {
+      if (lever.present()) r_.Fail(lever.path, "is for layout \"twin\", not \"matrix\"");
+      r_.Require(a, "matrix");
+      r_.ExpectArray(matrix, "an array of 3 rows (tau_x, tau_y, tau_n)");
+      if (matrix.value->size() != 3)
+        r_.Fail(matrix.path, "has " + std::to_string(matrix.value->size()) +
+                                 " rows; 3 are needed (tau_x, tau_y, tau_n)");
+      m.columns = names;
+      m.B.resize(3, static_cast<Eigen::Index>(names.size()));
+      const Eigen::VectorXd none = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(names.size()));
+      ordered_json rows = ordered_json::array();
+      for (std::size_t j = 0; j < 3; ++j) {
+        const JsonNode row{&(*matrix.value)[j], matrix.path.Index(j)};
+        m.B.row(static_cast<Eigen::Index>(j)) =
+            r_.Numbers(row, none, static_cast<int>(names.size())).transpose();
+        ordered_json rj = ordered_json::array();
+        for (Eigen::Index i = 0; i < m.B.cols(); ++i) rj.push_back(m.B(j, i));
+        rows.push_back(rj);
+      }
+      out["matrix"] = rows;
+    }
+    const JsonNode curve = r_.Child(a, "thrust_curve");
+    if (curve.present()) {
+      r_.ExpectObject(curve);
+      r_.CheckKeys(curve, kThrustCurveKeys);
+      ThrustCurve c;
+      c.k1 = r_.Number(r_.Child(curve, "k1"), 0.0);
+      c.k2 = r_.Number(r_.Child(curve, "k2"), 0.0);
+      m.thrust_curve = c;
+      out["thrust_curve"] = {{"k1", c.k1}, {"k2", c.k2}};
+    } else {
+      out["thrust_curve"] = nullptr;
+    }
+    std::string why;
+    if (!m.IsValid(&why)) throw ConfigError(r_.source() + ": actuators." + why);
+    out_.log.actuators = std::move(m);
+    res()["actuators"] = out;
   }
 
   void Validate() {

@@ -18,7 +18,14 @@
 //                "parameter_tolerance", "gradient_tolerance"},
 //     "smoothing": {"window": 3, "order": 3},   equation-error initializer
 //     "sampling_tolerance": 0.01,   max relative deviation of Δt
-//     "warnings": {"relative_std": 0.5, "correlation": 0.95}
+//     "warnings": {"relative_std": 0.5, "correlation": 0.95},
+//     "actuators": {                logged actuator columns instead of tau_*
+//       "layout": "twin" | "matrix",
+//       "columns": ["F_l", "F_r"],  twin: left, right
+//       "lever_arm": 0.5,           twin: b [m], τ_n = (b/2)(F_l − F_r)
+//       "matrix": [[…], […], […]],  matrix: B (3 rows × columns), τ = B f
+//       "thrust_curve": {"k1": 1e-4, "k2": 0}   optional: f = k1 n|n| + k2 n
+//     }
 //   }
 #pragma once
 

@@ -19,8 +19,14 @@ IdentificationLog FromTable(const CsvTable& table, const LogReadOptions& o) {
   const std::size_t t_col = table.RequireColumn("t");
   const std::string t_where = "column " + std::to_string(t_col + 1) + " \"t\": ";
   log.t = table.Numeric("t");
-  const std::vector<double> tx = table.Numeric("tau_x"), ty = table.Numeric("tau_y"),
-                            tn = table.Numeric("tau_n");
+  // τ columns, or the actuator columns of the mapping (each throws naming
+  // the missing column or the bad cell).
+  std::vector<double> tx, ty, tn;
+  std::vector<std::vector<double>> act;
+  if (o.actuators)
+    for (const std::string& name : o.actuators->columns) act.push_back(table.Numeric(name));
+  else
+    tx = table.Numeric("tau_x"), ty = table.Numeric("tau_y"), tn = table.Numeric("tau_n");
   std::array<std::vector<double>, kIdentChannels> ch;
   for (int c = 0; c < kIdentChannels; ++c) {
     const std::string& name = o.columns[c];
@@ -72,8 +78,14 @@ IdentificationLog FromTable(const CsvTable& table, const LogReadOptions& o) {
   }
   log.tau_b.resize(n);
   log.z.assign(n, Vec6d::Zero());
+  std::vector<double> row(act.size());
   for (std::size_t k = 0; k < n; ++k) {
-    log.tau_b[k] = Eigen::Vector3d(tx[k], ty[k], tn[k]);
+    if (o.actuators) {
+      for (std::size_t i = 0; i < act.size(); ++i) row[i] = act[i][k];
+      log.tau_b[k] = o.actuators->Tau(row);
+    } else {
+      log.tau_b[k] = Eigen::Vector3d(tx[k], ty[k], tn[k]);
+    }
     for (int c = 0; c < kIdentChannels; ++c)
       if (log.measured[c]) log.z[k][c] = ch[c][k];
   }

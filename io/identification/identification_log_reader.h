@@ -13,6 +13,10 @@
 //               more than sampling_tolerance 1 %
 //   exp.csv:32: column 1 "t": 31 samples are too few …; at least 63 needed
 //
+// With an actuator mapping (ident.json "actuators") the actuator columns
+// it names replace `tau_x,tau_y,tau_n`, and τ_k = g(u_k) is computed on
+// reading (optimizers/identification/actuator_mapping.h).
+//
 // ψ is unwrapped on reading (a step of more than π between samples is a
 // wrap), because the fit compares headings by difference.
 #pragma once
@@ -20,10 +24,12 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "io/csv_table.h"
+#include "optimizers/identification/actuator_mapping.h"
 #include "optimizers/identification/identification_data.h"
 
 namespace usvtune {
@@ -39,6 +45,8 @@ struct LogReadOptions {
   // The fewest samples the fit needs at sampling period Ts (0: no check).
   std::function<std::size_t(double)> minimum_samples;
   std::string needs;  // what the minimum is for, in the message
+  // Logged actuator columns mapped to τ instead of the tau_* columns.
+  std::optional<ActuatorMapping> actuators;
 };
 
 IdentificationLog ReadIdentificationLog(const std::string& path, const LogReadOptions& options);

@@ -954,6 +954,41 @@ void CorrelationsAndWarnings(const ParameterCovariance& cov, const HullIdentifie
       }
 }
 
+// A τ component that is 0 in every log (a twin-thruster hull has no τ_y)
+// leaves its DOF excited only through the Coriolis couplings (τ_y = 0:
+// sway through m11 u r alone), so the DOF's coefficients rest on weak
+// information (equations.md §13.8). Named with their std, so the user sees
+// how weak, rather than a generic warning.
+void AbsentInputWarnings(const std::vector<IdentificationLog>& logs,
+                         HullIdentificationResult* res) {
+  static constexpr std::array<const char*, 3> kTau = {"tau_x", "tau_y", "tau_n"};
+  static constexpr std::array<const char*, 3> kVia = {
+      "surge is excited only through the coupling m22 v r",
+      "sway is excited only through the coupling m11 u r",
+      "yaw is excited only through the Munk moment (m22 - m11) u v"};
+  for (int j = 0; j < 3; ++j) {
+    bool absent = true;
+    for (const IdentificationLog& log : logs)
+      for (const Eigen::Vector3d& tau : log.tau_b) absent = absent && tau[j] == 0.0;
+    if (!absent) continue;
+    std::string weak;
+    // θ order: masses m11 m22 m33, linear Xu Yv Nr, quadratic Xuu Yvv Nrr.
+    for (int i : {j, 3 + j, 6 + j}) {
+      if (res->fixed[i]) continue;
+      weak += (weak.empty() ? "" : ", ") + std::string(HullParams::kNames[i]) + " = " +
+              Num(res->theta[i]);
+      if (res->at_bound[i])
+        weak += " (at bound)";
+      else
+        weak += " +- " + Num(res->std_dev[i]) + " (relative std " +
+                Num(res->std_dev[i] / std::abs(res->theta[i])) + ")";
+    }
+    if (weak.empty()) continue;
+    res->warnings.push_back(std::string(kTau[j]) + " is 0 in every log: " + kVia[j] +
+                            "; weakly determined: " + weak);
+  }
+}
+
 // Σ (x̂ − z)² and Σ (z − z̄)² per channel, pooled over logs (equations.md §13
 // NRMSE), and the samples they cover.
 struct ErrorSums {
@@ -1059,6 +1094,7 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   SetIntervals(cov, &res);
   DiagnoseFailure(&sp, logs, o, &res);
   CorrelationsAndWarnings(cov, o, &res);
+  AbsentInputWarnings(logs, &res);
 
   // 6. NRMSE.
   ComputeNrmse(logs, plans, sp, o, &res);
