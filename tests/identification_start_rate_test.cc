@@ -9,7 +9,6 @@
 // each within a factor of theirs.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -22,8 +21,6 @@ namespace {
 using testing::ForeignTruth;
 using testing::MakeForeignLog;
 
-void ExpectPlausibleStarts(const SmoothingOptions& smoothing);
-
 TEST(EquationErrorStart, PlausibleAtEverySampleRateWithTheIssuesNoise) {
   // "Plausible": well inside the benchmark's poor start (masses ×0.25,
   // damping ×4, every time constant 16× too short), from which the fit
@@ -32,29 +29,10 @@ TEST(EquationErrorStart, PlausibleAtEverySampleRateWithTheIssuesNoise) {
   // floor of equations.md §13.2 met (m / (D + 2 D_q |ν|max) ≥ 4 Ts at the
   // largest smoothed speed, to rounding), so that the first RK4 step at the
   // log's rate is stable.
-  ExpectPlausibleStarts(SmoothingOptions{});
-}
-
-TEST(EquationErrorStart, ATooNarrowWindowIsWidenedForTheNoise) {
-  // A 0.4 s window (2 samples each side at 5 Hz) leaves the derivative of
-  // the noisy velocities mostly noise: without the widening of equations.md
-  // §13.2 the 5 Hz start has m11 at 0.18 of the truth. Widened until the
-  // derivative noise is a quarter of its signal, it is plausible again.
-  ExpectPlausibleStarts(SmoothingOptions{0.4, 3});
-}
-
-void ExpectPlausibleStarts(const SmoothingOptions& smoothing) {
   const HullParams truth = ForeignTruth();
   for (const double rate : {5.0, 10.0, 20.0, 100.0}) {
     const IdentificationLog log = MakeForeignLog(truth, rate, 120.0, 1.0, 7);
-    const std::vector<SmoothedLog> smoothed = {SmoothLog(log, smoothing)};
-    // The window follows the rate: never fewer samples than the configured
-    // span (or order + 2), never more than 8 × that (three doublings).
-    const int m0 = std::max(2, static_cast<int>(std::lround(0.5 * smoothing.window_s * rate)));
-    for (int c = 0; c < kIdentChannels; ++c) {
-      EXPECT_GE(smoothed[0].half_window[c], m0) << rate << " Hz " << kIdentChannelNames[c];
-      EXPECT_LE(smoothed[0].half_window[c], 8 * m0) << rate << " Hz " << kIdentChannelNames[c];
-    }
+    const std::vector<SmoothedLog> smoothed = {SmoothLog(log, SmoothingOptions{})};
     const EquationErrorResult ee = EquationErrorEstimate({log}, smoothed, {log.size()}, {}, false);
     const HullParams& s = ee.theta;
     Eigen::Vector3d vmax = Eigen::Vector3d::Zero();

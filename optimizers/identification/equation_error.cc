@@ -9,81 +9,24 @@
 
 namespace usvtune {
 
-namespace {
-
-// The norm of the Savitzky–Golay first-derivative weights ‖h‖ at half
-// window m: the filter's impulse response, read off a unit impulse in a
-// 4m+1 signal (every output of a full window sees it once).
-double DerivativeGain(double dt, int m, int order) {
-  std::vector<double> impulse(4 * static_cast<std::size_t>(m) + 1, 0.0);
-  impulse[2 * static_cast<std::size_t>(m)] = 1.0;
-  const std::vector<double> h = SavitzkyGolay(impulse, dt, m, order, 1);
-  double ss = 0.0;
-  for (std::size_t k = m; k <= 3 * static_cast<std::size_t>(m); ++k) ss += h[k] * h[k];
-  return std::sqrt(ss);
-}
-
-// The smoothed channel and its derivative, with the window widened for
-// noise (equations.md §13.2): while the derivative's noise σ̂ ‖h‖ exceeds
-// kMaxDerivativeNoise of the derivative's own RMS, the half window doubles,
-// at most kMaxWidening times and to (n − 1) / 2. σ̂ is the residual scale of
-// the smoother, 1.4826 · median |y − ŷ| (robust to the misfit at a force
-// switch), raised by √(N / (N − p − 1)) for the p + 1 coefficients each
-// window's fit takes from its N samples.
-constexpr double kMaxDerivativeNoise = 0.25;
-constexpr int kMaxWidening = 3;  // at most 2³ = 8 × the configured span
-
-int SmoothChannel(const std::vector<double>& y, double dt, int m, int order, int m_cap,
-                  std::vector<double>* smooth, std::vector<double>* deriv) {
-  for (int widen = 0;; ++widen) {
-    const int p = std::min(order, 2 * m);
-    *smooth = SavitzkyGolay(y, dt, m, p, 0);
-    *deriv = SavitzkyGolay(y, dt, m, p, 1);
-    if (widen == kMaxWidening || 2 * m > m_cap) return m;
-    const std::size_t n = y.size();
-    std::vector<double> e(n);
-    double mean = 0.0, ss = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      e[k] = std::abs(y[k] - (*smooth)[k]);
-      mean += (*deriv)[k];
-    }
-    mean /= double(n);
-    for (double d : *deriv) ss += (d - mean) * (d - mean);
-    std::nth_element(e.begin(), e.begin() + n / 2, e.end());
-    const double N = 2.0 * m + 1;
-    const double sigma = 1.482602218505602 * e[n / 2] * std::sqrt(N / (N - p - 1));
-    if (!(sigma * DerivativeGain(dt, m, p) > kMaxDerivativeNoise * std::sqrt(ss / double(n))))
-      return m;
-    m *= 2;
-  }
-}
-
-}  // namespace
-
 SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& options) {
   const std::size_t n = log.size();
   if (n < 2) throw std::invalid_argument(log.name + ": fewer than 2 samples");
   const double dt = (log.t.back() - log.t.front()) / double(n - 1);
-  // The configured span in samples, and at least the polynomial's order + 2
-  // samples, so that the fit has residual degrees of freedom (2m+1 ≥ p+2).
-  int m = std::max(
-      {2, static_cast<int>(std::lround(0.5 * options.window_s / dt)), (options.order + 2) / 2});
-  const int m_cap = static_cast<int>((n - 1) / 2);
-  m = std::min(m, m_cap);
+  int m = std::max(2, static_cast<int>(std::lround(0.5 * options.window_s / dt)));
+  m = std::min<int>(m, static_cast<int>((n - 1) / 2));
+  const int order = std::min(options.order, 2 * m);
   SmoothedLog out;
   out.x.assign(n, Vec6d::Zero());
   out.x_dot.assign(n, Vec6d::Zero());
-  out.half_window.fill(0);
-  std::vector<double> y(n), sm, d;
-  int m_pose = m;  // the derived ν's window: the widest of the pose channels'
+  std::vector<double> y(n);
   for (int c = 0; c < kIdentChannels; ++c) {
     if (!log.measured[c]) continue;
     for (std::size_t k = 0; k < n; ++k) y[k] = log.z[k][c];
-    const int mc = SmoothChannel(y, dt, m, options.order, m_cap, &sm, &d);
-    out.half_window[c] = mc;
-    if (c < 3) m_pose = std::max(m_pose, mc);
+    const std::vector<double> s = SavitzkyGolay(y, dt, m, order, 0);
+    const std::vector<double> d = SavitzkyGolay(y, dt, m, order, 1);
     for (std::size_t k = 0; k < n; ++k) {
-      out.x[k][c] = sm[k];
+      out.x[k][c] = s[k];
       out.x_dot[k][c] = d[k];
     }
   }
@@ -106,10 +49,8 @@ SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& opti
   for (int c = 3; c < 6; ++c) {
     if (log.measured[c]) continue;
     for (std::size_t k = 0; k < n; ++k) y[k] = out.x[k][c];
-    out.half_window[c] = m_pose;
-    const std::vector<double> dv =
-        SavitzkyGolay(y, dt, m_pose, std::min(options.order, 2 * m_pose), 1);
-    for (std::size_t k = 0; k < n; ++k) out.x_dot[k][c] = dv[k];
+    const std::vector<double> d = SavitzkyGolay(y, dt, m, order, 1);
+    for (std::size_t k = 0; k < n; ++k) out.x_dot[k][c] = d[k];
   }
   return out;
 }

@@ -21,8 +21,7 @@
 namespace usvtune {
 
 struct SmoothingOptions {
-  // Savitzky–Golay window length [s], widened per channel for noise
-  // (equations.md §13.2, SmoothLog). Long enough that the second
+  // Savitzky–Golay window length [s]. Long enough that the second
   // derivative of a noisy pose (positions-only logs) is usable: at 1 s the
   // shipped 20 Hz experiment starts in the wrong basin, from 2 s on it
   // converges to the same optimum.
@@ -37,9 +36,6 @@ struct SmoothingOptions {
 struct SmoothedLog {
   std::vector<Vec6d> x;      // [η; ν]
   std::vector<Vec6d> x_dot;  // [η̇; ν̇]
-  // The Savitzky–Golay half window used per channel [samples] (0: not
-  // smoothed): the configured span, widened for noise (equations.md §13.2).
-  std::array<int, kIdentChannels> half_window{};
 };
 SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& options);
 
