@@ -1,10 +1,16 @@
 #include "analysis/robust_cost.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <exception>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <thread>
+
+#include "core/sim/batch_cost.h"
+#include "core/sim/batch_simulator.h"
 
 namespace usvtune {
 
@@ -59,6 +65,43 @@ double AggregateCosts(std::vector<double> costs, const RobustCostOptions& option
   return 0.0;
 }
 
+namespace {
+
+// EvaluateCost of scenarios [begin, end) (at most kDefaultLanes), into
+// (*out)[begin …]: the pre-checks one by one, the runs they pass together
+// in one BatchSimulator, or one by one when those cannot share a batch.
+void EvaluateGroup(const std::vector<Scenario>& scenarios, int begin, int end,
+                   const CostOptions& cost, std::vector<CostBreakdown>* out) {
+  constexpr int K = kDefaultLanes;
+  std::vector<const Scenario*> run;
+  std::vector<int> slot;
+  for (int s = begin; s < end; ++s) {
+    if (!PrecheckCost(scenarios[s], cost, &(*out)[s])) continue;
+    run.push_back(&scenarios[s]);
+    slot.push_back(s);
+  }
+  if (run.empty()) return;
+  std::optional<BatchSimulator<K>> sim;
+  try {
+    sim.emplace(run);
+  } catch (const std::exception&) {
+    // Not batchable together (or one of them not at all): the scalar path,
+    // which also reports a scenario the simulator refuses.
+    for (int s : slot) (*out)[s] = EvaluateCost(scenarios[s], cost);
+    return;
+  }
+  std::array<Eigen::Vector3d, K> scale;
+  for (int l = 0; l < K; ++l) scale[l] = EffortScale(*run[std::min<int>(l, run.size() - 1)]);
+  const SimOptions& so = run[0]->sim;
+  BatchCostAccumulator<K> acc(cost, so.Ts, so.steps(), scale);
+  const std::array<RunStatus, K> status = sim->Run(acc);
+  for (std::size_t l = 0; l < run.size(); ++l)
+    FinishCost(*run[l], cost, status[l], acc.error(l), acc.effort(l), acc.rate(l),
+               &(*out)[slot[l]]);
+}
+
+}  // namespace
+
 RobustCost EvaluateRobustCost(const std::vector<Scenario>& scenarios, const CostOptions& cost,
                               const RobustCostOptions& options) {
   RobustCost out;
@@ -66,10 +109,19 @@ RobustCost EvaluateRobustCost(const std::vector<Scenario>& scenarios, const Cost
   out.scenarios.resize(n);
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(n, 1));
-  // Scenario s goes to worker s mod threads; each writes only its slots.
+  // Work item i: scenario i, or lane group i when batched.
+  constexpr int kLanes = kDefaultLanes;
+  const int items = options.batched ? (n + kLanes - 1) / kLanes : n;
+  threads = std::clamp(threads, 1, std::max(items, 1));
+  // Item i goes to worker i mod threads; each writes only its slots.
   auto work = [&](int w) {
-    for (int s = w; s < n; s += threads) out.scenarios[s] = EvaluateCost(scenarios[s], cost);
+    for (int i = w; i < items; i += threads) {
+      if (options.batched) {
+        EvaluateGroup(scenarios, i * kLanes, std::min(n, (i + 1) * kLanes), cost, &out.scenarios);
+      } else {
+        out.scenarios[i] = EvaluateCost(scenarios[i], cost);
+      }
+    }
   };
   if (threads == 1) {
     work(0);

@@ -2,7 +2,11 @@
 // scalings, disturbance and noise seeds) are evaluated independently, in
 // parallel on `threads` std::threads, each into its own slot; the
 // aggregate is then taken in scenario order. So the result is
-// bit-identical for any thread count.
+// bit-identical for any thread count. Batched (the default), scenarios
+// s = g K … g K + K − 1 form lane group g, and the threads take the groups
+// as they took the scenarios; the ones the pre-checks reject (cost.h) leave
+// their lane empty, and a group whose scenarios cannot share a batch
+// (BatchSimulator::Incompatible) runs them one by one.
 //
 //   mean:  (1/n) Σ J_s
 //   max:   max_s J_s
@@ -25,6 +29,11 @@ struct RobustCostOptions {
   Aggregate aggregate = Aggregate::kMean;
   double cvar_alpha = 0.8;  // CVaR level α ∈ [0, 1)
   int threads = 0;          // 0: std::thread::hardware_concurrency()
+  // Simulate the scenarios kDefaultLanes at a time in the lanes of a
+  // BatchSimulator (core/sim/batch_simulator.h): the same costs, to 1e-12
+  // relative (the same bits with the same compiler flags). False: one
+  // scalar Simulator per scenario, the reference path. Not a config field.
+  bool batched = true;
 
   bool IsValid(std::string* error) const;
 };

@@ -4,6 +4,9 @@
 // of 10,000 steps) takes seconds.
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
+#include "core/sim/batch_simulator.h"
 #include "core/sim/paper_scenario.h"
 #include "core/sim/run_metrics.h"
 #include "core/sim/simulator.h"
@@ -70,6 +73,53 @@ void BM_StepsWaves(benchmark::State& state, ObserverKind kind) {
 }
 BENCHMARK_CAPTURE(BM_StepsWaves, HESO, ObserverKind::kHeso);
 BENCHMARK_CAPTURE(BM_StepsWaves, NHESO, ObserverKind::kNheso);
+
+// Issue 12 point 2: kDefaultLanes scenarios in the lanes of one
+// BatchSimulator (core/sim/batch_simulator.h), the setting of BM_Steps
+// (arg 0) or of BM_StepsWaves (arg 1) with a different seed and hull per
+// lane. The rate counts scenario-steps: K per batched period.
+struct BatchChecksumSink {
+  double sum = 0.0;
+  void operator()(const BatchSample<kDefaultLanes>& s) { sum += s.tau_b[0][0]; }
+};
+
+void BM_BatchSteps(benchmark::State& state, ObserverKind kind) {
+  std::vector<Scenario> set;
+  for (int l = 0; l < kDefaultLanes; ++l) {
+    Scenario sc = PaperScenario(kind);
+    sc.sim.T = 10.0;
+    sc.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
+    sc.plant.m11 *= 1.0 + 0.05 * l;
+    if (state.range(0) == 1) {
+      WaveOptions w;
+      w.direction_rad = 0.5;
+      w.seed = 1 + l;
+      sc.disturbances = {w, BiasDisturbance{{1.0, 1.0, 0.5}}};
+      sc.noise.std = {0.01, 0.01, 0.002};
+      sc.noise.seed = 1 + l;
+    }
+    set.push_back(sc);
+  }
+  std::vector<const Scenario*> ptrs;
+  for (const Scenario& sc : set) ptrs.push_back(&sc);
+  long steps = 0;
+  for (auto _ : state) {
+    // Built per run, as the robust cost builds it per evaluation.
+    const BatchSimulator<kDefaultLanes> sim(ptrs);
+    BatchChecksumSink sink;
+    const auto st = sim.Run(sink);
+    benchmark::DoNotOptimize(sink.sum);
+    for (const RunStatus& r : st) {
+      if (!r.stable) state.SkipWithError("run went unstable");
+      steps += r.samples;
+    }
+  }
+  state.counters["scenario_steps/s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["lanes"] = kDefaultLanes;
+}
+BENCHMARK_CAPTURE(BM_BatchSteps, HESO, ObserverKind::kHeso)->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_BatchSteps, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
 
 // One whole configs/paper.json run with the summary metrics, design included.
 void BM_PaperRun(benchmark::State& state) {

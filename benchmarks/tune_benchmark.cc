@@ -68,6 +68,9 @@ std::vector<Scenario> RobustSet() {
   return set;
 }
 
+// Arg: threads; the second argument, when given, 0 turns the batched
+// lanes off (RobustCostOptions::batched, issue 12 point 2): the scalar path
+// in the same binary, for the before/after ratio.
 void BM_RobustCost(benchmark::State& state) {
   const std::vector<Scenario> set = RobustSet();
   const CostOptions c;
@@ -75,6 +78,7 @@ void BM_RobustCost(benchmark::State& state) {
   r.aggregate = Aggregate::kCvar;
   r.cvar_alpha = 0.75;
   r.threads = static_cast<int>(state.range(0));
+  r.batched = state.range(1) != 0;
   double sum = 0.0;
   for (auto _ : state) sum += EvaluateRobustCost(set, c, r).value;
   benchmark::DoNotOptimize(sum);
@@ -84,7 +88,13 @@ void BM_RobustCost(benchmark::State& state) {
   state.counters["scenario_runs/s"] = benchmark::Counter(
       static_cast<double>(state.iterations() * set.size()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RobustCost)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RobustCost)
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace usvtune

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "runtime/adrc_params.h"
+#include "runtime/real_ops.h"
 
 namespace usvtune {
 namespace runtime {
@@ -37,29 +38,33 @@ struct ActuatorMap {
     }
     for (int i = 0; i < kChannels; ++i) u_applied[i] = u[i];
     if (!saturate && !rate_limited) return;
-    bool clipped = false;
+    Real applied[kChannels];
     for (int i = 0; i < kChannels; ++i) {
-      Real applied = tau[i];
+      applied[i] = tau[i];
       if (rate_limited)
-        applied = Clamp(applied, tau_prev[i] - tau_step[i], tau_prev[i] + tau_step[i]);
-      if (saturate) applied = Clamp(applied, -tau_max[i], tau_max[i]);
-      clipped |= applied != tau[i];
-      tau[i] = applied;
+        applied[i] = Clamp(applied[i], tau_prev[i] - tau_step[i], tau_prev[i] + tau_step[i]);
+      if (saturate) applied[i] = Clamp(applied[i], -tau_max[i], tau_max[i]);
     }
-    if (!clipped) return;
+    // A bool for a scalar Real, a lane mask for a lane type (real_ops.h).
+    const auto clipped = (applied[0] != tau[0]) | (applied[1] != tau[1]) | (applied[2] != tau[2]);
+    for (int i = 0; i < kChannels; ++i) tau[i] = applied[i];
+    if (!AnyTrue(clipped)) return;
     const Real a[kChannels] = {tau[0] / mass[0], tau[1] / mass[1], tau[2] / mass[2]};
+    Real ua[kChannels];
     if (mapping == InputMapping::kRotated) {
-      u_applied[0] = c * a[0] - s * a[1];
-      u_applied[1] = s * a[0] + c * a[1];
-      u_applied[2] = a[2];
+      ua[0] = c * a[0] - s * a[1];
+      ua[1] = s * a[0] + c * a[1];
+      ua[2] = a[2];
     } else {
-      for (int i = 0; i < kChannels; ++i) u_applied[i] = a[i];
+      for (int i = 0; i < kChannels; ++i) ua[i] = a[i];
     }
+    // Only where something clipped (for a scalar: always, here).
+    for (int i = 0; i < kChannels; ++i) u_applied[i] = Select(clipped, ua[i], u_applied[i]);
   }
 
  private:
   // std::clamp's semantics (lo when v < lo, hi when hi < v), without <algorithm>.
-  static Real Clamp(Real v, Real lo, Real hi) { return v < lo ? lo : (hi < v ? hi : v); }
+  static Real Clamp(Real v, Real lo, Real hi) { return Select(v < lo, lo, Select(hi < v, hi, v)); }
 };
 
 // The map of a parameter set: a channel without a limit gets +∞ (a clamp

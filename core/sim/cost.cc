@@ -103,8 +103,9 @@ double LinearSpectralRadius(const Scenario& scenario) {
   return rho;
 }
 
-CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options) {
-  CostBreakdown b;
+bool PrecheckCost(const Scenario& scenario, const CostOptions& options, CostBreakdown* out) {
+  CostBreakdown& b = *out;
+  b = CostBreakdown{};
   const double P = options.penalty;
   auto reject = [&](CostStatus status, double excess, std::string message) {
     b.status = status;
@@ -113,7 +114,7 @@ CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options)
     // the optimiser still sees a slope.
     b.penalty = P * (2.0 + std::clamp(excess, 0.0, 1.0)) + 1e-3 * P;
     b.total = b.penalty;
-    return b;
+    return false;
   };
   try {
     std::string why;
@@ -121,7 +122,7 @@ CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options)
       b.penalty = b.total = 4.0 * P;
       b.status = CostStatus::kInvalid;
       b.message = why;
-      return b;
+      return false;
     }
     const AdrcOptions& o = scenario.controller.adrc;
     // ω0 ≥ k ωc is a rule between ADRC's observer and law.
@@ -139,36 +140,57 @@ CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options)
       return reject(CostStatus::kLinearUnstable,
                     std::isfinite(b.spectral_radius) ? b.spectral_radius - 1.0 : 1.0,
                     "linearized closed loop has spectral radius >= 1");
-
-    const Simulator sim(scenario);
-    const SimOptions& so = scenario.sim;
-    CostAccumulator acc(options, so.Ts, so.steps(), EffortScale(scenario));
-    const RunStatus st = sim.Run(acc);
-    b.simulated = true;
-    b.error = acc.error();
-    b.effort = acc.effort();
-    b.rate = acc.rate();
-    if (!st.stable) {
-      b.status = CostStatus::kUnstableRun;
-      b.message = RunFailureName(st.failure);
-      b.t_fail = st.t_fail;
-      // The terms of a failed run mean little; the penalty alone ranks it.
-      b.penalty = P * (1.0 + (so.T - st.t_fail) / so.T);
-      b.total = b.penalty;
-      return b;
-    }
-    b.total = options.w_error * b.error + options.w_effort * b.effort + options.w_rate * b.rate;
-    if (!std::isfinite(b.total)) {
-      b.status = CostStatus::kUnstableRun;
-      b.message = "non-finite cost";
-      b.penalty = b.total = 2.0 * P;
-    }
-    return b;
+    return true;
   } catch (const std::exception& e) {
     b = CostBreakdown{};
     b.status = CostStatus::kInvalid;
     b.message = e.what();
     b.penalty = b.total = 4.0 * P;
+    return false;
+  }
+}
+
+void FinishCost(const Scenario& scenario, const CostOptions& options, const RunStatus& st,
+                double error, double effort, double rate, CostBreakdown* out) {
+  CostBreakdown& b = *out;
+  const double P = options.penalty;
+  const SimOptions& so = scenario.sim;
+  b.simulated = true;
+  b.error = error;
+  b.effort = effort;
+  b.rate = rate;
+  if (!st.stable) {
+    b.status = CostStatus::kUnstableRun;
+    b.message = RunFailureName(st.failure);
+    b.t_fail = st.t_fail;
+    // The terms of a failed run mean little; the penalty alone ranks it.
+    b.penalty = P * (1.0 + (so.T - st.t_fail) / so.T);
+    b.total = b.penalty;
+    return;
+  }
+  b.total = options.w_error * b.error + options.w_effort * b.effort + options.w_rate * b.rate;
+  if (!std::isfinite(b.total)) {
+    b.status = CostStatus::kUnstableRun;
+    b.message = "non-finite cost";
+    b.penalty = b.total = 2.0 * P;
+  }
+}
+
+CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options) {
+  CostBreakdown b;
+  if (!PrecheckCost(scenario, options, &b)) return b;
+  try {
+    const Simulator sim(scenario);
+    const SimOptions& so = scenario.sim;
+    CostAccumulator acc(options, so.Ts, so.steps(), EffortScale(scenario));
+    const RunStatus st = sim.Run(acc);
+    FinishCost(scenario, options, st, acc.error(), acc.effort(), acc.rate(), &b);
+    return b;
+  } catch (const std::exception& e) {
+    b = CostBreakdown{};
+    b.status = CostStatus::kInvalid;
+    b.message = e.what();
+    b.penalty = b.total = 4.0 * options.penalty;
     return b;
   }
 }

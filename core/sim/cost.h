@@ -128,4 +128,15 @@ double LinearSpectralRadius(const Scenario& scenario);
 // J of one scenario (ADRC controller). Never throws for a bad candidate.
 CostBreakdown EvaluateCost(const Scenario& scenario, const CostOptions& options);
 
+// EvaluateCost in its two halves, for a caller that runs the simulation
+// itself (the batched robust cost, analysis/robust_cost.h). The checks
+// before simulating: true when the scenario must be simulated (`b` then
+// holds the spectral radius), false when `b` is already the final cost.
+// Never throws.
+bool PrecheckCost(const Scenario& scenario, const CostOptions& options, CostBreakdown* b);
+// The cost from a run's status and its accumulated terms (CostAccumulator's
+// error(), effort(), rate()).
+void FinishCost(const Scenario& scenario, const CostOptions& options, const RunStatus& status,
+                double error, double effort, double rate, CostBreakdown* b);
+
 }  // namespace usvtune

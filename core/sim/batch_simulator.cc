@@ -1,0 +1,77 @@
+#include "core/sim/batch_simulator.h"
+
+#include <sstream>
+
+#include "core/sim/disturbance_table_cache.h"
+#include "core/sim/runtime_params.h"
+
+namespace usvtune {
+namespace batch_detail {
+
+Lane MakeLane(const Scenario& s) {
+  std::string error;
+  if (!s.IsValid(&error)) throw std::invalid_argument(error);
+  if (s.controller.type != ControllerOptions::Type::kAdrc)
+    throw std::invalid_argument("BatchSimulator: controller.type must be adrc");
+  Lane lane;
+  lane.s = s;
+  SharedDisturbance shared = SharedDisturbanceFor(s);
+  lane.sum = std::move(shared.sum);
+  lane.table = std::move(shared.table);
+  // The lanes read τ_w's time-only part from the table; without one only a
+  // disturbance that does not depend on time can be evaluated directly
+  // (PlantStepper's phasor path is not replayed here).
+  if (lane.table && (lane.table->Ts() != s.sim.Ts || lane.table->substeps() != s.sim.substeps ||
+                     lane.table->periods() < s.sim.steps()))
+    throw std::invalid_argument("BatchSimulator: the disturbance table has another time grid");
+  if (!lane.table && lane.sum->time_dependent())
+    throw std::invalid_argument(
+        "BatchSimulator: a time-dependent disturbance without a table (larger than "
+        "kMaxDisturbanceTableBytes)");
+  const AdrcOptions& o = s.controller.adrc;
+  std::array<DiscreteEso<double>, 3> designs;
+  for (int i = 0; i < 3; ++i)
+    designs[i] = DesignDiscreteEso<double>(o.ChannelSpec(i), o.omega0[i], s.sim.Ts, o.form);
+  lane.params = AdrcRuntimeParams(s, designs);
+  return lane;
+}
+
+std::string Differ(const Lane& a, const Lane& b) {
+  std::ostringstream why;
+  if (a.s.sim.Ts != b.s.sim.Ts)
+    why << "sim.Ts differs (" << a.s.sim.Ts << " vs " << b.s.sim.Ts << ")";
+  else if (a.s.sim.steps() != b.s.sim.steps())
+    why << "sim.T differs (" << a.s.sim.T << " vs " << b.s.sim.T << ")";
+  else if (a.s.sim.substeps != b.s.sim.substeps)
+    why << "sim.substeps differs";
+  else if (a.params.mapping != b.params.mapping)
+    why << "controller.mapping differs";
+  for (int c = 0; c < runtime::kChannels && why.str().empty(); ++c) {
+    const runtime::ChannelParams<double>& p = a.params.channel[c];
+    const runtime::ChannelParams<double>& q = b.params.channel[c];
+    const runtime::ObserverParams<double>& o = p.observer;
+    const runtime::ObserverParams<double>& r = q.observer;
+    if (o.form != r.form || o.n != r.n || o.output_index != r.output_index ||
+        o.p_index != r.p_index || o.v_index != r.v_index || o.f_index != r.f_index ||
+        o.integral != r.integral)
+      why << "channel " << c << ": the observer structure differs (variant, form or size)";
+    else if (p.feedforward != q.feedforward)
+      why << "controller.feedforward differs";
+    else if (p.saturate != q.saturate || p.rate_limit != q.rate_limit)
+      why << "channel " << c << ": saturation or rate limit on in one lane only";
+  }
+  return why.str();
+}
+
+std::string Incompatible(const Scenario& a, const Scenario& b) {
+  try {
+    const Lane la = MakeLane(a);
+    const Lane lb = MakeLane(b);
+    return Differ(la, lb);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+}  // namespace batch_detail
+}  // namespace usvtune

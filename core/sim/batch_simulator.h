@@ -1,0 +1,381 @@
+// K closed-loop ADRC runs stepped together, one per lane of Lanes<K>
+// (core/sim/lanes.h), in structure-of-arrays form (issue 12 point 2,
+// equations.md §9.3). Each lane runs Simulator::RunAdrc's step order
+// (equations.md §9) on its own scenario with the same operations in the
+// same order, so a lane gives the scalar run's numbers (the test asks 1e-12
+// relative; with the same compiler flags they are the same bits):
+//
+//   - the controller is the runtime's (runtime/adrc_controller.h) with
+//     Real = Lanes<K>, not a second copy;
+//   - the plant is the vessel model's template (core/model/vessel_model.h)
+//     and Rk4Step on Lanes, with PlantStepper's carried heading (equations.md
+//     §9.1, "Code choice") replayed lane by lane;
+//   - τ_w's state-independent part comes from each lane's scenario's shared
+//     DisturbanceTable; the heading- and velocity-dependent products are
+//     evaluated per lane, as DisturbanceSum::EvaluateTabulated does them.
+//
+// What the lanes must share (BatchSimulator::Incompatible names the first
+// difference): controller type ADRC, Ts, the number of periods, substeps,
+// the mapping, and the observer structure of every channel (variant, form,
+// number of states, which states are p̂, v̂, f̂, integral or not), the law's
+// feedforward, and which channels saturate or rate-limit. Anything else may
+// differ: gains (ω0, ωc, b0), nominal and true hull, limit values, the
+// disturbance (as long as it is tabulated, or does not depend on time), the
+// reference, the noise and its seed, the initial state and the bounds.
+//
+// A lane that leaves the bounds (equations.md §11) is masked from that
+// sample on: its status keeps the failure time and reason, its sink sums
+// stop (BatchSample::active), and the other lanes go on. Fewer scenarios
+// than K: the spare lanes run a copy of the first and are never active.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/estimation/eso.h"
+#include "core/model/disturbance.h"
+#include "core/model/disturbance_table.h"
+#include "core/model/random.h"
+#include "core/model/reference.h"
+#include "core/model/rk4.h"
+#include "core/model/vessel_model.h"
+#include "core/sim/lanes.h"
+#include "core/sim/scenario.h"
+#include "core/sim/simulator.h"
+#include "runtime/adrc_controller.h"
+
+namespace usvtune {
+
+// One period of all lanes, what StepSample holds for one run.
+template <int K>
+struct BatchSample {
+  using L = Lanes<K>;
+  long k = 0;
+  double t = 0.0;
+  LaneMask<K> active{};   // lanes whose run includes this sample
+  Vec6<L> x;              // [η; ν]
+  L r[3], rd[3], rdd[3];  // reference at t_k
+  L y[3];                 // measured pose
+  L tau_b[3];             // applied force τ_k
+  L u_applied[3];         // its virtual input
+  L p_hat[3], v_hat[3], f_hat[3];
+};
+
+namespace batch_detail {
+// One lane's scenario with what its run needs, built once (batch_simulator.cc).
+struct Lane {
+  Scenario s;
+  std::shared_ptr<const DisturbanceSum> sum;
+  std::shared_ptr<const DisturbanceTable> table;  // null: τ_w independent of time
+  runtime::AdrcParams<double> params;
+};
+// Validates (std::invalid_argument) and designs; refuses an unbatchable one.
+Lane MakeLane(const Scenario& s);
+// "" when the two lanes can run in one batch, else the first difference.
+std::string Differ(const Lane& a, const Lane& b);
+std::string Incompatible(const Scenario& a, const Scenario& b);
+}  // namespace batch_detail
+
+template <int K>
+class BatchSimulator {
+ public:
+  using L = Lanes<K>;
+
+  // Why scenario b cannot share a batch with scenario a ("" when it can);
+  // also refuses one that is not batchable alone (not ADRC, or a
+  // time-dependent disturbance without a table). Throws
+  // std::invalid_argument for an invalid scenario.
+  static std::string Incompatible(const Scenario& a, const Scenario& b) {
+    return batch_detail::Incompatible(a, b);
+  }
+
+  // 1 … K scenarios, pairwise compatible (throws std::invalid_argument,
+  // naming the lane and the difference, otherwise). They are copied.
+  explicit BatchSimulator(std::span<const Scenario* const> scenarios);
+
+  int lanes_used() const { return used_; }
+  const Scenario& scenario(int lane) const { return lanes_[lane].s; }
+
+  // Runs the whole horizon of every lane, handing each period to
+  // `sink(const BatchSample<K>&)`; the status of each used lane (spare
+  // lanes: a default RunStatus with 0 samples).
+  template <typename Sink>
+  std::array<RunStatus, K> Run(Sink&& sink) const;
+
+ private:
+  using Lane = batch_detail::Lane;
+
+  template <int N, typename Sink>
+  std::array<RunStatus, K> RunAdrc(Sink& sink) const;
+
+  // PlantStepper's cos, sin of ψ0 + δ from those of ψ0, lane by lane with
+  // its branches as selects (its Taylor series, same operations).
+  static void RotateHeading(L c0, L s0, L delta, L psi, L* c, L* s);
+
+  std::vector<Lane> lanes_;  // K entries; the spare ones copy lane 0
+  int used_ = 0;
+  int n_ = 0;
+  runtime::AdrcParams<L> params_;
+  HullParamsT<L> hull_;
+  L error_bound_[3], velocity_bound_;
+};
+
+// Lanes per batch of this build (kDefaultLanes), for the callers.
+using DefaultBatchSimulator = BatchSimulator<kDefaultLanes>;
+
+// ---------------------------------------------------------------------------
+
+template <int K>
+void BatchSimulator<K>::RotateHeading(L c0, L s0, L delta, L psi, L* c, L* s) {
+  constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
+  constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
+  const L d2 = delta * delta;
+  const L sd = delta * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42)));
+  const L cd = 1.0 - 0.5 * d2 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56)));
+  L cr = c0 * cd - s0 * sd;
+  L sr = s0 * cd + c0 * sd;
+  const LaneMask<K> zero = delta == L(0.0);
+  const LaneMask<K> small = abs(delta) < L(1e-2);
+  const LaneMask<K> direct = !(zero | small);
+  if (AnyTrue(direct)) {
+    for (int l = 0; l < K; ++l) {
+      if (!direct[l]) continue;
+      cr.set(l, std::cos(psi[l]));
+      sr.set(l, std::sin(psi[l]));
+    }
+  }
+  *c = Select(zero, c0, cr);
+  *s = Select(zero, s0, sr);
+}
+
+template <int K>
+BatchSimulator<K>::BatchSimulator(std::span<const Scenario* const> scenarios) {
+  used_ = static_cast<int>(scenarios.size());
+  if (used_ < 1 || used_ > K)
+    throw std::invalid_argument("BatchSimulator: needs 1 … " + std::to_string(K) + " scenarios");
+  lanes_.reserve(K);
+  for (int l = 0; l < used_; ++l) {
+    lanes_.push_back(batch_detail::MakeLane(*scenarios[l]));
+    if (l == 0) continue;
+    const std::string why = batch_detail::Differ(lanes_[0], lanes_[l]);
+    if (!why.empty())
+      throw std::invalid_argument("BatchSimulator: lane " + std::to_string(l) + ": " + why);
+  }
+  while (static_cast<int>(lanes_.size()) < K) lanes_.push_back(lanes_[0]);
+  n_ = lanes_[0].params.channel[0].observer.n;
+  // Structure from lane 0 (Differ checked it is every lane's), values per lane.
+  params_.mapping = lanes_[0].params.mapping;
+  params_.Ts = lanes_[0].params.Ts;
+  for (int c = 0; c < runtime::kChannels; ++c) {
+    const runtime::ChannelParams<double>& c0 = lanes_[0].params.channel[c];
+    runtime::ChannelParams<L>& cl = params_.channel[c];
+    runtime::ObserverParams<L>& o = cl.observer;
+    o.form = c0.observer.form;
+    o.n = c0.observer.n;
+    o.output_index = c0.observer.output_index;
+    o.p_index = c0.observer.p_index;
+    o.v_index = c0.observer.v_index;
+    o.f_index = c0.observer.f_index;
+    o.integral = c0.observer.integral;
+    cl.feedforward = c0.feedforward;
+    cl.saturate = c0.saturate;
+    cl.rate_limit = c0.rate_limit;
+    for (int l = 0; l < K; ++l) {
+      const runtime::ChannelParams<double>& p = lanes_[l].params.channel[c];
+      for (int i = 0; i < runtime::kMaxStates; ++i) {
+        o.Bd[i].set(l, p.observer.Bd[i]);
+        o.L[i].set(l, p.observer.L[i]);
+        for (int j = 0; j < runtime::kMaxStates; ++j) o.Ad[i][j].set(l, p.observer.Ad[i][j]);
+      }
+      cl.kp.set(l, p.kp);
+      cl.kd.set(l, p.kd);
+      cl.b0.set(l, p.b0);
+      cl.mass.set(l, p.mass);
+      cl.tau_max.set(l, p.tau_max);
+      cl.tau_rate_max.set(l, p.tau_rate_max);
+    }
+  }
+  for (int l = 0; l < K; ++l) {
+    const Scenario& s = lanes_[l].s;
+    for (int j = 0; j < HullParams::kSize; ++j) hull_[j].set(l, s.plant[j]);
+    for (int i = 0; i < 3; ++i) error_bound_[i].set(l, s.sim.error_bound[i]);
+    velocity_bound_.set(l, s.sim.velocity_bound);
+  }
+}
+
+template <int K>
+template <typename Sink>
+std::array<RunStatus, K> BatchSimulator<K>::Run(Sink&& sink) const {
+  std::array<RunStatus, K> status;
+  [&]<int... Ns>(std::integer_sequence<int, Ns...>) {
+    ((n_ == Ns + 3 ? (status = RunAdrc<Ns + 3>(sink), true) : false) || ...);
+  }
+  (std::make_integer_sequence<int, kMaxObserverStates - 2>{});
+  return status;
+}
+
+template <int K>
+template <int N, typename Sink>
+std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
+  const SimOptions& so = lanes_[0].s.sim;
+  const double Ts = so.Ts;
+  const long steps = so.steps();
+  const int substeps = so.substeps;
+  const double h = Ts / substeps;
+  const bool rotated = lanes_[0].s.controller.mapping == InputMapping::kRotated;
+  constexpr int kRefresh = DisturbanceTable::kRefreshSteps;
+
+  // Per lane, set up once per run (not in the step).
+  std::array<Reference, K> reference;
+  std::vector<Rng> rng;
+  rng.reserve(K);
+  bool noisy[K];
+  for (int l = 0; l < K; ++l) {
+    reference[l] = Reference(lanes_[l].s.reference);
+    rng.emplace_back(lanes_[l].s.noise.seed);
+    noisy[l] = lanes_[l].s.noise.enabled();
+  }
+
+  runtime::AdrcController<L, N> controller(params_);
+  BatchSample<K> smp;
+  for (int i = 0; i < 6; ++i)
+    for (int l = 0; l < K; ++l) smp.x[i].set(l, lanes_[l].s.sim.initial_state[i]);
+  for (int l = 0; l < K; ++l) smp.active.m[l] = l < used_ ? -1 : 0;
+  std::array<RunStatus, K> status;
+
+  // PlantStepper's carried values (equations.md §9.1): time and age are
+  // common to the lanes, the heading is each lane's.
+  int age = kRefresh;
+  double t_end = 0.0;
+  L psi_end(0.0), cos_end(1.0), sin_end(0.0);
+  auto carried_at = [&](double t) {
+    return age < kRefresh && std::abs(t - t_end) <= 4e-16 * std::abs(t);
+  };
+
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    smp.k = k;
+    smp.t = t;
+    // 1. Measure: lane by lane, each from its own noise sequence.
+    for (int i = 0; i < 3; ++i) smp.y[i] = smp.x[i];
+    for (int l = 0; l < K; ++l) {
+      if (!noisy[l]) continue;
+      const Eigen::Vector3d& sd = lanes_[l].s.noise.std;
+      for (int i = 0; i < 3; ++i) smp.y[i].set(l, smp.y[i][l] + sd[i] * rng[l].Normal());
+    }
+    for (int l = 0; l < K; ++l) {
+      const ReferenceSample rs = reference[l].Evaluate(t);
+      for (int i = 0; i < 3; ++i) {
+        smp.r[i].set(l, rs.r[i]);
+        smp.rd[i].set(l, rs.rd[i]);
+        smp.rdd[i].set(l, rs.rdd[i]);
+      }
+    }
+    // 2.–3. The heading's cos/sin carried from the plant where ψ_meas = ψ.
+    L cos_psi(1.0), sin_psi(0.0);
+    if (rotated) {
+      const LaneMask<K> carried = LaneMask<K>::Of(carried_at(t)) & (smp.y[2] == psi_end);
+      cos_psi = cos_end;
+      sin_psi = sin_end;
+      if (!AllTrue(carried)) {
+        for (int l = 0; l < K; ++l) {
+          if (carried[l]) continue;
+          cos_psi.set(l, std::cos(smp.y[2][l]));
+          sin_psi.set(l, std::sin(smp.y[2][l]));
+        }
+      }
+    }
+    controller.StepWithHeading(smp.y, smp.r, smp.rd, smp.rdd, cos_psi, sin_psi, smp.tau_b);
+    for (int i = 0; i < 3; ++i) {
+      smp.p_hat[i] = controller.position(i);
+      smp.v_hat[i] = controller.velocity(i);
+      smp.f_hat[i] = controller.disturbance(i);
+      smp.u_applied[i] = controller.applied_virtual_input(i);
+    }
+    sink(std::as_const(smp));
+    // Simulator::Check, lane-wise: NaN fails every comparison.
+    LaneMask<K> ok = LaneMask<K>::Of(true);
+    for (int i = 0; i < 3; ++i) ok = ok & (abs(smp.r[i] - smp.x[i]) <= error_bound_[i]);
+    for (int i = 3; i < 6; ++i) ok = ok & (abs(smp.x[i]) <= velocity_bound_);
+    ok = ok & IsFinite(smp.tau_b[0] + smp.tau_b[1] + smp.tau_b[2]);
+    bool any_active = false;
+    for (int l = 0; l < K; ++l) {
+      if (!smp.active[l]) continue;
+      ++status[l].samples;
+      if (!ok[l]) {
+        // Simulator::Check's slow path: name the reason.
+        bool finite = true;
+        for (int i = 0; i < 6; ++i) finite &= std::isfinite(smp.x[i][l]);
+        for (int i = 0; i < 3; ++i)
+          finite &= std::isfinite(smp.tau_b[i][l]) && std::isfinite(smp.f_hat[i][l]);
+        RunFailure f = finite ? RunFailure::kVelocityBound : RunFailure::kNonFinite;
+        for (int i = 0; i < 3 && finite; ++i)
+          if (std::abs(smp.r[i][l] - smp.x[i][l]) > error_bound_[i][l]) {
+            f = RunFailure::kErrorBound;
+            break;
+          }
+        status[l].stable = false;
+        status[l].failure = f;
+        status[l].t_fail = t;
+        smp.active.m[l] = 0;
+      }
+      any_active |= smp.active[l];
+    }
+    if (!any_active || k == steps) break;
+
+    // 4. The plant over [t_k, t_k+1), PlantStepper::Step's tabulated path.
+    const long first_substep = k * substeps;
+    Vec6<L> out = smp.x;
+    const Vec3<L> tau_b(smp.tau_b[0], smp.tau_b[1], smp.tau_b[2]);
+    for (int i = 0; i < substeps; ++i) {
+      const double t0 = t + i * h;
+      const L psi0 = out[2];
+      const bool reuse = carried_at(t0);
+      if (!reuse) age = 0;
+      const LaneMask<K> carried = LaneMask<K>::Of(reuse) & (psi0 == psi_end);
+      L c0 = cos_end, s0 = sin_end;
+      if (!AllTrue(carried)) {
+        for (int l = 0; l < K; ++l) {
+          if (carried[l]) continue;
+          c0.set(l, std::cos(psi0[l]));
+          s0.set(l, std::sin(psi0[l]));
+        }
+      }
+      int call = 0;
+      auto f = [&](L ts, const Vec6<L>& xs) -> Vec6<L> {
+        static constexpr int kStageOfCall[4] = {0, 1, 1, 2};
+        L cs, sn;
+        RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
+        const int stage = kStageOfCall[call++ & 3];
+        const Vec3<L> nu = xs.template tail<3>();
+        Vec3<L> tw;
+        for (int l = 0; l < K; ++l) {
+          const Lane& lane = lanes_[l];
+          const Eigen::Vector3d nu_l(nu[0][l], nu[1][l], nu[2][l]);
+          const Eigen::Vector3d tw_l =
+              lane.table ? lane.sum->EvaluateTabulated(lane.table->Stage(first_substep + i, stage),
+                                                       cs[l], sn[l], nu_l)
+                         : lane.sum->Evaluate(ts[l], cs[l], sn[l], nu_l, nullptr);
+          for (int j = 0; j < 3; ++j) tw[j].set(l, tw_l[j]);
+        }
+        return VesselDerivative<L>(hull_, cs, sn, nu, Vec3<L>(tau_b + tw));
+      };
+      out = Rk4Step(f, L(t0), out, L(h));
+      ++age;
+      t_end = t0 + h;
+      psi_end = out[2];
+      RotateHeading(c0, s0, out[2] - psi0, out[2], &cos_end, &sin_end);
+    }
+    smp.x = out;
+  }
+  return status;
+}
+
+}  // namespace usvtune

@@ -1,0 +1,164 @@
+// K doubles stepped together: the arithmetic type of the batched simulator
+// (core/sim/batch_simulator.h, issue 12 point 2), over GCC vector extensions
+// (no dependency). Every operation is the lane-wise IEEE operation of
+// double, in the same order as the scalar code it replaces, so lane l of a
+// lane computation gives the bits the scalar computation gives on lane l's
+// inputs (equations.md §9.2, "Batched lanes").
+//
+// kDefaultLanes: 4 where the compiler may use AVX (256-bit registers), else
+// 2 (SSE2, the x86-64 baseline). Comparisons give a LaneMask; Select,
+// AnyTrue (runtime/real_ops.h's names) and abs, min, max are found by
+// argument-dependent lookup, so the runtime's generic code and the vessel
+// model's templates run on Lanes unchanged. Eigen sees Lanes as a scalar
+// type through NumTraits (below), as it sees ceres::Jet.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace usvtune {
+
+#if defined(__AVX__)
+inline constexpr int kDefaultLanes = 4;
+#else
+inline constexpr int kDefaultLanes = 2;
+#endif
+
+namespace lanes_detail {
+// The vector types by size. GCC ignores vector_size on a type whose size
+// depends on a template parameter, hence one explicit specialization each.
+template <int K>
+struct Vec;
+template <>
+struct Vec<1> {
+  typedef double D __attribute__((vector_size(8)));
+  typedef std::int64_t I __attribute__((vector_size(8)));
+};
+template <>
+struct Vec<2> {
+  typedef double D __attribute__((vector_size(16)));
+  typedef std::int64_t I __attribute__((vector_size(16)));
+};
+template <>
+struct Vec<4> {
+  typedef double D __attribute__((vector_size(32)));
+  typedef std::int64_t I __attribute__((vector_size(32)));
+};
+template <>
+struct Vec<8> {
+  typedef double D __attribute__((vector_size(64)));
+  typedef std::int64_t I __attribute__((vector_size(64)));
+};
+}  // namespace lanes_detail
+
+template <int K>
+struct LaneMask {
+  using V = typename lanes_detail::Vec<K>::I;
+  V m;  // all ones where true, zero where false
+
+  friend LaneMask operator|(LaneMask a, LaneMask b) { return {a.m | b.m}; }
+  friend LaneMask operator&(LaneMask a, LaneMask b) { return {a.m & b.m}; }
+  friend LaneMask operator!(LaneMask a) { return {~a.m}; }
+  bool operator[](int i) const { return m[i] != 0; }
+  friend bool AnyTrue(LaneMask a) {
+    for (int i = 0; i < K; ++i)
+      if (a.m[i]) return true;
+    return false;
+  }
+  friend bool AllTrue(LaneMask a) {
+    for (int i = 0; i < K; ++i)
+      if (!a.m[i]) return false;
+    return true;
+  }
+  static LaneMask Of(bool b) { return {V{} + (b ? std::int64_t{-1} : std::int64_t{0})}; }
+};
+
+template <int K>
+struct Lanes {
+  static_assert(K == 1 || K == 2 || K == 4 || K == 8, "K must be 1, 2, 4 or 8");
+  using V = typename lanes_detail::Vec<K>::D;
+  using Mask = LaneMask<K>;
+  static constexpr int kSize = K;
+  V v;
+
+  Lanes() : v(V{}) {}
+  Lanes(double x) : v(V{} + x) {}  // NOLINT: implicit broadcast, as Real(0) needs
+  explicit Lanes(V x) : v(x) {}
+
+  double operator[](int i) const { return v[i]; }
+  void set(int i, double x) { v[i] = x; }
+
+  friend Lanes operator+(Lanes a, Lanes b) { return Lanes(a.v + b.v); }
+  friend Lanes operator-(Lanes a, Lanes b) { return Lanes(a.v - b.v); }
+  friend Lanes operator*(Lanes a, Lanes b) { return Lanes(a.v * b.v); }
+  friend Lanes operator/(Lanes a, Lanes b) { return Lanes(a.v / b.v); }
+  friend Lanes operator-(Lanes a) { return Lanes(-a.v); }
+  Lanes& operator+=(Lanes b) { return v += b.v, *this; }
+  Lanes& operator-=(Lanes b) { return v -= b.v, *this; }
+  Lanes& operator*=(Lanes b) { return v *= b.v, *this; }
+  Lanes& operator/=(Lanes b) { return v /= b.v, *this; }
+
+  friend Mask operator<(Lanes a, Lanes b) { return {a.v < b.v}; }
+  friend Mask operator<=(Lanes a, Lanes b) { return {a.v <= b.v}; }
+  friend Mask operator>(Lanes a, Lanes b) { return {a.v > b.v}; }
+  friend Mask operator>=(Lanes a, Lanes b) { return {a.v >= b.v}; }
+  friend Mask operator==(Lanes a, Lanes b) { return {a.v == b.v}; }
+  friend Mask operator!=(Lanes a, Lanes b) { return {a.v != b.v}; }
+
+  // m ? a : b per lane.
+  friend Lanes Select(Mask m, Lanes a, Lanes b) { return Lanes(m.m ? a.v : b.v); }
+  // |x| as std::abs does it: the sign bit cleared (−0 → +0, NaN stays NaN).
+  friend Lanes abs(Lanes a) {
+    using I = typename Mask::V;
+    return Lanes(reinterpret_cast<V>(reinterpret_cast<I>(a.v) & (I{} + INT64_MAX)));
+  }
+  // std::min / std::max semantics: the first argument unless the second is
+  // strictly smaller / larger.
+  friend Lanes min(Lanes a, Lanes b) { return Select(b < a, b, a); }
+  friend Lanes max(Lanes a, Lanes b) { return Select(a < b, b, a); }
+};
+
+// Whether every lane is finite (no NaN, no ±∞).
+template <int K>
+LaneMask<K> IsFinite(Lanes<K> a) {
+  return abs(a) <= Lanes<K>(std::numeric_limits<double>::max());
+}
+
+}  // namespace usvtune
+
+// The runtime's MakeActuatorMap asks for ∞ of its Real.
+template <int K>
+class std::numeric_limits<usvtune::Lanes<K>> : public std::numeric_limits<double> {
+ public:
+  static usvtune::Lanes<K> infinity() { return std::numeric_limits<double>::infinity(); }
+  static usvtune::Lanes<K> quiet_NaN() { return std::numeric_limits<double>::quiet_NaN(); }
+  static usvtune::Lanes<K> max() { return std::numeric_limits<double>::max(); }
+  static usvtune::Lanes<K> lowest() { return std::numeric_limits<double>::lowest(); }
+  static usvtune::Lanes<K> epsilon() { return std::numeric_limits<double>::epsilon(); }
+};
+
+namespace Eigen {
+template <int K>
+struct NumTraits<usvtune::Lanes<K>> : GenericNumTraits<double> {
+  using Real = usvtune::Lanes<K>;
+  using NonInteger = usvtune::Lanes<K>;
+  using Nested = usvtune::Lanes<K>;
+  using Literal = usvtune::Lanes<K>;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = K,
+    AddCost = K,
+    MulCost = K
+  };
+  static Real epsilon() { return NumTraits<double>::epsilon(); }
+  static Real dummy_precision() { return NumTraits<double>::dummy_precision(); }
+  static Real highest() { return NumTraits<double>::highest(); }
+  static Real lowest() { return NumTraits<double>::lowest(); }
+  static int digits10() { return NumTraits<double>::digits10(); }
+};
+}  // namespace Eigen
