@@ -1,6 +1,6 @@
 // K closed-loop ADRC runs stepped together, one per lane of Lanes<K>
 // (core/sim/lanes.h), in structure-of-arrays form (issue 12 point 2,
-// equations.md §9.3). Each lane runs Simulator::RunAdrc's step order
+// equations.md §9.6). Each lane runs Simulator::RunAdrc's step order
 // (equations.md §9) on its own scenario with the same operations in the
 // same order, so a lane gives the scalar run's numbers (the test asks 1e-12
 // relative; with the same compiler flags they are the same bits):

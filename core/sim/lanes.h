@@ -3,7 +3,7 @@
 // (no dependency). Every operation is the lane-wise IEEE operation of
 // double, in the same order as the scalar code it replaces, so lane l of a
 // lane computation gives the bits the scalar computation gives on lane l's
-// inputs (equations.md §9.2, "Batched lanes").
+// inputs (equations.md §9.6).
 //
 // kDefaultLanes: 4 where the compiler may use AVX (256-bit registers), else
 // 2 (SSE2, the x86-64 baseline). Comparisons give a LaneMask; Select,
