@@ -46,6 +46,7 @@
 #include "core/model/reference.h"
 #include "core/model/rk4.h"
 #include "core/model/vessel_model.h"
+#include "core/sim/heading_rotation.h"
 #include "core/sim/lanes.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
@@ -134,15 +135,10 @@ using DefaultBatchSimulator = BatchSimulator<kDefaultLanes>;
 
 template <int K>
 void BatchSimulator<K>::RotateHeading(L c0, L s0, L delta, L psi, L* c, L* s) {
-  constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
-  constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
-  const L d2 = delta * delta;
-  const L sd = delta * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42)));
-  const L cd = 1.0 - 0.5 * d2 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56)));
-  L cr = c0 * cd - s0 * sd;
-  L sr = s0 * cd + c0 * sd;
+  L cr, sr;
+  RotateBySmallAngle(c0, s0, delta, &cr, &sr);
   const LaneMask<K> zero = delta == L(0.0);
-  const LaneMask<K> small = abs(delta) < L(1e-2);
+  const LaneMask<K> small = abs(delta) < L(kSmallHeadingStep);
   const LaneMask<K> direct = !(zero | small);
   if (AnyTrue(direct)) {
     for (int l = 0; l < K; ++l) {

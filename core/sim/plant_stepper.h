@@ -36,6 +36,7 @@
 #include "core/model/disturbance_table.h"
 #include "core/model/rk4.h"
 #include "core/model/vessel_model.h"
+#include "core/sim/heading_rotation.h"
 
 namespace usvtune {
 
@@ -126,14 +127,8 @@ class PlantStepper {
     if (delta == 0.0) {
       *c = c0;
       *s = s0;
-    } else if (std::abs(delta) < 1e-2) {
-      constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
-      constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
-      const double d2 = delta * delta;
-      const double sd = delta * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42)));
-      const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56)));
-      *c = c0 * cd - s0 * sd;
-      *s = s0 * cd + c0 * sd;
+    } else if (std::abs(delta) < kSmallHeadingStep) {
+      RotateBySmallAngle(c0, s0, delta, c, s);
     } else {
       *c = std::cos(psi);
       *s = std::sin(psi);
