@@ -10,6 +10,7 @@
 #include "io/config_reader.h"
 #include "io/export/tuned_file_config.h"
 #include "io/tuning/tune_config_reader.h"
+#include "io/tuning/tune_results_writer.h"
 #include "io/tuning/tuned_gains_reader.h"
 #include "optimizers/tuning/gain_space.h"
 
@@ -51,10 +52,11 @@ ControllerSource LoadControllerSource(const ControllerSourceFlags& flags) {
   Gains gains;
   if (!flags.gains.empty()) {
     const TunedFileConfig extra = LoadTunedFileConfig(flags.gains);
-    if (extra.kind)
+    if (extra.kind && *extra.kind != kTuneResultsKind)
       throw ConfigError(flags.gains + ": kind: \"" + *extra.kind +
-                        "\": --gains expects the results file of usvtune tune --out, which has "
-                        "no kind (a controller file of usvtune export replays with --controller)");
+                        "\": --gains expects the results file of usvtune tune --out, of kind \"" +
+                        kTuneResultsKind +
+                        "\" (a controller file of usvtune export replays with --controller)");
     const TunedGains tuned = LoadTunedGainsFile(flags.gains);
     std::string name = flags.variant;
     if (name.empty()) {

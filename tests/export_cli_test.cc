@@ -114,6 +114,20 @@ TEST_F(CliExport, BadInputsExit2AndWriteNothing) {
       "ctl.json: kind: \"usvtune.controller\": --gains expects the results file of usvtune tune");
   ExpectUsageErrorNothingWritten(
       Run({"export", "--gains", kPaperJson, "--format", "json", "--out", "out.txt"}), "variants");
+  // A tune results file of another kind or a later version (SPEC-less: the
+  // file's own "kind"/"version" fields, io/tuning/tune_results_writer.h).
+  std::string tuned = testing::Slurp(Work("tuned.json"));
+  WriteWork("kind.json", "{\"kind\": \"usvtune.bench\", " + tuned.substr(1));
+  ExpectUsageErrorNothingWritten(
+      Run({"export", "--gains", "kind.json", "--format", "json", "--out", "out.txt"}),
+      "kind.json: kind: \"usvtune.bench\": --gains expects the results file of usvtune tune");
+  WriteWork("later.json",
+            "{\"kind\": \"usvtune.tune_results\", \"version\": 2, " + tuned.substr(1));
+  ExpectUsageErrorNothingWritten(
+      Run({"export", "--gains", "later.json", "--format", "json", "--out", "out.txt"}),
+      "later.json: version: 2: this usvtune reads tune results of version 1");
+  WriteWork("v1.json", "{\"kind\": \"usvtune.tune_results\", \"version\": 1, " + tuned.substr(1));
+  EXPECT_EQ(Run({"export", "--gains", "v1.json", "--format", "json", "--out", "v1.out"}).status, 0);
   // Replay of a controller file of the wrong kind or version.
   std::string text = testing::Slurp(Work("ctl.json"));
   WriteWork("v2.json",

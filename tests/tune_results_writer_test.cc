@@ -114,6 +114,8 @@ TEST(TuneResultsWriter, ScenarioSetHasOneNamedBreakdownEach) {
   const Tuned t = TuneShortConfig();
   const nlohmann::ordered_json doc = TuneResultsToJson(t.results, t.config, "tune.json");
   EXPECT_EQ(doc["config"], "tune.json");
+  EXPECT_EQ(doc["kind"], kTuneResultsKind);
+  EXPECT_EQ(doc["version"], kTuneResultsVersion);
   EXPECT_EQ(doc["interrupted"], t.results.interrupted);
   ASSERT_EQ(doc["variants"].size(), t.results.variants.size());
   for (std::size_t v = 0; v < t.results.variants.size(); ++v) {

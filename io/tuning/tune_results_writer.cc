@@ -124,7 +124,9 @@ nlohmann::json BestConfig(const TunedVariant& r, const TuneConfig& config) {
 
 ordered_json TuneResultsToJson(const TuneVariantsSummary& results, const TuneConfig& config,
                                const std::string& config_path) {
-  ordered_json doc = {{"config", config_path},
+  ordered_json doc = {{"kind", kTuneResultsKind},
+                      {"version", kTuneResultsVersion},
+                      {"config", config_path},
                       {"interrupted", results.interrupted},
                       {"seed", config.tuner.seed},
                       {"tune", config.resolved_tune},

@@ -39,6 +39,12 @@
 
 namespace usvtune {
 
+// What a tune results file says it is, so that a reader given another
+// usvtune file (a controller export, a config) or a later format can say so
+// (io/tuning/tuned_gains_reader.h).
+inline constexpr const char* kTuneResultsKind = "usvtune.tune_results";
+inline constexpr int kTuneResultsVersion = 1;
+
 // The base config (without "tune") with the variant's controller and
 // gains (a "pid" controller for the PID, by bandwidth):
 // what `usvtune simulate -c` runs, the results' "best_config" and the file

@@ -5,6 +5,7 @@
 
 #include "io/config_reader.h"
 #include "io/json_reader.h"
+#include "io/tuning/tune_results_writer.h"
 
 namespace usvtune {
 namespace {
@@ -22,6 +23,19 @@ TunedGains ReadTunedGainsText(std::string_view text, const std::string& source) 
   const JsonReader r(source);
   const JsonNode root = r.Root(doc);
   r.ExpectObject(root, "an object (the file `usvtune tune --out` writes)");
+  // Files written before kind and version existed have neither and are read
+  // as version 1; a file that names another kind or version is refused.
+  const JsonNode kind = r.Child(root, "kind");
+  if (kind.present() && !(kind.value->is_string() && *kind.value == kTuneResultsKind))
+    r.Fail(kind.path, JsonReader::Show(*kind.value) + ": expected " +
+                          JsonReader::Quote(kTuneResultsKind) +
+                          " (the file `usvtune tune --out` writes)");
+  const JsonNode version = r.Child(root, "version");
+  if (version.present() &&
+      !(version.value->is_number_integer() && *version.value == kTuneResultsVersion))
+    r.Fail(version.path, JsonReader::Show(*version.value) +
+                             ": this usvtune reads tune results of version " +
+                             std::to_string(kTuneResultsVersion));
   r.Require(root, "variants");
   const JsonNode list = r.Child(root, "variants");
   r.ExpectArray(list, "an array of tuned variants");
