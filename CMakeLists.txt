@@ -14,8 +14,11 @@ option(USVTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USVTUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(USVTUNE_BUILD_APPS "Build the usvtune command-line tool" ON)
 option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# Off by default on this branch: the whole suite has not yet been run with it
-# on (issue 12 point 4 asks for ON once it has; benchmarks/RESULTS.md).
+# Off by default: a native build's doubles differ from a generic one's in
+# the last bits (GCC 12 fuses some vectorized a*b - c*d even with
+# -ffp-contract=off), so the same config and seed would print other numbers
+# on another CPU, and it has not been measured faster (benchmarks/RESULTS.md,
+# "Speed (issue 12)").
 option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
 if(USVTUNE_NATIVE)
@@ -23,12 +26,9 @@ if(USVTUNE_NATIVE)
   # step loop is where the time goes (issue 12 point 4). Not PUBLIC on the
   # installed targets: a downstream build picks its own -march.
   # -ffp-contract=off: GCC would otherwise fuse a*b+c into an FMA (C++ is
-  # not covered by its ISO-mode default), and a native build would print
-  # other last digits than a generic one. That is not enough for the same
-  # doubles everywhere: tests/disturbance_test Waves.ForceDirectionFactors
-  # fails natively (sin of a zero relative angle gives 2e-17, not 0), so
-  # something still differs (core/model/waves.h ForceFromElevation's exact
-  # cancellation); not yet found, which is one reason the option is off.
+  # not covered by its ISO-mode default). That is not enough for the same
+  # doubles everywhere: the vectorizer still forms vfmsubadd (in
+  # WaveTrain::Force, for one).
   add_compile_options(-march=native -ffp-contract=off)
   # With AVX, Eigen would align fixed-size types (Vector4d, Matrix3d, …) to
   # 32 bytes, while Debian's Ceres is built for generic x86-64 and its inline

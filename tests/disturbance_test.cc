@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -309,10 +310,16 @@ TEST(Waves, ForceDirectionFactors) {
       ExpectVecNear(w.Force(t, psi), want, 240.0 * std::abs(z) + 1e-300);
     }
   }
-  // Head-on (β_r = 0): surge only.
+  // Head-on (β_r = 0): surge only. sin β_r = sin β cos ψ − cos β sin ψ with
+  // ψ = β cancels exactly when both products are rounded; a build that fuses
+  // them (GCC 12 forms vfmsubadd under -march=native even with
+  // -ffp-contract=off) leaves the rounding error of one product, below
+  // 2^-53 |sin β cos β| ≤ ε/4. So |F_y| ≤ K_y |ζ| ε/4 and |F_n| ≤ 2 K_n |ζ| ε/4.
   const Eigen::Vector3d head = w.Force(2.0, o.direction_rad);
-  EXPECT_EQ(head[1], 0.0);
-  EXPECT_EQ(head[2], 0.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double z2 = std::abs(w.Elevation(2.0));
+  EXPECT_LE(std::abs(head[1]), 200.0 * z2 * eps / 4);
+  EXPECT_LE(std::abs(head[2]), 2 * 24.0 * z2 * eps / 4);
   EXPECT_DOUBLE_EQ(head[0], 240.0 * w.Elevation(2.0));
 }
 
