@@ -11,9 +11,9 @@
 #include "io/config_reader.h"
 #include "io/export/c_header_writer.h"
 #include "io/export/controller_json_writer.h"
-#include "io/export/hull_params_reader.h"
 #include "io/export/matlab_writer.h"
 #include "io/export/ros2_yaml_writer.h"
+#include "io/hull_params_file.h"
 
 namespace usvtune::cli {
 namespace {
@@ -87,7 +87,8 @@ int RunExport(const ExportFlags& flags) {
       for (const double x : {*flags.rigid_mass, *flags.rigid_inertia})
         if (!std::isfinite(x) || x < 0.0)
           throw ConfigError("--rigid-mass, --rigid-inertia: must be finite and >= 0");
-      info.hull = HullExport{LoadHullParams(flags.hull), *flags.rigid_mass, *flags.rigid_inertia};
+      info.hull =
+          HullExport{ReadHullParamsFile(flags.hull), *flags.rigid_mass, *flags.rigid_inertia};
       inputs.push_back({"the --hull file", flags.hull});
     }
     const NamedPath outputs[] = {{"--out", flags.out}};

@@ -14,6 +14,7 @@
 #include "io/closest_match.h"
 #include "io/config_overrides.h"
 #include "io/csv_table.h"
+#include "io/hull_params_file.h"
 #include "io/integer_limits.h"
 #include "io/json_reader.h"
 
@@ -260,17 +261,7 @@ class ConfigReader {
     const fs::path file = FilePath(params_file);
     try {
       out_.input_files.push_back({"the vessel.params_file", file.string()});
-      const json hull = ParseJsonStrict(ReadConfigFileText(file.string(), "hull"), file.string());
-      const JsonReader h(file.string());
-      const JsonNode root = h.Root(hull);
-      h.ExpectObject(root, "an object (a hull.json written by usvtune identify)");
-      h.Require(root, "params");
-      const JsonNode hp = h.Child(root, "params");
-      h.ExpectObject(hp, "an object of hull coefficients (m11, …, Nrr)");
-      h.CheckKeys(hp, HullParams::kNames);
-      for (int i = 0; i < HullParams::kSize; ++i)
-        (*nominal)[i] =
-            h.Number(h.Child(hp, HullParams::kNames[i]), (*nominal)[i], Bound::kPositive);
+      *nominal = ReadHullParamsFile(file.string(), nominal);
     } catch (const ConfigError& e) {
       r_.Fail(params_file.path, e.what());
     }

@@ -94,6 +94,13 @@ TEST_F(CliExport, WritesTheHullCoefficientsWithTheirSigns) {
         "hull.vrx.xUU: 1.5", "hull.vrx.yV: 60.0", "hull.vrx.yVV: 3.0", "hull.vrx.nR: 6.0",
         "hull.vrx.nRR: 0.5", "hull.fossen.M: [25.5, 33.75, 6.0]"})
     EXPECT_NE(yaml.find(line), std::string::npos) << line << "\n" << yaml;
+  // Every coefficient must be there (a params_file may be partial; an export
+  // must not fill a hull from a preset).
+  WriteWork("partial.json", R"({"params": {"m11": 25.5}})");
+  ExpectUsageErrorNothingWritten(
+      Run({"export", "--config", kPaperJson, "--hull", "partial.json", "--rigid-mass", "20",
+           "--rigid-inertia", "4", "--format", "json", "--out", "out.txt"}),
+      "partial.json: params: missing required key \"m22\"");
 }
 
 TEST_F(CliExport, BadInputsExit2AndWriteNothing) {

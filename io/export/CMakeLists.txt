@@ -4,9 +4,9 @@
 # files of `usvtune replay`.
 usvtune_library(usvtune_io_export EXPORT io_export
   SOURCES c_header_writer.cc controller_file_reader.cc controller_json_writer.cc matlab_writer.cc
-          ros2_yaml_writer.cc hull_params_reader.cc replay_log.cc
+          ros2_yaml_writer.cc replay_log.cc
           tuned_file_config.cc
   HEADERS c_header_writer.h controller_file_reader.h controller_json_writer.h export_info.h
-          export_text.h hull_coefficients.h hull_params_reader.h matlab_writer.h ros2_yaml_writer.h
+          export_text.h hull_coefficients.h matlab_writer.h ros2_yaml_writer.h
           replay_log.h tuned_file_config.h
   LINKS usvtune_io usvtune_runtime)

@@ -1,11 +1,11 @@
-#include "io/export/hull_params_reader.h"
+#include "io/hull_params_file.h"
 
 #include "io/config_reader.h"
 #include "io/json_reader.h"
 
 namespace usvtune {
 
-HullParams LoadHullParams(const std::string& path) {
+HullParams ReadHullParamsFile(const std::string& path, const HullParams* defaults) {
   const nlohmann::json doc = ParseJsonStrict(ReadConfigFileText(path, "hull"), path);
   const JsonReader h(path);
   const JsonNode root = h.Root(doc);
@@ -14,11 +14,10 @@ HullParams LoadHullParams(const std::string& path) {
   const JsonNode hp = h.Child(root, "params");
   h.ExpectObject(hp, "an object of hull coefficients (m11, …, Nrr)");
   h.CheckKeys(hp, HullParams::kNames);
-  HullParams out{};
+  HullParams out = defaults ? *defaults : HullParams{};
   for (int i = 0; i < HullParams::kSize; ++i) {
-    const JsonNode v = h.Child(hp, HullParams::kNames[i]);
-    h.Require(hp, HullParams::kNames[i]);
-    out[i] = h.Number(v, 0.0, Bound::kPositive);
+    if (!defaults) h.Require(hp, HullParams::kNames[i]);
+    out[i] = h.Number(h.Child(hp, HullParams::kNames[i]), out[i], Bound::kPositive);
   }
   return out;
 }
