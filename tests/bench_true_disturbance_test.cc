@@ -14,6 +14,7 @@
 #include "core/model/vessel_model.h"
 #include "core/sim/paper_scenario.h"
 #include "core/sim/simulator.h"
+#include "testing/paper_on_reference.h"
 
 namespace usvtune {
 namespace {
@@ -29,10 +30,9 @@ struct PlainRecorder {
 };
 
 Scenario FromReference(ObserverKind kind, double Ts, double T) {
-  Scenario sc = PaperScenario(kind);
+  Scenario sc = testing::PaperScenarioOnReference(kind);
   sc.sim.Ts = Ts;
   sc.sim.T = T;
-  sc.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
   return sc;
 }
 

@@ -20,6 +20,7 @@
 #include "io/export/controller_json_writer.h"
 #include "io/json_path.h"
 #include "runtime/adrc_controller.h"
+#include "testing/paper_on_reference.h"
 #include "testing/test_util.h"
 #include "testing/variant_forms.h"
 
@@ -35,9 +36,8 @@ using testing::VariantFormTestName;
 // 2 s at the shipped gains (README), and every variant should be compared
 // over the whole 100 s.
 Scenario OnReference(const VariantForm& c) {
-  Scenario s = PaperScenario(c.kind);
+  Scenario s = testing::PaperScenarioOnReference(c.kind);
   s.controller.adrc.form = c.form;
-  s.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
   return s;
 }
 

@@ -21,6 +21,7 @@
 #include "core/sim/disturbance_table_cache.h"
 #include "core/sim/paper_scenario.h"
 #include "core/sim/simulator.h"
+#include "testing/paper_on_reference.h"
 
 namespace usvtune {
 namespace {
@@ -54,10 +55,9 @@ double MaxRunDifference(const Scenario& s, bool* same_length) {
 }
 
 Scenario Base(ObserverKind kind, int substeps) {
-  Scenario s = PaperScenario(kind);
+  Scenario s = testing::PaperScenarioOnReference(kind);
   s.sim.T = 5.0;
   s.sim.substeps = substeps;
-  s.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
   return s;
 }
 

@@ -34,6 +34,7 @@ void UsvtuneRecordEigenAssert(const char* what, const char* file, int line);
 #include "core/sim/simulator.h"
 #include "io/run_log_writer.h"
 #include "runtime/adrc_controller.h"
+#include "testing/paper_on_reference.h"
 #include "testing/variant_forms.h"
 
 namespace {
@@ -155,7 +156,7 @@ TEST(NoAllocationInstruments, FireOnDeliberateAllocations) {
 // these gains leave the 20 m error bound at t ≈ 1.3–1.6 s, which would end
 // the run before the 10,000 steps this test needs.
 Scenario PaperWithWavesAndWind(ObserverKind kind, ObserverForm form, double T) {
-  Scenario s = PaperScenario(kind);
+  Scenario s = testing::PaperScenarioOnReference(kind);
   WaveOptions waves;
   waves.direction_rad = 0.5;
   waves.seed = 11;
@@ -166,7 +167,6 @@ Scenario PaperWithWavesAndWind(ObserverKind kind, ObserverForm form, double T) {
   s.disturbances.push_back(wind);
   s.controller.adrc.form = form;
   s.sim.T = T;
-  s.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
   return s;
 }
 

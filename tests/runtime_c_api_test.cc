@@ -17,6 +17,7 @@
 #include "core/sim/simulator.h"
 #include "runtime/adrc_controller.h"
 #include "runtime/usvtune_runtime.h"
+#include "testing/paper_on_reference.h"
 #include "testing/test_util.h"
 
 namespace usvtune {
@@ -28,10 +29,9 @@ struct Case {
 };
 
 Case MakeCase(ObserverKind kind, ObserverForm form, bool limits) {
-  Scenario s = PaperScenario(kind);
+  Scenario s = testing::PaperScenarioOnReference(kind);
   s.controller.adrc.form = form;
   s.sim.T = 20.0;
-  s.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
   if (limits) {
     s.controller.tau_max = Eigen::Vector3d(8.0, 8.0, 5.0);
     s.controller.tau_rate_max = Eigen::Vector3d(80.0, 80.0, 50.0);

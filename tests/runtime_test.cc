@@ -20,6 +20,7 @@
 #include "core/sim/runtime_params.h"
 #include "core/sim/simulator.h"
 #include "runtime/adrc_controller.h"
+#include "testing/paper_on_reference.h"
 #include "testing/test_util.h"
 #include "testing/variant_forms.h"
 
@@ -39,9 +40,8 @@ using testing::VariantFormTestName;
 // NGESO and NHESO leave the error bound within 2 s (paper_closed_loop_test),
 // and every variant should be compared over the whole 100 s.
 Scenario OnReference(const Config& c) {
-  Scenario s = PaperScenario(c.kind);
+  Scenario s = testing::PaperScenarioOnReference(c.kind);
   s.controller.adrc.form = c.form;
-  s.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
   return s;
 }
 
