@@ -10,6 +10,7 @@ add_executable(usvtune
   analyze_command.cc
   controller_source.cc
   export_command.cc
+  plot_script.cc
   replay_command.cc
   stop_signals.cc)
 target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench usvtune_io_verification usvtune_io_export

@@ -1,13 +1,7 @@
 #include "apps/analyze_command.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -18,18 +12,16 @@
 
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
+#include "apps/plot_script.h"
 #include "apps/stop_signals.h"
 #include "io/atomic_file.h"
 #include "io/config_reader.h"
+#include "io/output_directory.h"
 #include "io/output_paths.h"
 #include "io/tuning/loop_analysis_writer.h"
 #include "io/tuning/tune_config_reader.h"
 #include "io/tuning/tuned_gains_reader.h"
 #include "optimizers/tuning/gain_space.h"
-
-#ifndef USVTUNE_PLOT_SCRIPT_RELATIVE
-#define USVTUNE_PLOT_SCRIPT_RELATIVE "../share/usvtune/plot_bench.py"
-#endif
 
 namespace usvtune::cli {
 namespace {
@@ -92,133 +84,28 @@ std::vector<AnalyzedController> Controllers(const LoadedConfig& config, const An
   return out;
 }
 
-// Runs argv (no shell); its exit status, or -1 when it could not start.
-// `silent` sends its output to /dev/null.
-int RunProcess(const std::vector<std::string>& argv, bool silent) {
-  // What is buffered would otherwise be written twice, by the child too.
-  std::cout.flush();
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    if (silent && !std::freopen("/dev/null", "w", stdout)) ::_exit(127);
-    if (silent && !std::freopen("/dev/null", "w", stderr)) ::_exit(127);
-    std::vector<char*> c;
-    for (const std::string& a : argv) c.push_back(const_cast<char*>(a.c_str()));
-    c.push_back(nullptr);
-    ::execvp(c[0], c.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// $USVTUNE_ANALYZE_PLOT_SCRIPT, else plot_analyze.py installed beside
-// plot_bench.py (share/usvtune/).
-std::string PlotScript() {
-  if (const char* env = std::getenv("USVTUNE_ANALYZE_PLOT_SCRIPT"); env && *env) return env;
-  const fs::path bench_script(USVTUNE_PLOT_SCRIPT_RELATIVE);
-  const fs::path relative = bench_script.parent_path() / "plot_analyze.py";
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return relative.string();
-  return (exe.parent_path() / relative).lexically_normal().string();
-}
-
-// The figures into dir/figures: 0 when drawn or unavailable (said on
-// stderr), 1 when the script failed.
-int Plot(const fs::path& dir) {
-  const std::string script = PlotScript();
-  std::error_code ec;
-  if (!fs::is_regular_file(script, ec)) {
-    std::cerr << kName << ": plotting unavailable: no plot script at " << script
-              << "; figures skipped, everything else is written\n";
-    return kExitOk;
-  }
-  std::optional<std::string> python;
-  for (const std::string p : {"/usr/bin/python3", "python3"})
-    if (!python && RunProcess({p, "-c", "import matplotlib"}, true) == 0) python = p;
-  if (!python) {
-    std::cerr << kName << ": plotting unavailable: no python3 that can import matplotlib "
-              << "(Debian: python3-matplotlib); figures skipped, everything else is written\n";
-    return kExitOk;
-  }
-  if (RunProcess({*python, script, "--quiet", dir.string()}, false) != 0) {
-    std::cerr << kName << ": error: the plot script " << script << " failed\n";
-    return kExitFailure;
-  }
-  return kExitOk;
-}
-
-// Why --out DIR cannot be replaced as a whole (only a directory analyze
-// wrote, with analysis.json, or an empty one is), or nullopt.
-std::optional<std::string> CheckReplaceable(const std::string& given, const fs::path& dir) {
-  std::error_code ec;
-  const std::string where = "--out " + given;
-  if (dir.empty() || dir == "." || dir == ".." || dir.filename() == "..")
-    return where + ": give a directory by its name (it is replaced as a whole)";
-  const fs::path cwd = fs::current_path(ec);
-  if (!ec && InsideDirectory(cwd.string(), dir.string()))
-    return where + " contains the working directory; it is replaced as a whole";
-  const fs::file_status st = fs::status(dir, ec);
-  if (!fs::exists(st)) return std::nullopt;
-  if (!fs::is_directory(st)) return where + " exists and is not a directory";
-  if (fs::exists(dir / "analysis.json", ec) || fs::is_empty(dir, ec)) return std::nullopt;
-  return where +
-         " exists and is not an analyze output directory (no analysis.json); give a new or "
-         "empty directory or remove this one";
-}
-
-// Removes the staging directory unless it was moved into place.
-struct StagingGuard {
-  fs::path path;
-  ~StagingGuard() {
-    std::error_code ec;
-    if (!path.empty()) fs::remove_all(path, ec);
-  }
-};
-
-// Writes DIR: built beside it, then swapped in (the old DIR moved aside
-// and removed), so that DIR is never half written. Returns the exit status.
+// Writes DIR: built beside it, then swapped in (io/output_directory.h), so
+// that DIR is never half written. Returns the exit status.
 int WriteOutputs(const AnalyzeFlags& flags, const fs::path& dir,
                  const std::vector<AnalyzedController>& analysed) {
-  StagingGuard staging;
   try {
-    std::error_code ec;
-    if (dir.has_parent_path()) fs::create_directories(dir.parent_path(), ec);
-    staging.path =
-        dir.parent_path() / (dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    fs::remove_all(staging.path, ec);
-    if (!fs::create_directory(staging.path, ec))
-      throw OutputError(staging.path.string() + ": cannot create: " + ec.message());
-    AtomicFile json((staging.path / "analysis.json").string());
+    StagedDirectory staging(dir);
+    AtomicFile json((staging.path() / "analysis.json").string());
     json.stream() << LoopAnalysisToJson(analysed, flags.config, flags.gains).dump(2) << "\n";
     json.Commit();
-    AtomicFile csv((staging.path / "frequency_response.csv").string());
+    AtomicFile csv((staging.path() / "frequency_response.csv").string());
     WriteFrequencyResponseCsv(csv.stream(), analysed);
     csv.Commit();
+    if (StopSignals::stop_requested()) return StopSignals::exit_code();
+    const int plotted = RunPlotScript(
+        kName, PlotScriptPath("USVTUNE_ANALYZE_PLOT_SCRIPT", "plot_analyze.py"), staging.path());
+    if (StopSignals::stop_requested()) return StopSignals::exit_code();
+    staging.SwapIntoPlace();
+    return plotted;
   } catch (const OutputError& e) {
     std::cerr << kName << ": error: " << e.what() << "\n";
     return kExitFailure;
   }
-  if (StopSignals::stop_requested()) return StopSignals::exit_code();
-  const int plotted = Plot(staging.path);
-  if (StopSignals::stop_requested()) return StopSignals::exit_code();
-  const fs::path aside =
-      dir.parent_path() / (dir.filename().string() + ".old-" + std::to_string(::getpid()));
-  std::error_code ec;
-  const bool existed = fs::exists(fs::symlink_status(dir, ec));
-  if ((existed && ::rename(dir.c_str(), aside.c_str()) != 0) ||
-      ::rename(staging.path.c_str(), dir.c_str()) != 0) {
-    std::cerr << kName << ": error: " << dir.string()
-              << ": cannot move the new output into place: " << std::strerror(errno) << "\n";
-    if (existed) ::rename(aside.c_str(), dir.c_str());
-    return kExitFailure;
-  }
-  staging.path = existed ? aside : fs::path();
-  return plotted;
 }
 
 }  // namespace
@@ -271,14 +158,13 @@ int RunAnalyze(const AnalyzeFlags& flags) {
     std::cerr << kName << ": error: " << e.what() << "\n";
     return kExitUsage;
   }
-  fs::path dir = fs::path(flags.out).lexically_normal();
-  if (dir.filename().empty() && dir.has_parent_path()) dir = dir.parent_path();
+  const fs::path dir = OutputDirectoryPath(flags.out);
   if (!flags.out.empty()) {
     std::vector<NamedPath> inputs = config->input_files;
     inputs.push_back({"the config file", flags.config});
     if (!flags.gains.empty()) inputs.push_back({"the --gains file", flags.gains});
     std::optional<std::string> why = FindInputInsideOutputDirectory({"--out", flags.out}, inputs);
-    if (!why) why = CheckReplaceable(flags.out, dir);
+    if (!why) why = CheckReplaceableDirectory(flags.out, dir, "analysis.json", "analyze");
     if (!why) {
       const NamedPath texts[] = {{"the config file path", flags.config},
                                  {"the --gains file path", flags.gains}};

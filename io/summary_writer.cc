@@ -30,7 +30,9 @@ constexpr Metric kMetrics[] = {
 // An open-loop run follows no reference: only its excitation is a metric.
 constexpr std::span<const Metric> kOpenLoopMetrics(kMetrics + 3, 2);
 
+// The channel keys of the summary; the first three of the state names.
 constexpr const char* kStateNames[6] = {"x", "y", "psi", "u", "v", "r"};
+constexpr std::span<const char* const> kChannelNames(kStateNames, 3);
 
 bool IsOpenLoop(const LoadedConfig& config) {
   return config.scenario.controller.type == ControllerOptions::Type::kOpenLoop;

@@ -25,8 +25,6 @@
 
 namespace usvtune {
 
-inline constexpr const char* kChannelNames[3] = {"x", "y", "psi"};
-
 // Keys in the order above (ordered_json), the status first.
 nlohmann::ordered_json SummaryToJson(const RunSummary& summary, const LoadedConfig& config);
 

@@ -48,7 +48,11 @@ def reach(edges, start):
 
 
 def main():
-    nodes, edges = read_graph(sys.argv[1])
+    args = [a for a in sys.argv[1:] if a != "--arrows"]
+    if len(args) != 1 or not os.path.isdir(args[0]):
+        sys.exit("usage: tools/check_layers.py SOURCE_DIR [--arrows] (SOURCE_DIR: the usvtune "
+                 "checkout, e.g. `tools/check_layers.py .`)")
+    nodes, edges = read_graph(args[0])
     libs = sorted(n for n in nodes if n.startswith("usvtune_"))
     part = {lib: lib[len("usvtune_"):] for lib in libs}
     core = {"text", "model", "estimation", "control", "sim"}

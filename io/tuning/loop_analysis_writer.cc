@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
+#include "io/shortest_number.h"
 #include "io/tuning/loop_margins_json.h"
 
 namespace usvtune {
@@ -73,10 +75,15 @@ void WriteFrequencyResponseCsv(std::ostream& out, const std::vector<AnalyzedCont
         else
           phase += std::remainder(arg - last, 2.0 * std::numbers::pi);
         last = arg;
-        std::snprintf(line, sizeof(line), "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g\n", c.variant.name(),
-                      kChannels[i], w, std::abs(L), phase * 180.0 / std::numbers::pi,
-                      std::abs(1.0 / (1.0 + L)), std::abs(L / (1.0 + L)));
-        out << line;
+        // The shortest round-trip form, as every other CSV (io/shortest_number.h).
+        char* end = line;
+        for (const double x : {w, std::abs(L), phase * 180.0 / std::numbers::pi,
+                               std::abs(1.0 / (1.0 + L)), std::abs(L / (1.0 + L))}) {
+          *end++ = ',';
+          end = WriteShortestNumber(end, x);
+        }
+        out << c.variant.name() << ',' << kChannels[i] << std::string_view(line, end - line)
+            << '\n';
       }
     }
 }

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 #include "io/atomic_file.h"
+#include "io/shortest_number.h"
 
 namespace usvtune {
 namespace {
@@ -109,10 +111,10 @@ void WriteVerifyOutputs(const std::filesystem::path& dir, const VerifyConfig& co
     out << ",b0";
     for (std::string_view n : HullParams::kNames) out << ",plant_" << n;
     out << "\n";
-    char b[32];
+    // The shortest form that reads back to the same double, as the other CSVs.
+    char b[kShortestNumberChars];
     const auto num = [&](double x) {
-      std::snprintf(b, sizeof b, "%.17g", x);
-      return std::string(std::isfinite(x) ? b : "");
+      return std::isfinite(x) ? std::string(b, WriteShortestNumber(b, x)) : std::string();
     };
     for (std::size_t i = 0; i < res.runs.size(); ++i) {
       const MonteCarloRun& r = res.runs[i];
