@@ -13,6 +13,24 @@ endif()
 option(USVTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USVTUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(USVTUNE_BUILD_APPS "Build the usvtune command-line tool" ON)
+# The Python module (python/, issue 14): on when Debian's pybind11-dev and
+# python3-dev + python3-numpy are there, off otherwise. Off in the sanitizer
+# build (.ci/run): an extension loaded into an uninstrumented python3 would
+# need libasan preloaded.
+# Debian's /usr/bin/python3 unless told otherwise (-DPython3_EXECUTABLE=…):
+# a python3 first on PATH (pyenv, a venv) may lack numpy or the headers.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+set(PYBIND11_FINDPYTHON ON)  # reuse the Python3 found above
+find_package(pybind11 CONFIG QUIET)
+if(Python3_FOUND AND pybind11_FOUND)
+  set(usvtune_python_default ON)
+else()
+  set(usvtune_python_default OFF)
+endif()
+option(USVTUNE_BUILD_PYTHON "Build the usvtune Python module (pybind11)" ${usvtune_python_default})
 option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Off by default: a native build's doubles differ from a generic one's in
 # the last bits (GCC 12 fuses some vectorized a*b - c*d even with
@@ -99,6 +117,10 @@ function(usvtune_library target)
   endif()
   target_compile_features(${target} ${scope} cxx_std_${ARG_STD})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT})
+  # The static libraries are linked into the Python module, a shared object.
+  if(USVTUNE_BUILD_PYTHON AND ARG_SOURCES)
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   install(TARGETS ${target} EXPORT usvtuneTargets)
   file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   install(FILES ${ARG_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/usvtune/${folder})
@@ -111,6 +133,9 @@ add_subdirectory(analysis)
 add_subdirectory(optimizers)
 add_subdirectory(io)
 add_subdirectory(testing)
+if(USVTUNE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(USVTUNE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

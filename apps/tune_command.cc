@@ -75,22 +75,6 @@ class ProgressPrinter {
   Clock::time_point last_;
 };
 
-// What to tune and how, from the config and the flags; the reporting
-// callbacks are the caller's.
-TuneVariantsOptions SearchOptions(const TuneConfig& config, const TuneFlags& flags) {
-  TuneVariantsOptions o;
-  o.variants = config.variants;
-  o.cost = config.cost;
-  o.robust = config.robust;
-  o.gains = config.gains;
-  o.constraints = config.constraints;
-  o.margin_scenario = config.base.scenario;
-  o.tuner = config.tuner;
-  o.max_time_s = flags.max_time_s >= 0.0 ? flags.max_time_s : config.tuner.max_time_s;
-  o.steady_start_s = config.scenarios.front().steady_start;
-  return o;
-}
-
 // Whether gain `name` ("omega0", …) of channel c ended on a search bound.
 bool OnBound(const TunedVariant& r, const std::string& name, int c) {
   static const char* const kChannels[] = {".x", ".y", ".psi"};
@@ -251,7 +235,7 @@ int RunTune(const TuneFlags& flags) {
     if (!flags.variants.empty()) {
       config->variants = ParseVariantList(flags.variants);
     }
-    options = SearchOptions(*config, flags);
+    options = TuneSearchOptions(*config, flags.max_time_s);
     std::string why;
     if (!options.IsValid(&why)) throw ConfigError(flags.config + ": tune: " + why);
   } catch (const ConfigError& e) {

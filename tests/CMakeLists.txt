@@ -178,3 +178,27 @@ add_test(NAME package_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DCXX_FLAGS=${USVTUNE_CONSUMER_FLAGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer_test.cmake)
 set_tests_properties(package_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The Python module's pytest files (python/tests), one ctest per file, with
+# Debian's python3-pytest; the CLI to compare with when it is built.
+if(USVTUNE_BUILD_PYTHON)
+  file(GLOB usvtune_python_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tests/test_*.py)
+  foreach(file ${usvtune_python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python_${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
+    set(env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "USVTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+            "MPLBACKEND=Agg")
+    if(TARGET usvtune)
+      list(APPEND env "USVTUNE_CLI=$<TARGET_FILE:usvtune>")
+    endif()
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
+  endforeach()
+endif()
+if(USVTUNE_BUILD_PYTHON AND USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
+  add_test(NAME python_example_tune_simulate_plot
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/tune_simulate_plot.py
+                   ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_example_tune_simulate_plot PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg" TIMEOUT 120)
+endif()

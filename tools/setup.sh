@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev
           nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-          python3-matplotlib)
+          python3-matplotlib pybind11-dev python3-dev python3-numpy python3-pytest)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -437,4 +437,18 @@ TuneConfig LoadTuneConfigFile(const std::string& path, std::span<const std::stri
   return c;
 }
 
+TuneVariantsOptions TuneSearchOptions(const TuneConfig& config, double max_time_s) {
+  TuneVariantsOptions o;
+  o.variants = config.variants;
+  o.cost = config.cost;
+  o.robust = config.robust;
+  o.gains = config.gains;
+  o.constraints = config.constraints;
+  o.margin_scenario = config.base.scenario;
+  o.tuner = config.tuner;
+  o.max_time_s = max_time_s >= 0.0 ? max_time_s : config.tuner.max_time_s;
+  o.steady_start_s = config.scenarios.front().steady_start;
+  return o;
+}
+
 }  // namespace usvtune

@@ -37,6 +37,7 @@
 #include "io/config_reader.h"
 #include "optimizers/tuning/gain_space.h"
 #include "optimizers/tuning/margin_constraint.h"
+#include "optimizers/tuning/tune_variants.h"
 #include "optimizers/tuning/tuner.h"
 
 namespace usvtune {
@@ -60,6 +61,12 @@ TuneConfig LoadTuneConfigFile(const std::string& path, std::span<const std::stri
 TuneConfig LoadTuneConfigText(std::string_view text, const std::string& source,
                               const std::filesystem::path& base_dir,
                               std::span<const std::string> overrides = {});
+
+// What TuneVariants searches, from the config: its variants, cost, robust
+// set, gain space, constraints and tuner options; `max_time_s` >= 0
+// replaces tune.max_time (the CLI's --max-time). The callbacks and the stop
+// flag are left for the caller (the CLI, the Python module).
+TuneVariantsOptions TuneSearchOptions(const TuneConfig& config, double max_time_s = -1.0);
 
 // Parses "LESO,GESO,PID" (the --variants flag); throws ConfigError naming the
 // bad entry and the valid ones.

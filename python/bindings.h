@@ -1,0 +1,14 @@
+// The parts of the `usvtune` module, each registered by its own file;
+// python/module.cc calls them in this order.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace usvtune::python {
+
+void RegisterSimulate(pybind11::module_& m);    // simulate_binding.cc: simulate, Run
+void RegisterEso(pybind11::module_& m);         // eso_binding.cc: design_eso
+void RegisterController(pybind11::module_& m);  // controller_binding.cc: Controller
+void RegisterTune(pybind11::module_& m);        // tune_binding.cc: tune
+
+}  // namespace usvtune::python

@@ -1,0 +1,19 @@
+// The `usvtune` Python module (issue 14, docs/python.md): registration only;
+// each concept is in its own *_binding.cc.
+#include <pybind11/pybind11.h>
+
+#include "python/bindings.h"
+#include "python/config_argument.h"
+
+PYBIND11_MODULE(usvtune, m) {
+  m.doc() =
+      "usvtune: ADRC design, simulation and tuning for unmanned surface vessels, from Python.\n\n"
+      "Thin over the C++ library: the same configs (docs/config_reference.md), the same numbers "
+      "as the usvtune command line. Units are SI: m, s, rad, N, N m.";
+  m.attr("__version__") = USVTUNE_VERSION;
+  usvtune::python::RegisterErrors(m);
+  usvtune::python::RegisterSimulate(m);
+  usvtune::python::RegisterEso(m);
+  usvtune::python::RegisterController(m);
+  usvtune::python::RegisterTune(m);
+}

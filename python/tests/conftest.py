@@ -1,0 +1,33 @@
+"""Shared fixtures of the usvtune module tests (run by ctest, python/CMakeLists.txt):
+the built module is on PYTHONPATH, the CLI at $USVTUNE_CLI, the source tree at
+$USVTUNE_SOURCE_DIR."""
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+SOURCE_DIR = pathlib.Path(os.environ.get("USVTUNE_SOURCE_DIR",
+                                         pathlib.Path(__file__).resolve().parents[2]))
+CLI = os.environ.get("USVTUNE_CLI")
+
+
+@pytest.fixture
+def source_dir():
+    return SOURCE_DIR
+
+
+def run_cli(*args, cwd=None):
+    """Runs the usvtune CLI; skips when the build has none (USVTUNE_BUILD_APPS=OFF)."""
+    if not CLI:
+        pytest.skip("USVTUNE_CLI not set: no command-line tool to compare with")
+    return subprocess.run([CLI, *args], check=True, capture_output=True, text=True, cwd=cwd)
+
+
+def read_csv(path):
+    """{column: [float, ...]} of a CSV written by the CLI, each number read with float()
+    (the CLI writes the shortest decimal that reads back to the same double)."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [[float(v) for v in line.split(",")] for line in f if line.strip()]
+    return {name: [row[i] for row in rows] for i, name in enumerate(header)}
