@@ -10,20 +10,11 @@
 #include "core/sim/simulator.h"
 #include "io/config_reader.h"
 #include "io/run_log_writer.h"
+#include "io/run_recorder.h"
 #include "io/summary_writer.h"
 
 namespace usvtune {
 namespace {
-
-struct RecordingSink {
-  static constexpr bool kWantsDisturbance = true;
-  MetricsAccumulator* metrics;
-  RunLogRecorder* log;
-  void operator()(const StepSample& s) const {
-    (*metrics)(s);
-    (*log)(s);
-  }
-};
 
 void BM_SimulateLogged(benchmark::State& state) {
   const std::string path = USVTUNE_SOURCE_DIR "/configs/paper.json";
@@ -33,7 +24,7 @@ void BM_SimulateLogged(benchmark::State& state) {
     MetricsAccumulator metrics(sim.Ts, sim.steps(), c.steady_start);
     RunLogRecorder log(sim.steps());
     const Simulator simulator(c.scenario);
-    const RunStatus status = simulator.Run(RecordingSink{&metrics, &log});
+    const RunStatus status = simulator.Run(MetricsAndLogSink{&metrics, &log});
     const std::string summary = SummaryToJson(metrics.Finish(status), c).dump();
     benchmark::DoNotOptimize(summary.data());
     benchmark::DoNotOptimize(log.rows().back()[1]);

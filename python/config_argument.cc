@@ -48,6 +48,14 @@ std::vector<std::string> ReadSetArgument(py::handle set) {
   return py::cast<std::vector<std::string>>(set);
 }
 
+LoadedConfig LoadScenarioArgument(py::handle config, py::handle set) {
+  return LoadConfigArgument(
+      config, set, [](const std::string& p, const auto& s) { return LoadConfigFile(p, s); },
+      [](const std::string& t, const std::string& src, const auto& dir, const auto& s) {
+        return LoadConfigText(t, src, dir, s);
+      });
+}
+
 py::object ToPython(const nlohmann::ordered_json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }

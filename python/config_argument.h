@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "io/config_reader.h"
+
 namespace usvtune::python {
 
 namespace py = pybind11;
@@ -39,6 +41,9 @@ auto LoadConfigArgument(py::handle config, py::handle set, FromFile from_file, F
   if (a.path) return from_file(*a.path, sets);
   return from_text(a.text, a.source, a.base_dir, sets);
 }
+
+// A scenario config (io/config_reader.h) from the two arguments.
+LoadedConfig LoadScenarioArgument(py::handle config, py::handle set);
 
 // The same JSON as a Python object (json.loads of its text: the doubles are
 // those the CLI writes, read back exactly).

@@ -31,11 +31,7 @@ class Controller {
   // What the simulator runs for this config: its ADRC's runtime parameters
   // (core/sim/runtime_params.h), as `usvtune export`/`replay --config`.
   static Controller FromConfig(py::handle config, py::handle set) {
-    const LoadedConfig c = LoadConfigArgument(
-        config, set, [](const std::string& p, const auto& s) { return LoadConfigFile(p, s); },
-        [](const std::string& t, const std::string& src, const auto& dir, const auto& s) {
-          return LoadConfigText(t, src, dir, s);
-        });
+    const LoadedConfig c = LoadScenarioArgument(config, set);
     const std::string source = c.input_files.empty() ? "the config" : c.input_files[0].path;
     if (c.scenario.controller.type != ControllerOptions::Type::kAdrc)
       throw ConfigError(source + ": controller.type: the runtime controller is the ADRC");

@@ -11,6 +11,7 @@
 #include "core/sim/simulator.h"
 #include "io/config_reader.h"
 #include "io/run_log_writer.h"
+#include "io/run_recorder.h"
 #include "io/summary_writer.h"
 #include "python/bindings.h"
 #include "python/config_argument.h"
@@ -25,24 +26,8 @@ struct Run {
   py::object summary;
 };
 
-// The metrics and the in-memory log from one pass, as the CLI's
-// LoggingSink does with its CSV.
-struct RecordingSink {
-  static constexpr bool kWantsDisturbance = true;
-  MetricsAccumulator* metrics;
-  RunLogRecorder* log;
-  void operator()(const StepSample& s) const {
-    (*metrics)(s);
-    (*log)(s);
-  }
-};
-
 Run Simulate(py::handle config, py::handle set) {
-  const LoadedConfig loaded = LoadConfigArgument(
-      config, set, [](const std::string& p, const auto& s) { return LoadConfigFile(p, s); },
-      [](const std::string& t, const std::string& src, const auto& dir, const auto& s) {
-        return LoadConfigText(t, src, dir, s);
-      });
+  const LoadedConfig loaded = LoadScenarioArgument(config, set);
   const SimOptions& sim = loaded.scenario.sim;
   MetricsAccumulator metrics(sim.Ts, sim.steps(), loaded.steady_start);
   RunLogRecorder log(sim.steps());
@@ -51,7 +36,7 @@ Run Simulate(py::handle config, py::handle set) {
     // The run touches no Python object: other threads may run meanwhile.
     py::gil_scoped_release release;
     const Simulator simulator(loaded.scenario);
-    status = simulator.Run(RecordingSink{&metrics, &log});
+    status = simulator.Run(MetricsAndLogSink{&metrics, &log});
   }
   Run run;
   run.rows = log.rows();

@@ -188,7 +188,7 @@ if(USVTUNE_BUILD_PYTHON)
     add_test(NAME python_${name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
     set(env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "USVTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-            "MPLBACKEND=Agg")
+            "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
     if(TARGET usvtune)
       list(APPEND env "USVTUNE_CLI=$<TARGET_FILE:usvtune>")
     endif()
@@ -200,5 +200,5 @@ if(USVTUNE_BUILD_PYTHON AND USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/tune_simulate_plot.py
                    ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python_example_tune_simulate_plot PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg" TIMEOUT 120)
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 120)
 endif()

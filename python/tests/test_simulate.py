@@ -49,8 +49,11 @@ def test_bad_config_raises_config_error_naming_the_path(source_dir):
     with pytest.raises(usvtune.ConfigError, match=r"paper\.json: controller\.omega0") as e:
         usvtune.simulate(config, set={"controller.omega0": -3})
     assert isinstance(e.value, ValueError)
-    with pytest.raises(usvtune.ConfigError, match=r"<dict>: controller: unknown key \"observr\""):
-        usvtune.simulate({"controller": {"observr": "GESO"}})
+    document = json.loads((source_dir / "configs" / "paper.json").read_text())
+    document["controller"]["observr"] = "GESO"
+    with pytest.raises(usvtune.ConfigError,
+                       match=r'<dict>: unknown key "observr" in controller; did you mean "observer"'):
+        usvtune.simulate(document)
     with pytest.raises(usvtune.ConfigError, match=r"no_such\.json"):
         usvtune.simulate(source_dir / "no_such.json")
     with pytest.raises(TypeError):
