@@ -6,7 +6,8 @@
         build/benchmarks/simulate_log_benchmark [ROUNDS]
 
 The C++ side is simulate_log_benchmark (config read, run with metrics and in-memory log,
-summary JSON); the Python side the call usvtune.simulate(paper.json). Prints the medians
+summary JSON); the Python side the call usvtune.simulate(paper.json); each side the mean over >= 0.5 s of calls,
+then the median over the rounds. Prints the medians
 and their ratio (benchmarks/RESULTS.md)."""
 import json
 import os
@@ -26,13 +27,15 @@ def cxx_ms(binary):
     return json.loads(out)["benchmarks"][0]["real_time"]
 
 
-def python_ms(calls=5):
-    times = []
-    for _ in range(calls):
-        t0 = time.perf_counter()
+def python_ms(min_time=0.5):
+    """Mean of as many calls as fit in min_time seconds: what --benchmark_min_time measures."""
+    calls, t0 = 0, time.perf_counter()
+    while True:
         usvtune.simulate(CONFIG)
-        times.append((time.perf_counter() - t0) * 1e3)
-    return statistics.median(times)
+        calls += 1
+        elapsed = time.perf_counter() - t0
+        if elapsed >= min_time:
+            return elapsed / calls * 1e3
 
 
 def main():

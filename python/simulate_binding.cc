@@ -21,25 +21,27 @@ namespace {
 
 // The rows of the log (row-major, kRunLogColumns doubles each) and the
 // summary; a column is a strided view of `rows`, no copy.
+// The recorder itself, not a copy of its rows: a 100 s run's log is 1.8 MB,
+// and copying it was most of the call's overhead (benchmarks/RESULTS.md).
 struct Run {
-  std::vector<RunLogRow> rows;
+  explicit Run(long periods) : log(periods) {}
+  RunLogRecorder log;
   py::object summary;
+  const std::vector<RunLogRow>& rows() const { return log.rows(); }
 };
 
 Run Simulate(py::handle config, py::handle set) {
   const LoadedConfig loaded = LoadScenarioArgument(config, set);
   const SimOptions& sim = loaded.scenario.sim;
   MetricsAccumulator metrics(sim.Ts, sim.steps(), loaded.steady_start);
-  RunLogRecorder log(sim.steps());
+  Run run(sim.steps());
   RunStatus status;
   {
     // The run touches no Python object: other threads may run meanwhile.
     py::gil_scoped_release release;
     const Simulator simulator(loaded.scenario);
-    status = simulator.Run(MetricsAndLogSink{&metrics, &log});
+    status = simulator.Run(MetricsAndLogSink{&metrics, &run.log});
   }
-  Run run;
-  run.rows = log.rows();
   run.summary = ToPython(SummaryToJson(metrics.Finish(status), loaded));
   return run;
 }
@@ -47,8 +49,8 @@ Run Simulate(py::handle config, py::handle set) {
 // Column `c` of the log: a read-only view into the Run, which it keeps alive.
 py::array Column(py::object self, int c) {
   const Run& run = py::cast<const Run&>(self);
-  const double* first = run.rows.empty() ? nullptr : run.rows.front().data() + c;
-  py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(run.rows.size())},
+  const double* first = run.rows().empty() ? nullptr : run.rows().front().data() + c;
+  py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(run.rows().size())},
               {static_cast<py::ssize_t>(sizeof(RunLogRow))}, first, self);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
@@ -80,7 +82,7 @@ void RegisterSimulate(py::module_& m) {
                    "rms_error [m|rad], max_steady_error, iae [m s|rad s], effort, tau_rms "
                    "[N|N m], the resolved config.");
   run.def(
-      "__len__", [](const Run& r) { return r.rows.size(); }, "Rows of the log.");
+      "__len__", [](const Run& r) { return r.rows().size(); }, "Rows of the log.");
   run.def(
       "to_pandas",
       [](py::object self) {
@@ -92,7 +94,7 @@ void RegisterSimulate(py::module_& m) {
       },
       "The log as a pandas.DataFrame, one column per log column (needs pandas).");
   run.def("__repr__", [](const Run& r) {
-    return "<usvtune.Run " + std::to_string(r.rows.size()) +
+    return "<usvtune.Run " + std::to_string(r.rows().size()) +
            " rows, stable=" + py::cast<std::string>(py::str(r.summary["stable"])) + ">";
   });
 
