@@ -6,6 +6,10 @@
 #include "python/config_argument.h"
 
 PYBIND11_MODULE(usvtune, m) {
+  // Each docstring starts with its Python signature; pybind11's own would
+  // show the C++ types (`config: handle`).
+  pybind11::options options;
+  options.disable_function_signatures();
   m.doc() =
       "usvtune: ADRC design, simulation and tuning for unmanned surface vessels, from Python.\n\n"
       "Thin over the C++ library: the same configs (docs/config_reference.md), the same numbers "
