@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 import usvtune
+from conftest import run_cli
 
 VARIANTS = ["LESO", "GESO", "HESO", "NLESO", "NGESO", "NHESO"]
 
@@ -39,3 +40,15 @@ def test_open_loop_config_is_refused(source_dir):
         usvtune.Controller(str(source_dir / "configs" / "paper.json"),
                            set={"controller": {"type": "open_loop",
                                                "excitation": {"type": "chirp"}}})
+
+
+def test_exported_controller_file_steps_as_the_config(source_dir, tmp_path):
+    config = str(source_dir / "configs" / "paper.json")
+    exported = tmp_path / "controller.json"
+    run_cli("export", "-q", "--config", config, "--format", "json", "--out", str(exported))
+    a, b = usvtune.Controller(config), usvtune.Controller.from_file(str(exported))
+    for k in range(50):
+        y = [0.01 * k, -0.02 * k, 0.001 * k]
+        r, rd, rdd = [0.1 * k, 0.0, 0.05], [0.1, 0.0, 0.0], [0.0, 0.0, 0.0]
+        # The export writes each parameter as its shortest round-trip decimal.
+        np.testing.assert_array_equal(a.step(y, r, rd, rdd), b.step(y, r, rd, rdd))
