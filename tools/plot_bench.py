@@ -1143,6 +1143,11 @@ def draw_all(scenarios, sweep, disc, out_dir, processes):
     """Writes every figure into out_dir; returns the file names in order."""
     import matplotlib
     matplotlib.use("Agg")
+    # Titles at the top of their panel, as matplotlib places them anyway when
+    # nothing sits above the panel (no figure has top ticks or top labels):
+    # its automatic placement measures every titled panel's y-axis first,
+    # about a fifth of the drawing time.
+    matplotlib.rcParams["axes.titley"] = 1.0
     import matplotlib.pyplot as plt
     names = []
     for s in scenarios:
@@ -1179,7 +1184,8 @@ def _draw_job(k):
     plt, styles, out_dir, jobs = _JOBS
     name, fn, arg = jobs[k]
     fig = fn(plt, arg, styles)
-    fig.savefig(os.path.join(out_dir, name), dpi=DPI)
+    # zlib level 1: the same pixels, files ~7 % larger, a third less encoding time.
+    fig.savefig(os.path.join(out_dir, name), dpi=DPI, pil_kwargs={"compress_level": 1})
     plt.close(fig)
     return name
 
