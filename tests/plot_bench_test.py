@@ -456,6 +456,35 @@ class PlotBenchTest(unittest.TestCase):
 
 
 class DecimationTest(unittest.TestCase):
+    def test_png_holds_the_pixels_savefig_writes(self):
+        # write_png stands in for savefig: the same pixels, and the alpha
+        # channel dropped only when every pixel is opaque.
+        sys.path.insert(0, os.path.dirname(os.path.abspath(SCRIPT)))
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.image as mpimg
+        import matplotlib.pyplot as plt
+        import plot_bench
+        d = tempfile.mkdtemp(prefix="plot_bench_png_")
+        self.addCleanup(shutil.rmtree, d, True)
+        t = np.linspace(0, 10, 2001)
+        for transparent in (False, True):
+            fig = plt.figure(figsize=(4, 3), dpi=plot_bench.DPI)
+            ax = fig.add_subplot()
+            ax.plot(t, np.sin(t) + 0.1 * np.random.default_rng(1).standard_normal(len(t)))
+            ax.set_title(r"$\hat f_{\psi}$ against t")
+            if transparent:
+                fig.patch.set_alpha(0.0)
+            a, b = os.path.join(d, "savefig.png"), os.path.join(d, "write_png.png")
+            fig.savefig(a, dpi=plot_bench.DPI)
+            plot_bench.write_png(fig, b)
+            plt.close(fig)
+            want, got = mpimg.imread(a), mpimg.imread(b)
+            self.assertEqual(got.shape, want.shape[:2] + ((4,) if transparent else (3,)))
+            if not transparent:
+                np.testing.assert_array_equal(want[..., 3], 1.0)
+            np.testing.assert_array_equal(got, want[..., :got.shape[2]])
+
     def test_decimated_curve_is_within_one_pixel_of_the_full_one(self):
         # Both curves drawn without antialiasing into the same panel at the
         # script's DPI: every pixel one of them sets must lie within one
