@@ -266,19 +266,7 @@ def read_study(path, columns, numeric):
     return table
 
 
-def read_logs(paths, processes):
-    """read_log of every path, in order. With processes > 1 the logs are
-    parsed by a pool of forked workers (they are independent, and parsing is
-    a tenth of the script's CPU and serial before any figure): the first bad
-    log in path order raises, as with one process."""
-    if processes <= 1 or len(paths) <= 1:
-        return [read_log(p) for p in paths]
-    import multiprocessing
-    with multiprocessing.get_context("fork").Pool(min(processes, len(paths))) as pool:
-        return list(pool.imap(read_log, paths, chunksize=1))
-
-
-def read_bench(d, processes=1):
+def read_bench(d):
     """Reads and checks every input of the bench directory d."""
     results_path = os.path.join(d, "results.csv")
     if not os.path.isfile(results_path):
@@ -305,15 +293,12 @@ def read_bench(d, processes=1):
                         fail_input(results_path, f'scenario "{s["name"]}", variant "{v}", '
                                                  f'channel {ch}: missing metric "{m}"')
         s["variants"] = list(listed)
-    # Every table is checked before the first log is read: a bad results.csv
-    # is reported as such, not as whichever log it made us look for.
-    runs = [(s, v) for s in scenarios for v in s["variants"]]
-    logs = read_logs([os.path.join(d, "logs", s["name"], v + ".csv") for s, v in runs],
-                     processes)
-    for (s, v), log in zip(runs, logs):
-        stable = results[(s["name"], v)][("x", "stable")] == 1.0
-        s.setdefault("runs", {})[v] = {"log": log, "stable": stable,
-                                       "metrics": results[(s["name"], v)]}
+        s["runs"] = {}
+        for v in listed:
+            log = read_log(os.path.join(d, "logs", s["name"], v + ".csv"))
+            stable = results[(s["name"], v)][("x", "stable")] == 1.0
+            s["runs"][v] = {"log": log, "stable": stable,
+                            "metrics": results[(s["name"], v)]}
     sweep = read_study(os.path.join(d, "omega0_sweep.csv"), SWEEP_COLUMNS,
                        ("omega0", "max_steady_error"))
     disc = read_study(os.path.join(d, "discretization.csv"), DISCRETIZATION_COLUMNS,
@@ -1265,7 +1250,7 @@ def main(argv):
     try:
         if not os.path.isdir(d):
             fail_input(d, "not a directory (expected a usvtune bench output directory)")
-        scenarios, sweep, disc = read_bench(d, args.jobs)
+        scenarios, sweep, disc = read_bench(d)
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
