@@ -59,6 +59,7 @@ usvtune_test(tune_variants_test LINKS usvtune_tuning)
 usvtune_test(tune_diagnostics_test LINKS usvtune_tuning)
 usvtune_test(identification_test LINKS usvtune_identification_solver usvtune_testing)
 usvtune_test(identification_foreign_log_test LINKS usvtune_identification_solver usvtune_testing)
+usvtune_test(identification_sensitivity_test LINKS usvtune_identification_solver usvtune_testing)
 usvtune_test(identification_start_rate_test LINKS usvtune_identification usvtune_testing)
 usvtune_test(actuator_mapping_test LINKS usvtune_io_identification usvtune_identification_solver usvtune_testing)
 # io

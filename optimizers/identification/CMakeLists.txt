@@ -4,6 +4,7 @@
 usvtune_library(usvtune_identification EXPORT identification
   SOURCES actuator_mapping.cc equation_error.cc hull_identification.cc savitzky_golay.cc
   HEADERS actuator_mapping.h equation_error.h hull_identification.h identification_data.h shooting_residual.h
+    shooting_sensitivity.h
   PRIVATE_HEADERS savitzky_golay.h
   LINKS usvtune_model usvtune_text Eigen3::Eigen)
 add_subdirectory(solver)

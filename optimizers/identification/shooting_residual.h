@@ -37,6 +37,7 @@
 #include "core/model/rk4.h"
 #include "core/model/vessel_model.h"
 #include "optimizers/identification/identification_data.h"
+#include "optimizers/identification/shooting_sensitivity.h"
 
 namespace usvtune {
 
@@ -156,6 +157,19 @@ class ShootingResidual {
 
   const ShootingSegment& segment() const { return seg_; }
 
+  // The residuals and, where `jacobians[i]` is not null, their Jacobian
+  // with respect to block i (row-major, residuals × block size), in the
+  // layout of a ceres::CostFunction: the analytic counterpart of autodiff
+  // through operator() (shooting_sensitivity.h), with the same residuals.
+  bool EvaluateWithJacobians(const double* const* blocks, double* residual,
+                             double** jacobians) const {
+    constexpr int kS0 = kBias ? 2 : 1;
+    const double* bias = kBias ? blocks[1] : nullptr;
+    const double* s1 = kNext ? blocks[kS0 + 1] : nullptr;
+    if (jacobians == nullptr) return Evaluate(blocks[0], bias, blocks[kS0], s1, residual);
+    return EvaluateSensitivity(blocks[0], bias, blocks[kS0], s1, residual, jacobians);
+  }
+
  private:
   // |u| + |v| + |r| beyond which a trial run has diverged [m/s, rad/s].
   static constexpr double kDivergedSpeed = 1e6;
@@ -190,6 +204,79 @@ class ShootingResidual {
       }
     }
     return r;
+  }
+
+  // dRobust/dr at r, for the chain rule of EvaluateSensitivity.
+  static double RobustSlope(double r, double robust, IdentLoss loss, double delta) {
+    const double a = std::abs(r), m = std::abs(robust);
+    switch (loss) {
+      case IdentLoss::kNone:
+        return 1.0;
+      case IdentLoss::kHuber:
+        return a <= delta ? 1.0 : delta / m;
+      case IdentLoss::kCauchy:
+        // d/da δ√log(1 + a²/δ²) = a / (m (1 + a²/δ²)), → 1 as a → 0.
+        return m > 0 ? a / (m * (1.0 + a * a / (delta * delta))) : 1.0;
+    }
+    return 1.0;
+  }
+
+  // Evaluate<double> with the forward sensitivity S = ∂x/∂(q, b, s0)
+  // carried along, and each residual row a multiple of a row of S.
+  bool EvaluateSensitivity(const double* q, const double* bias, const double* s0, const double* s1,
+                           double* residual, double** jac) const {
+    using L = SensitivityLayout<kBias>;
+    constexpr int P = HullParams::kSize;
+    constexpr int kS0 = kBias ? 2 : 1;
+    const IdentificationLog& log = *seg_.log;
+    const ShootingWeights& w = *seg_.weights;
+    const HullParams p = HullFromBlock(q);
+    Vec6d x = Eigen::Map<const Vec6d>(s0);
+    typename L::Matrix S = L::Matrix::Zero();
+    for (int i = 0; i < 6; ++i) S(i, L::kState + i) = 1.0;
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    if constexpr (kBias) b = Eigen::Map<const Eigen::Vector3d>(bias);
+    const int n_sub = StableSubsteps(p, seg_.max_speed, seg_.max_dt, seg_.substeps);
+    // Row `row` of the Jacobian: `g` times row `c` of S; −g e_c on s1.
+    const auto write = [&](int row, int c, double g, bool continuity) {
+      if (jac[0])
+        for (int j = 0; j < P; ++j) jac[0][row * P + j] = g * S(c, L::kTheta + j);
+      if constexpr (kBias)
+        if (jac[1])
+          for (int j = 0; j < 3; ++j) jac[1][row * 3 + j] = g * S(c, L::kBiasCol + j);
+      if (jac[kS0])
+        for (int j = 0; j < 6; ++j) jac[kS0][row * 6 + j] = g * S(c, L::kState + j);
+      if constexpr (kNext)
+        if (jac[kS0 + 1])
+          for (int j = 0; j < 6; ++j) jac[kS0 + 1][row * 6 + j] = continuity && j == c ? -g : 0.0;
+    };
+    int r = 0;
+    for (std::size_t k = seg_.i0;; ++k) {
+      if (k < seg_.i1 || !seg_.has_next) {
+        const Vec6d& z = log.z[k];
+        for (int c = 0; c < kIdentChannels; ++c)
+          if (seg_.used[c]) {
+            const double e = (x[c] - z[c]) * w.inv_sigma[c];
+            residual[r] = Robust(e, w.loss, w.loss_scale);
+            write(r, c, RobustSlope(e, residual[r], w.loss, w.loss_scale) * w.inv_sigma[c], false);
+            ++r;
+          }
+      }
+      if (k == seg_.i1) break;
+      if (!(std::abs(x[3]) + std::abs(x[4]) + std::abs(x[5]) < kDivergedSpeed)) return false;
+      StepVesselWithSensitivity<kBias>(p, Eigen::Vector3d(log.tau_b[k] + b),
+                                       log.t[k + 1] - log.t[k], n_sub, &x, &S);
+    }
+    if constexpr (kNext)
+      for (int i = 0; i < 6; ++i) {
+        residual[r] = (x[i] - s1[i]) * w.inv_continuity[i];
+        write(r, i, w.inv_continuity[i], true);
+        ++r;
+      }
+    for (int i = 0; i < r; ++i)
+      if (!std::isfinite(residual[i])) return false;
+    if (!S.allFinite()) return false;
+    return true;
   }
 
   template <typename T>

@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "core/text/number_text.h"
+#include "optimizers/identification/solver/shooting_cost.h"
 
 namespace usvtune {
 namespace {
@@ -268,22 +269,7 @@ class ShootingProblem {
     if (o_.estimate_bias) blocks.push_back(bias_.data());
     blocks.push_back(s.state);
     if (s.has_next) blocks.push_back((&s + 1)->state);
-    problem_.AddResidualBlock(SegmentCost(seg, o_.estimate_bias), nullptr, blocks);
-  }
-
-  static ceres::CostFunction* SegmentCost(const ShootingSegment& seg, bool bias) {
-    const int nr = seg.num_residuals();
-    if (bias && seg.has_next)
-      return new ceres::AutoDiffCostFunction<ShootingResidual<true, true>, ceres::DYNAMIC, P, 3, 6,
-                                             6>(new ShootingResidual<true, true>(seg), nr);
-    if (bias)
-      return new ceres::AutoDiffCostFunction<ShootingResidual<true, false>, ceres::DYNAMIC, P, 3,
-                                             6>(new ShootingResidual<true, false>(seg), nr);
-    if (seg.has_next)
-      return new ceres::AutoDiffCostFunction<ShootingResidual<false, true>, ceres::DYNAMIC, P, 6,
-                                             6>(new ShootingResidual<false, true>(seg), nr);
-    return new ceres::AutoDiffCostFunction<ShootingResidual<false, false>, ceres::DYNAMIC, P, 6>(
-        new ShootingResidual<false, false>(seg), nr);
+    problem_.AddResidualBlock(MakeShootingCost(seg, o_.estimate_bias), nullptr, blocks);
   }
 
   // Fixed parameters and held states: a subset manifold (or a constant
