@@ -153,7 +153,20 @@ void BM_ForeignLog(benchmark::State& state) {
   }
   int at_bound = 0;
   for (bool b : r.at_bound) at_bound += b;
-  state.SetLabel(r.failure == HullFitFailure::kNone ? "ok" : "FAILED: " + r.failure_message);
+  // Labelled by the reported std, not by the exit status: a converged fit
+  // whose worst excited parameter is more than 3 std off is not "ok"
+  // (issue 16: the noisy fit lands within 3 reported std). An exact fit's
+  // std is that of noise at the floor, so its error/std says nothing.
+  std::string label;
+  if (r.failure != HullFitFailure::kNone)
+    label = "FAILED: " + r.failure_message;
+  else if (r.exact_fit)
+    label = "exact fit";
+  else if (!(worst_z <= 3.0))
+    label = "OFF: " + std::to_string(worst_z) + " std";
+  else
+    label = "within 3 std";
+  state.SetLabel(label);
   state.counters["samples"] = double(log.size());
   state.counters["iterations"] = r.summary.iterations;
   state.counters["max_rel_err"] = worst_rel;
@@ -166,7 +179,8 @@ BENCHMARK(BM_ForeignLog)
     ->Args({10, 100, 1, 900})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace usvtune

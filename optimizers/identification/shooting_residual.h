@@ -1,5 +1,7 @@
 // One multiple-shooting segment of the equations.md §13 output-error fit, as a
-// templated Ceres cost functor (autodiff with fixed-size Jets).
+// templated cost functor (any scalar: double, ceres::Jet) and, for the
+// solver, in doubles with its analytic Jacobian (EvaluateWithJacobians,
+// forward sensitivities: shooting_sensitivity.h, equations.md (13.1b)).
 //
 // The segment covers samples i0 … i1 of a log. From its free initial state
 // s_j = [η; ν](t_i0) the *same* templated vessel model as the simulator

@@ -1,5 +1,5 @@
 // Forward sensitivities of the RK4 free run of a shooting segment
-// (equations.md §13.3a): the Jacobian of the integrated state with respect
+// (equations.md §13.3, (13.1b)): the Jacobian of the integrated state with respect
 // to the θ block q (log masses, damping), the bias b and the segment's
 // initial state s, in doubles.
 //
