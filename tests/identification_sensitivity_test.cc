@@ -24,11 +24,8 @@
 namespace usvtune {
 namespace {
 
-using testing::ExperimentSpec;
 using testing::IssueNoise;
-using testing::MakeExperimentLog;
 using testing::RelNear;
-
 constexpr int P = HullParams::kSize;
 
 struct Case {
@@ -131,10 +128,10 @@ void ExpectSameAsAutodiff(const IdentificationLog& log, const Case& c) {
 
 const IdentificationLog& NoisyLog() {
   static const IdentificationLog log = [] {
-    ExperimentSpec spec;
+    testing::ExperimentSpec spec;
     spec.T = 20.0;  // 201 samples at 10 Hz: the segment is 100 … 150
     spec.noise = IssueNoise();
-    return MakeExperimentLog(spec);
+    return testing::MakeExperimentLog(spec);
   }();
   return log;
 }
