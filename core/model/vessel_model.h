@@ -100,6 +100,41 @@ Vec6<T> VesselDerivative(const HullParamsT<T>& p, const Vec6<T>& x, const Vec3<T
   return VesselDerivative(p, T(cos(x[2])), T(sin(x[2])), nu_b, tau_b);
 }
 
+// What the simulator's RK4 stages need of the hull, formed once per run:
+// the coefficients and M⁻¹'s diagonal as reciprocals, so that a stage
+// multiplies where BodyAcceleration divides (equations.md §9.1, "Code
+// choice": 12 divisions per RK4 step saved; the quotient then differs by
+// ≤ 1 ulp, ≈ 1e-16 relative). T is double or the batch's Lanes<K>: one
+// formula for both, so a lane is the scalar run to the bit.
+template <typename T>
+struct VesselRates {
+  HullParamsT<T> p;
+  T inv_m11, inv_m22, inv_m33;
+
+  VesselRates() = default;
+  explicit VesselRates(const HullParamsT<T>& hull)
+      : p(hull), inv_m11(T(1.0) / hull.m11), inv_m22(T(1.0) / hull.m22), inv_m33(T(1.0) / hull.m33) {}
+};
+
+// ẋ = [J(ψ) ν; M⁻¹ (τ − C(ν)ν − D(ν)ν)] on plain scalars, kept in registers
+// (no Vec6 temporaries): VesselDerivative's sums in its order, with
+// `tau` = τ + τ_w of this stage.
+template <typename T>
+inline void VesselDerivativeScalar(const VesselRates<T>& m, const T& c, const T& s, const T* nu,
+                                   const T* tau, T* dx) {
+  using std::abs;
+  const HullParamsT<T>& p = m.p;
+  const T& u = nu[0];
+  const T& v = nu[1];
+  const T& r = nu[2];
+  dx[0] = c * u - s * v;
+  dx[1] = s * u + c * v;
+  dx[2] = r;
+  dx[3] = (tau[0] - (-p.m22 * v * r + (p.Xu + p.Xuu * abs(u)) * u)) * m.inv_m11;
+  dx[4] = (tau[1] - (p.m11 * u * r + (p.Yv + p.Yvv * abs(v)) * v)) * m.inv_m22;
+  dx[5] = (tau[2] - ((p.m22 - p.m11) * u * v + (p.Nr + p.Nrr * abs(r)) * r)) * m.inv_m33;
+}
+
 // Earth-frame acceleration η̈ = J(ψ) ν̇ + J̇(ψ) ν, with ν̇ from eq. (9) and
 // J̇ = r ∂J/∂ψ (eq. (5) differentiated): what the ADRC channels ÿ_i = f_i +
 // b0 U_i see (equations.md §6). `tau_b` is the sum of control and environmental forces.

@@ -8,7 +8,7 @@
 //   - the controller is the runtime's (runtime/adrc_controller.h) with
 //     Real = Lanes<K>, not a second copy;
 //   - the plant is the vessel model's template (core/model/vessel_model.h)
-//     and Rk4Step on Lanes, with PlantStepper's carried heading (equations.md
+//     and its RK4 step (core/model/vessel_rk4.h) on Lanes, with PlantStepper's carried heading (equations.md
 //     §9.1, "Code choice") replayed lane by lane;
 //   - τ_w's state-independent part comes from each lane's scenario's shared
 //     DisturbanceTable; the heading- and velocity-dependent products are
@@ -44,7 +44,7 @@
 #include "core/model/disturbance_table.h"
 #include "core/model/random.h"
 #include "core/model/reference.h"
-#include "core/model/rk4.h"
+#include "core/model/vessel_rk4.h"
 #include "core/model/vessel_model.h"
 #include "core/sim/heading_rotation.h"
 #include "core/sim/lanes.h"
@@ -124,7 +124,7 @@ class BatchSimulator {
   int used_ = 0;
   int n_ = 0;
   runtime::AdrcParams<L> params_;
-  HullParamsT<L> hull_;
+  VesselRates<L> rates_;  // every lane's hull, M⁻¹ as reciprocals
   L error_bound_[3], velocity_bound_;
 };
 
@@ -198,12 +198,14 @@ BatchSimulator<K>::BatchSimulator(std::span<const Scenario* const> scenarios) {
       cl.tau_rate_max.set(l, p.tau_rate_max);
     }
   }
+  HullParamsT<L> hull;
   for (int l = 0; l < K; ++l) {
     const Scenario& s = lanes_[l].s;
-    for (int j = 0; j < HullParams::kSize; ++j) hull_[j].set(l, s.plant[j]);
+    for (int j = 0; j < HullParams::kSize; ++j) hull[j].set(l, s.plant[j]);
     for (int i = 0; i < 3; ++i) error_bound_[i].set(l, s.sim.error_bound[i]);
     velocity_bound_.set(l, s.sim.velocity_bound);
   }
+  rates_ = VesselRates<L>(hull);
 }
 
 template <int K>
@@ -229,12 +231,13 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
   constexpr int kRefresh = DisturbanceTable::kRefreshSteps;
 
   // Per lane, set up once per run (not in the step).
-  std::array<Reference, K> reference;
+  std::vector<ReferenceSequence> reference;
+  reference.reserve(K);
   std::vector<Rng> rng;
   rng.reserve(K);
   bool noisy[K];
   for (int l = 0; l < K; ++l) {
-    reference[l] = Reference(lanes_[l].s.reference);
+    reference.emplace_back(lanes_[l].s.reference, Ts);
     rng.emplace_back(lanes_[l].s.noise.seed);
     noisy[l] = lanes_[l].s.noise.enabled();
   }
@@ -267,7 +270,7 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
       for (int i = 0; i < 3; ++i) smp.y[i].set(l, smp.y[i][l] + sd[i] * rng[l].Normal());
     }
     for (int l = 0; l < K; ++l) {
-      const ReferenceSample rs = reference[l].Evaluate(t);
+      const ReferenceSample rs = reference[l].At(k);
       for (int i = 0; i < 3; ++i) {
         smp.r[i].set(l, rs.r[i]);
         smp.rd[i].set(l, rs.rd[i]);
@@ -344,26 +347,20 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
           s0.set(l, std::sin(psi0[l]));
         }
       }
-      int call = 0;
-      auto f = [&](L ts, const Vec6<L>& xs) -> Vec6<L> {
-        static constexpr int kStageOfCall[4] = {0, 1, 1, 2};
-        L cs, sn;
-        RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
-        const int stage = kStageOfCall[call++ & 3];
-        const Vec3<L> nu = xs.template tail<3>();
-        Vec3<L> tw;
+      const double stage_t[3] = {t0, t0 + 0.5 * h, t0 + h};
+      auto force = [&](int stage, const L* xs, L* cs, L* sn, L* tau) {
+        RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
         for (int l = 0; l < K; ++l) {
           const Lane& lane = lanes_[l];
-          const Eigen::Vector3d nu_l(nu[0][l], nu[1][l], nu[2][l]);
+          const Eigen::Vector3d nu_l(xs[3][l], xs[4][l], xs[5][l]);
           const Eigen::Vector3d tw_l =
               lane.table ? lane.sum->EvaluateTabulated(lane.table->Stage(first_substep + i, stage),
-                                                       cs[l], sn[l], nu_l)
-                         : lane.sum->Evaluate(ts[l], cs[l], sn[l], nu_l, nullptr);
-          for (int j = 0; j < 3; ++j) tw[j].set(l, tw_l[j]);
+                                                       (*cs)[l], (*sn)[l], nu_l)
+                         : lane.sum->Evaluate(stage_t[stage], (*cs)[l], (*sn)[l], nu_l, nullptr);
+          for (int j = 0; j < 3; ++j) tau[j].set(l, tau_b[j][l] + tw_l[j]);
         }
-        return VesselDerivative<L>(hull_, cs, sn, nu, Vec3<L>(tau_b + tw));
       };
-      out = Rk4Step(f, L(t0), out, L(h));
+      VesselRk4Step(rates_, L(h), out.data(), force);
       ++age;
       t_end = t0 + h;
       psi_end = out[2];

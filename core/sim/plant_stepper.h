@@ -34,7 +34,7 @@
 
 #include "core/model/disturbance.h"
 #include "core/model/disturbance_table.h"
-#include "core/model/rk4.h"
+#include "core/model/vessel_rk4.h"
 #include "core/model/vessel_model.h"
 #include "core/sim/heading_rotation.h"
 
@@ -49,7 +49,7 @@ class PlantStepper {
   // grid is ignored.
   PlantStepper(const HullParams& plant, const DisturbanceSum& disturbance, double Ts, int substeps,
                const DisturbanceTable* table = nullptr)
-      : plant_(plant),
+      : rates_(plant),
         disturbance_(disturbance),
         table_(table && table->Ts() == Ts && table->substeps() == substeps ? table : nullptr),
         Ts_(Ts),
@@ -80,21 +80,19 @@ class PlantStepper {
       if (phased_ && !tabulated) disturbance_.FillStagePhasors(t0, reuse, half_step_, stage_);
       const double c0 = reuse ? cos_psi_ : std::cos(psi0);
       const double s0 = reuse ? sin_psi_ : std::sin(psi0);
-      // Rk4Step evaluates f at t0, t0 + h/2, t0 + h/2, t0 + h, in that order.
-      int call = 0;
-      auto f = [&](double ts, const State6& xs) -> State6 {
-        static constexpr int kStageOfCall[4] = {0, 1, 1, 2};
-        double cs, sn;
-        RotateHeading(c0, s0, xs[2] - psi0, xs[2], &cs, &sn);
-        const int stage = kStageOfCall[call++ & 3];
-        const Eigen::Vector3d nu = xs.tail<3>();
+      // The stage times t0, t0 + h/2, t0 + h (as Rk4Step forms them).
+      const double stage_t[3] = {t0, t0 + 0.5 * h_, t0 + h_};
+      auto force = [&](int stage, const double* xs, double* cs, double* sn, double* tau) {
+        RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
+        const Eigen::Vector3d nu(xs[3], xs[4], xs[5]);
         const Eigen::Vector3d tw =
-            tabulated ? disturbance_.EvaluateTabulated(table_->Stage(first_substep + i, stage), cs,
-                                                       sn, nu)
-                      : disturbance_.Evaluate(ts, cs, sn, nu, phased_ ? &stage_[stage] : nullptr);
-        return VesselDerivative<double>(plant_, cs, sn, nu, tau_b + tw);
+            tabulated ? disturbance_.EvaluateTabulated(table_->Stage(first_substep + i, stage), *cs,
+                                                       *sn, nu)
+                      : disturbance_.Evaluate(stage_t[stage], *cs, *sn, nu,
+                                              phased_ ? &stage_[stage] : nullptr);
+        for (int j = 0; j < 3; ++j) tau[j] = tau_b[j] + tw[j];
       };
-      out = Rk4Step(f, t0, out, h_);
+      VesselRk4Step(rates_, h_, out.data(), force);
       ++age_;
       t_end_ = t0 + h_;
       psi_end_ = out[2];
@@ -135,7 +133,7 @@ class PlantStepper {
     }
   }
 
-  const HullParams& plant_;
+  VesselRates<double> rates_;  // the hull with M⁻¹'s reciprocals, once per run
   const DisturbanceSum& disturbance_;
   const DisturbanceTable* table_;
   long period_ = 0;  // of the next Step, in the table's order

@@ -178,7 +178,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
   const AdrcOptions& o = s_.controller.adrc;
   const double Ts = s_.sim.Ts;
   const long K = s_.sim.steps();
-  const Reference reference(s_.reference);
+  ReferenceSequence reference(s_.reference, Ts);
   const bool noisy = s_.noise.enabled();
   const bool rotated = s_.controller.mapping == InputMapping::kRotated;
   Rng rng(s_.noise.seed);
@@ -198,7 +198,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     // 1. Measure.
     smp.y = Measure(smp.x, noisy, rng);
     // 2.–3. Measurement update, control law, mapping and limits.
-    smp.ref = reference.Evaluate(t);
+    smp.ref = reference.At(k);
     // Noise-free, ψ_meas is ψ, whose sin/cos the plant step carried over.
     double cos_psi = 1.0, sin_psi = 0.0;
     if (rotated && !plant.CarriedHeading(t, smp.y[2], &cos_psi, &sin_psi)) {
@@ -240,7 +240,7 @@ template <typename Sink>
 RunStatus Simulator::RunPid(Sink& sink) const {
   const double Ts = s_.sim.Ts;
   const long K = s_.sim.steps();
-  const Reference reference(s_.reference);
+  ReferenceSequence reference(s_.reference, Ts);
   const Eigen::Vector3d mass(s_.nominal.m11, s_.nominal.m22, s_.nominal.m33);
   const InputMapper mapper(s_.controller.mapping, mass, s_.controller.Limits(), Ts);
   const bool noisy = s_.noise.enabled();
@@ -255,7 +255,7 @@ RunStatus Simulator::RunPid(Sink& sink) const {
     smp.k = k;
     smp.t = t;
     smp.y = Measure(smp.x, noisy, rng);
-    smp.ref = reference.Evaluate(t);
+    smp.ref = reference.At(k);
     Eigen::Vector3d u;
     for (int i = 0; i < 3; ++i) {
       u[i] = pid[i].VirtualInput(smp.ref.r[i], smp.ref.rdd[i], smp.y[i]);
@@ -293,7 +293,7 @@ template <typename Sink>
 RunStatus Simulator::RunOpenLoop(Sink& sink) const {
   const double Ts = s_.sim.Ts;
   const long K = s_.sim.steps();
-  const Reference reference(s_.reference);
+  ReferenceSequence reference(s_.reference, Ts);
   const OpenLoopOptions& ol = s_.controller.open_loop;
   OpenLoopInput input =
       ol.schedule ? OpenLoopInput(*ol.schedule) : OpenLoopInput(ol.excitation, s_.sim.T);
@@ -308,7 +308,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
     smp.k = k;
     smp.t = t;
     smp.y = Measure(smp.x, noisy, rng);
-    smp.ref = reference.Evaluate(t);
+    smp.ref = reference.At(k);
     smp.tau_b = input.Evaluate(t);
     using SinkType = std::remove_cvref_t<Sink>;
     if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
