@@ -80,19 +80,34 @@ class PlantStepper {
       if (phased_ && !tabulated) disturbance_.FillStagePhasors(t0, reuse, half_step_, stage_);
       const double c0 = reuse ? cos_psi_ : std::cos(psi0);
       const double s0 = reuse ? sin_psi_ : std::sin(psi0);
-      // The stage times t0, t0 + h/2, t0 + h (as Rk4Step forms them).
-      const double stage_t[3] = {t0, t0 + 0.5 * h_, t0 + h_};
-      auto force = [&](int stage, const double* xs, double* cs, double* sn, double* tau) {
+      // Inlined (GCC's attribute): the stage state then stays in registers
+      // across the four stages instead of going through memory per call.
+      auto rotate = [&](const double* xs, double* cs, double* sn) __attribute__((always_inline)) {
         RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
-        const Eigen::Vector3d nu(xs[3], xs[4], xs[5]);
-        const Eigen::Vector3d tw =
-            tabulated ? disturbance_.EvaluateTabulated(table_->Stage(first_substep + i, stage), *cs,
-                                                       *sn, nu)
-                      : disturbance_.Evaluate(stage_t[stage], *cs, *sn, nu,
-                                              phased_ ? &stage_[stage] : nullptr);
-        for (int j = 0; j < 3; ++j) tau[j] = tau_b[j] + tw[j];
       };
-      VesselRk4Step(rates_, h_, out.data(), force);
+      if (tabulated) {
+        const long j = first_substep + i;
+        const double* stages[3] = {table_->Stage(j, 0), table_->Stage(j, 1), table_->Stage(j, 2)};
+        auto force = [&](int stage, const double* xs, double* cs, double* sn, double* tau)
+                         __attribute__((always_inline)) {
+          rotate(xs, cs, sn);
+          const Eigen::Vector3d tw = disturbance_.EvaluateTabulated(
+              stages[stage], *cs, *sn, Eigen::Vector3d(xs[3], xs[4], xs[5]));
+          for (int d = 0; d < 3; ++d) tau[d] = tau_b[d] + tw[d];
+        };
+        VesselRk4Step(rates_, h_, out.data(), force);
+      } else {
+        // The stage times t0, t0 + h/2, t0 + h (as Rk4Step forms them).
+        const double stage_t[3] = {t0, t0 + 0.5 * h_, t0 + h_};
+        auto force = [&](int stage, const double* xs, double* cs, double* sn, double* tau) {
+          rotate(xs, cs, sn);
+          const Eigen::Vector3d tw =
+              disturbance_.Evaluate(stage_t[stage], *cs, *sn, Eigen::Vector3d(xs[3], xs[4], xs[5]),
+                                    phased_ ? &stage_[stage] : nullptr);
+          for (int j = 0; j < 3; ++j) tau[j] = tau_b[j] + tw[j];
+        };
+        VesselRk4Step(rates_, h_, out.data(), force);
+      }
       ++age_;
       t_end_ = t0 + h_;
       psi_end_ = out[2];
