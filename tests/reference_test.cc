@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -168,6 +169,54 @@ TEST(Reference, LineDerivativesAndGeometry) {
     EXPECT_EQ(s.r[2], 2.2);
     EXPECT_NEAR(s.rd.head<2>().norm(), 0.8, 1e-15);
     EXPECT_EQ(s.rdd, Eigen::Vector3d::Zero());
+  }
+}
+
+// ReferenceSequence (equations.md §5.3, "the carried phasor") against the
+// direct evaluation: each carried rotation adds ≤ 4 ε to cos/sin (three
+// roundings of the angle addition, one ulp of the rotation itself), and
+// they are recomputed every 32 periods, so after ≤ 31 rotations each sample
+// is within 124 ε of cos/sin, times the largest factor on them (10 m in
+// y_d for paper, R = 10 m for the circle): below 128 · 10 · ε ≈ 2.8e-13.
+// The recomputed periods, and any period out of order, are the direct values.
+TEST(Reference, SequenceFollowsTheDirectEvaluation) {
+  ReferenceOptions circle;
+  circle.type = ReferenceOptions::Type::kCircle;
+  circle.x0 = 2.0;
+  circle.psi0 = 0.3;
+  circle.radius = 10.0;
+  circle.speed = 1.5;
+  circle.clockwise = true;
+  ReferenceOptions line;
+  line.type = ReferenceOptions::Type::kLine;
+  line.psi0 = 0.7;
+  for (const ReferenceOptions& o : {ReferenceOptions{}, circle, line}) {
+    const double Ts = 0.01;
+    const Reference direct(o);
+    ReferenceSequence seq(o, Ts);
+    double worst = 0.0;
+    for (long k = 0; k <= 20000; ++k) {
+      const ReferenceSample got = seq.At(k);
+      const ReferenceSample want = direct.Evaluate(static_cast<double>(k) * Ts);
+      double err = 0.0;
+      for (int i = 0; i < 3; ++i)
+        err = std::max({err, std::abs(got.r[i] - want.r[i]), std::abs(got.rd[i] - want.rd[i]),
+                        std::abs(got.rdd[i] - want.rdd[i])});
+      ASSERT_LE(err, 128 * 10 * kEps) << "k = " << k;
+      if (k % ReferenceSequence::kRefreshSteps == 0) {
+        ASSERT_EQ(err, 0.0) << "refresh at k = " << k;
+      }
+      worst = std::max(worst, err);
+    }
+    // The phasor is used at all (not the direct path everywhere) for the
+    // periodic ones, whose rotations do round.
+    if (o.type != ReferenceOptions::Type::kLine) EXPECT_GT(worst, 0.0);
+    // Out of order: the direct value.
+    const ReferenceSample back = seq.At(17);
+    const ReferenceSample want = direct.Evaluate(17 * Ts);
+    EXPECT_EQ(back.r, want.r);
+    EXPECT_EQ(back.rd, want.rd);
+    EXPECT_EQ(back.rdd, want.rdd);
   }
 }
 

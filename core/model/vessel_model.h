@@ -113,15 +113,20 @@ struct VesselRates {
 
   VesselRates() = default;
   explicit VesselRates(const HullParamsT<T>& hull)
-      : p(hull), inv_m11(T(1.0) / hull.m11), inv_m22(T(1.0) / hull.m22), inv_m33(T(1.0) / hull.m33) {}
+      : p(hull),
+        inv_m11(T(1.0) / hull.m11),
+        inv_m22(T(1.0) / hull.m22),
+        inv_m33(T(1.0) / hull.m33) {}
 };
 
 // ẋ = [J(ψ) ν; M⁻¹ (τ − C(ν)ν − D(ν)ν)] on plain scalars, kept in registers
 // (no Vec6 temporaries): VesselDerivative's sums in its order, with
 // `tau` = τ + τ_w of this stage.
 template <typename T>
-inline void VesselDerivativeScalar(const VesselRates<T>& m, const T& c, const T& s, const T* nu,
-                                   const T* tau, T* dx) {
+__attribute__((always_inline)) inline void VesselDerivativeScalar(const VesselRates<T>& m,
+                                                                  const T& c, const T& s,
+                                                                  const T* nu, const T* tau,
+                                                                  T* dx) {
   using std::abs;
   const HullParamsT<T>& p = m.p;
   const T& u = nu[0];

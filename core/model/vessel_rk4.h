@@ -15,7 +15,8 @@ namespace usvtune {
 // at the stage state xs, the heading's cos and sin and the total body force
 // τ + τ_w; stage 0, 1, 1, 2 are the stage times t0, t0 + h/2 (twice), t0 + h.
 template <typename T, typename Force>
-__attribute__((always_inline)) inline void VesselRk4Step(const VesselRates<T>& m, const T& h, T* x, Force&& force) {
+__attribute__((always_inline)) inline void VesselRk4Step(const VesselRates<T>& m, const T& h, T* x,
+                                                         Force&& force) {
   const T half = h / T(2.0);
   T k1[6], k2[6], k3[6], k4[6], xs[6], tau[3], c, s;
   force(0, x, &c, &s, tau);

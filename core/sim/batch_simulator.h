@@ -8,8 +8,8 @@
 //   - the controller is the runtime's (runtime/adrc_controller.h) with
 //     Real = Lanes<K>, not a second copy;
 //   - the plant is the vessel model's template (core/model/vessel_model.h)
-//     and its RK4 step (core/model/vessel_rk4.h) on Lanes, with PlantStepper's carried heading (equations.md
-//     §9.1, "Code choice") replayed lane by lane;
+//     and its RK4 step (core/model/vessel_rk4.h) on Lanes, with PlantStepper's carried heading
+//     (equations.md §9.1, "Code choice") replayed lane by lane;
 //   - τ_w's state-independent part comes from each lane's scenario's shared
 //     DisturbanceTable; the heading- and velocity-dependent products are
 //     evaluated per lane, as DisturbanceSum::EvaluateTabulated does them.
@@ -44,8 +44,8 @@
 #include "core/model/disturbance_table.h"
 #include "core/model/random.h"
 #include "core/model/reference.h"
-#include "core/model/vessel_rk4.h"
 #include "core/model/vessel_model.h"
+#include "core/model/vessel_rk4.h"
 #include "core/sim/heading_rotation.h"
 #include "core/sim/lanes.h"
 #include "core/sim/scenario.h"

@@ -34,8 +34,8 @@
 
 #include "core/model/disturbance.h"
 #include "core/model/disturbance_table.h"
-#include "core/model/vessel_rk4.h"
 #include "core/model/vessel_model.h"
+#include "core/model/vessel_rk4.h"
 #include "core/sim/heading_rotation.h"
 
 namespace usvtune {
@@ -89,7 +89,7 @@ class PlantStepper {
         const long j = first_substep + i;
         const double* stages[3] = {table_->Stage(j, 0), table_->Stage(j, 1), table_->Stage(j, 2)};
         auto force = [&](int stage, const double* xs, double* cs, double* sn, double* tau)
-                         __attribute__((always_inline)) {
+            __attribute__((always_inline)) {
           rotate(xs, cs, sn);
           const Eigen::Vector3d tw = disturbance_.EvaluateTabulated(
               stages[stage], *cs, *sn, Eigen::Vector3d(xs[3], xs[4], xs[5]));
