@@ -13,6 +13,11 @@ endif()
 option(USVTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USVTUNE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(USVTUNE_BUILD_APPS "Build the usvtune command-line tool" ON)
+# Off by default, so that building needs no MPI: `mpirun -np N usvtune
+# tune|verify|bench` then shares the work among N processes (mpi/). Only
+# mpi/ and apps/ see it (no compile definition), so switching it on in a
+# build tree recompiles those alone.
+option(USVTUNE_WITH_MPI "Build the MPI scale-out (mpi/, usvtune under mpirun)" OFF)
 option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Off by default: a native build's doubles differ from a generic one's in
 # the last bits (GCC 12 fuses some vectorized a*b - c*d even with
@@ -60,6 +65,9 @@ find_package(Ceres REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+if(USVTUNE_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 function(usvtune_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
@@ -111,6 +119,9 @@ add_subdirectory(analysis)
 add_subdirectory(optimizers)
 add_subdirectory(io)
 add_subdirectory(testing)
+if(USVTUNE_WITH_MPI)
+  add_subdirectory(mpi)
+endif()
 if(USVTUNE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
@@ -129,13 +140,16 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfigVersio
   COMPATIBILITY SameMajorVersion)
 # Every package the exported targets link, so that a downstream
 # find_package(usvtune) resolves them (tests/package_consumer).
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake [=[
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake @ONLY CONTENT [=[
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.3 CONFIG)
 find_dependency(nlohmann_json 3 CONFIG)
 find_dependency(NLopt CONFIG)
 find_dependency(Ceres CONFIG)
 find_dependency(Threads)
+if(@USVTUNE_WITH_MPI@)
+  find_dependency(MPI COMPONENTS CXX)
+endif()
 include(${CMAKE_CURRENT_LIST_DIR}/usvtuneTargets.cmake)
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/usvtuneConfigVersion.cmake

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "core/sim/batch_cost.h"
 #include "core/sim/batch_simulator.h"
@@ -107,19 +108,25 @@ RobustCost EvaluateRobustCost(const std::vector<Scenario>& scenarios, const Cost
   RobustCost out;
   const int n = static_cast<int>(scenarios.size());
   out.scenarios.resize(n);
+  // This process's block [first, end): all of them unless partitioned.
+  const auto [first, end] = options.partition ? options.partition->Block(n) : std::pair{0, n};
+  const int mine = end - first;
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  // Work item i: scenario i, or lane group i when batched.
+  // Work item i: scenario first + i, or lane group i of the block when
+  // batched (a scenario's cost does not depend on its lane companions,
+  // batch_simulator.h, so neither on where the block starts).
   constexpr int kLanes = kDefaultLanes;
-  const int items = options.batched ? (n + kLanes - 1) / kLanes : n;
+  const int items = options.batched ? (mine + kLanes - 1) / kLanes : mine;
   threads = std::clamp(threads, 1, std::max(items, 1));
   // Item i goes to worker i mod threads; each writes only its slots.
   auto work = [&](int w) {
     for (int i = w; i < items; i += threads) {
       if (options.batched) {
-        EvaluateGroup(scenarios, i * kLanes, std::min(n, (i + 1) * kLanes), cost, &out.scenarios);
+        EvaluateGroup(scenarios, first + i * kLanes, std::min(end, first + (i + 1) * kLanes), cost,
+                      &out.scenarios);
       } else {
-        out.scenarios[i] = EvaluateCost(scenarios[i], cost);
+        out.scenarios[first + i] = EvaluateCost(scenarios[first + i], cost);
       }
     }
   };
@@ -132,6 +139,7 @@ RobustCost EvaluateRobustCost(const std::vector<Scenario>& scenarios, const Cost
     work(0);
     for (std::thread& t : pool) t.join();
   }
+  if (options.partition) options.partition->Exchange(out.scenarios);
   std::vector<double> totals;
   totals.reserve(n);
   for (const CostBreakdown& b : out.scenarios) totals.push_back(b.total);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/scenario_partition.h"
 #include "core/sim/cost.h"
 #include "core/sim/scenario.h"
 
@@ -34,6 +35,10 @@ struct RobustCostOptions {
   // relative (the same bits with the same compiler flags). False: one
   // scalar Simulator per scenario, the reference path. Not a config field.
   bool batched = true;
+  // Several processes sharing each evaluation (analysis/scenario_partition.h):
+  // this one simulates only its block, the partition's exchange fills the
+  // rest. Null: this process simulates every scenario. Not a config field.
+  const ScenarioPartition* partition = nullptr;
 
   bool IsValid(std::string* error) const;
 };

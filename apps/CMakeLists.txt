@@ -14,6 +14,14 @@ add_executable(usvtune
   stop_signals.cc)
 target_link_libraries(usvtune PRIVATE usvtune_io usvtune_io_tuning usvtune_io_identification usvtune_io_bench usvtune_io_verification usvtune_io_export
                                       usvtune_identification_solver CLI11::CLI11)
+# The processes a command runs on (process_group.h): the MPI job's ranks, or
+# this process alone.
+if(USVTUNE_WITH_MPI)
+  target_sources(usvtune PRIVATE process_group_mpi.cc)
+  target_link_libraries(usvtune PRIVATE usvtune_mpi)
+else()
+  target_sources(usvtune PRIVATE process_group_single.cc)
+endif()
 target_compile_definitions(usvtune PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
 # tools/plot_bench.py is installed beside the binary's tree, in
 # share/usvtune/, and found relative to the running executable, so an

@@ -46,8 +46,8 @@ const std::atomic<bool>& StopSignals::stop_flag() { return g_stop; }
 
 int StopSignals::signal_number() { return g_signal.load(); }
 
-const char* StopSignals::signal_name() {
-  switch (signal_number()) {
+const char* StopSignals::name_of(int signal) {
+  switch (signal) {
     case SIGINT:
       return "SIGINT";
     case SIGTERM:

@@ -35,7 +35,8 @@ class StopSignals {
   static int signal_number();
   static int exit_code() { return 128 + signal_number(); }
   // "SIGINT", "SIGTERM", "SIGHUP", "SIGQUIT", or "a signal", for messages.
-  static const char* signal_name();
+  static const char* signal_name() { return name_of(signal_number()); }
+  static const char* name_of(int signal);
 
  private:
   struct sigaction old_[4] = {};

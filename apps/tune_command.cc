@@ -16,6 +16,7 @@
 #include "analysis/robust_cost.h"
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
+#include "apps/process_group.h"
 #include "apps/stop_signals.h"
 #include "core/text/number_text.h"
 #include "io/atomic_file.h"
@@ -246,6 +247,7 @@ Subcommand AddTuneCommand(CLI::App& parent) {
 int RunTune(const TuneFlags& flags) {
   std::optional<TuneConfig> config;
   TuneVariantsOptions options;
+  std::string error;
   try {
     config = LoadTuneConfigFile(flags.config, flags.sets);
     if (!flags.variants.empty()) {
@@ -255,7 +257,12 @@ int RunTune(const TuneFlags& flags) {
     std::string why;
     if (!options.IsValid(&why)) throw ConfigError(flags.config + ": tune: " + why);
   } catch (const ConfigError& e) {
-    std::cerr << "usvtune tune: error: " << e.what() << "\n";
+    error = std::string("usvtune tune: error: ") + e.what();
+  }
+  // Under MPI, a config that one rank reads differently (another file
+  // system, another file) must not leave the others searching alone.
+  if (!processes::AllOk(error.empty(), error, kExitUsage)) {
+    std::cerr << error << "\n";
     return kExitUsage;
   }
   const std::string config_out = ConfigOutPath(flags);
@@ -281,16 +288,26 @@ int RunTune(const TuneFlags& flags) {
   // Before the temporary exists, so that a signal always finds it.
   const StopSignals signals(StopSignals::Mode::kGraceful);
   std::optional<AtomicFile> out_file, config_file;
+  // Only rank 0 writes (the others compute the same results).
   try {
-    if (!flags.out.empty()) out_file.emplace(flags.out);
-    if (!config_out.empty()) config_file.emplace(config_out);
+    if (!flags.out.empty() && processes::IsRoot()) out_file.emplace(flags.out);
+    if (!config_out.empty() && processes::IsRoot()) config_file.emplace(config_out);
+    error.clear();
   } catch (const OutputError& e) {
-    std::cerr << "usvtune tune: error: " << e.what() << "\n";
+    error = std::string("usvtune tune: error: ") + e.what();
+  }
+  if (!processes::AllOk(error.empty(), error, kExitFailure)) {
+    std::cerr << error << "\n";
     return kExitFailure;
   }
 
   ProgressPrinter progress(flags.quiet);
-  options.stop = &StopSignals::stop_flag();
+  // Alone: StopSignals' flag. Under MPI: the stop every rank agreed on,
+  // rank 0's clock for the time limit (mpi/stop_agreement.h), and each
+  // evaluation's scenarios shared among the ranks.
+  options.stop = processes::StopFlag();
+  options.tuner.agree_stop = processes::StopAgreement();
+  options.robust.partition = processes::Partition();
   options.begin = [&progress](ControllerVariant v) { progress.Begin(v.name()); };
   options.progress = [&progress](const TuneProgress& p) { progress(p); };
   options.end = [&progress](ControllerVariant, const TuneSummary& s) { progress.End(s); };
@@ -325,13 +342,15 @@ int RunTune(const TuneFlags& flags) {
   if (best) std::cout << "best: " << best->variant.name() << "\n";
   if (out_file) std::cout << "wrote " << flags.out << "\n";
   if (config_file && best) std::cout << "wrote " << config_out << "\n";
+  if (const std::string traffic = processes::TrafficReport(); !traffic.empty() && !flags.quiet)
+    std::cerr << "usvtune tune: " << traffic << "\n";
   if (results.interrupted) {
-    std::cerr << "usvtune tune: interrupted by " << StopSignals::signal_name() << "; "
+    std::cerr << "usvtune tune: interrupted by " << processes::StopSignalName() << "; "
               << (out_file ? "wrote the best gains so far to " + flags.out
                            : std::string("the best gains so far are in the table above (no "
                                          "--out: nothing written)"))
               << "\n";
-    return StopSignals::exit_code();
+    return processes::StopExitCode();
   }
   return kExitOk;
 }

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "apps/analyze_command.h"
@@ -10,6 +11,7 @@
 #include "apps/exit_codes.h"
 #include "apps/export_command.h"
 #include "apps/identify_command.h"
+#include "apps/process_group.h"
 #include "apps/replay_command.h"
 #include "apps/simulate_command.h"
 #include "apps/subcommand.h"
@@ -22,6 +24,8 @@
 
 int main(int argc, char** argv) {
   using namespace usvtune::cli;
+  // First: under mpirun, MPI may remove its own arguments.
+  const ProcessGroupScope processes(&argc, &argv);
   CLI::App app(
       "usvtune: active disturbance rejection control (ADRC) of unmanned surface vessels: "
       "simulation of the closed loop with LESO/GESO/HESO observers and their N-variants.",
@@ -51,7 +55,11 @@ int main(int argc, char** argv) {
     try {
       return c.run();
     } catch (const std::exception& e) {
-      std::cerr << "usvtune " << c.app->get_name() << ": internal error: " << e.what() << "\n";
+      const std::string message = "usvtune " + c.app->get_name() + ": internal error: " + e.what();
+      // One rank failing alone would leave the others waiting in a
+      // collective: end the whole job (nothing is committed on the way).
+      processes::AbortAll(kExitFailure, message);
+      std::cerr << message << "\n";
       return kExitFailure;
     }
   }

@@ -178,3 +178,8 @@ add_test(NAME package_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DCXX_FLAGS=${USVTUNE_CONSUMER_FLAGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer_test.cmake)
 set_tests_properties(package_consumer PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The MPI scale-out, only in a build with it (tests/mpi/CMakeLists.txt).
+if(USVTUNE_WITH_MPI)
+  add_subdirectory(mpi)
+endif()

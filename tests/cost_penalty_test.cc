@@ -6,8 +6,12 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "analysis/robust_cost.h"
+#include "analysis/scenario_partition.h"
 #include "core/model/waves.h"
 #include "core/sim/cost.h"
 #include "core/sim/paper_scenario.h"
@@ -214,6 +218,78 @@ TEST(RobustCost, BitIdenticalForAnyThreadCount) {
     EXPECT_EQ(a.scenarios[i].total, b.scenarios[i].total);
   // The scenarios really differ (noise seeds, masses).
   EXPECT_NE(a.scenarios[0].total, a.scenarios[1].total);
+}
+
+// P processes in one, for the SPMD hook (analysis/scenario_partition.h):
+// part `index` simulates its block; its exchange files that block in `pool`
+// and takes every other slot from it, as MPI_Allgatherv would once all
+// parts have run. Run in order 0 … P−1, the last part sees every block.
+class SequentialPartition final : public ScenarioPartition {
+ public:
+  SequentialPartition(int parts, int index, std::vector<CostBreakdown>* pool)
+      : parts_(parts), index_(index), pool_(pool) {}
+  std::pair<int, int> Block(int n) const override { return ContiguousBlock(n, parts_, index_); }
+  void Exchange(std::span<CostBreakdown> all) const override {
+    const auto [first, end] = Block(static_cast<int>(all.size()));
+    for (int s = 0; s < static_cast<int>(all.size()); ++s) {
+      if (s >= first && s < end) {
+        (*pool_)[s] = all[s];
+      } else {
+        // Not simulated here: still the default, then the other part's.
+        EXPECT_FALSE(all[s].simulated) << s;
+        EXPECT_EQ(all[s].total, 0.0) << s;
+        all[s] = (*pool_)[s];
+      }
+    }
+  }
+
+ private:
+  int parts_, index_;
+  std::vector<CostBreakdown>* pool_;
+};
+
+TEST(RobustCost, PartitionedEvaluationIsBitIdentical) {
+  const std::vector<Scenario> set = RobustSet();
+  CostOptions c;
+  for (const bool batched : {true, false}) {
+    RobustCostOptions o;
+    o.aggregate = Aggregate::kCvar;
+    o.cvar_alpha = 0.6;
+    o.threads = 2;
+    o.batched = batched;
+    const RobustCost whole = EvaluateRobustCost(set, c, o);
+    // 7 parts for 5 scenarios: two parts have nothing to simulate.
+    for (const int parts : {1, 2, 3, 7}) {
+      std::vector<CostBreakdown> pool(set.size());
+      RobustCost last;
+      for (int p = 0; p < parts; ++p) {
+        const SequentialPartition partition(parts, p, &pool);
+        o.partition = &partition;
+        last = EvaluateRobustCost(set, c, o);
+      }
+      o.partition = nullptr;
+      EXPECT_EQ(last.value, whole.value) << parts << " parts, batched " << batched;
+      for (std::size_t i = 0; i < set.size(); ++i) {
+        EXPECT_EQ(last.scenarios[i].total, whole.scenarios[i].total) << i;
+        EXPECT_EQ(last.scenarios[i].error, whole.scenarios[i].error) << i;
+      }
+    }
+  }
+}
+
+TEST(RobustCost, ContiguousBlocksCoverTheSetInOrder) {
+  for (const int n : {0, 1, 5, 64, 1001})
+    for (const int parts : {1, 2, 3, 7, 256}) {
+      int next = 0;
+      for (int p = 0; p < parts; ++p) {
+        const auto [first, end] = ContiguousBlock(n, parts, p);
+        EXPECT_EQ(first, next) << n << " " << parts << " " << p;
+        // Balanced: n / parts, one more for the first n mod parts.
+        EXPECT_EQ(end - first, n / parts + (p < n % parts ? 1 : 0));
+        next = end;
+      }
+      EXPECT_EQ(next, n);
+    }
 }
 
 TEST(RobustCost, Aggregates) {

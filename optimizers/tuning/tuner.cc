@@ -33,8 +33,12 @@ struct Objective {
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
   bool ShouldStop() {
-    if (options->stop && options->stop->load(std::memory_order_relaxed)) interrupted = true;
-    if (options->max_time_s > 0.0 && elapsed() >= options->max_time_s) timed_out = true;
+    StopDecision d;
+    d.interrupted = options->stop && options->stop->load(std::memory_order_relaxed);
+    d.timed_out = options->max_time_s > 0.0 && elapsed() >= options->max_time_s;
+    if (options->agree_stop) options->agree_stop(d);
+    interrupted = interrupted || d.interrupted;
+    timed_out = timed_out || d.timed_out;
     return interrupted || timed_out;
   }
 

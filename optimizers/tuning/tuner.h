@@ -27,6 +27,13 @@ struct TuneProgress {
   double elapsed_s = 0.0;
 };
 
+// Whether the search stops before the next evaluation: a stop request (the
+// flag) or the time limit.
+struct StopDecision {
+  bool interrupted = false;
+  bool timed_out = false;
+};
+
 struct TunerOptions {
   std::string global_algorithm = "GN_DIRECT_L";
   int global_evaluations = 300;  // budget of the global phase; 0 skips it
@@ -41,6 +48,12 @@ struct TunerOptions {
   const std::atomic<bool>* stop = nullptr;
   // Called after each evaluation; the callee rate-limits its output.
   std::function<void(const TuneProgress&)> progress;
+  // Processes that run the same search together (SPMD, mpi/) must stop at
+  // the same evaluation: when set, every stop check hands this process's
+  // own decision to it, to be replaced by the one all of them agree on (a
+  // collective, called the same number of times on every process). Null:
+  // the process decides alone.
+  std::function<void(StopDecision&)> agree_stop;
 
   bool IsValid(std::string* error) const;
 };
