@@ -6,8 +6,13 @@
 #pragma once
 
 #include <atomic>
+#include <cstring>
 #include <functional>
+#include <span>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "analysis/scenario_partition.h"
 #include "optimizers/tuning/tuner.h"
@@ -51,6 +56,28 @@ bool AbortAll(int code, const std::string& message);
 // have it, the failing ones print `error` (named by rank) and the job ends
 // with `code`: the others would otherwise wait for them forever.
 bool AllOk(bool ok, const std::string& error, int code);
+// A collective: every process's `mine` to rank 0, concatenated in rank
+// order there (empty elsewhere). For a process alone: `mine`.
+std::vector<char> GatherBytes(std::span<const char> mine);
+// The runs [first, end) of n this process computes for a command that
+// splits independent runs (verify, bench) in contiguous blocks.
+inline std::pair<int, int> RunBlock(int n) { return ContiguousBlock(n, Size(), Rank()); }
+// Each process's block of runs, gathered to rank 0 in run order. The items
+// go as their bytes: the ranks of one job run the same binary.
+template <class T>
+std::vector<T> GatherRuns(std::span<const T> mine) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const std::vector<char> bytes =
+      GatherBytes({reinterpret_cast<const char*>(mine.data()), mine.size() * sizeof(T)});
+  std::vector<T> all(bytes.size() / sizeof(T));
+  if (!bytes.empty()) std::memcpy(all.data(), bytes.data(), bytes.size());
+  return all;
+}
+// A collective after work that polls StopSignals alone (verify, bench): the
+// signal any process received (0 if none), so that all of them stop
+// together. For a process alone: StopSignals' own.
+int AgreeSignal();
+
 // What the exchanges cost so far, for a process group that exchanges:
 // "" for a process alone, else one line for stderr.
 std::string TrafficReport();

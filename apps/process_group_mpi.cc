@@ -97,6 +97,19 @@ bool AllOk(bool ok, const std::string& error, int code) {
   g_group.job->Abort(code, "another rank failed");
 }
 
+std::vector<char> GatherBytes(std::span<const char> mine) {
+  if (!g_group.job) return {mine.begin(), mine.end()};
+  return g_group.job->GatherToRoot(mine);
+}
+
+int AgreeSignal() {
+  const int mine = StopSignals::signal_number();
+  if (!g_group.job) return mine;
+  int agreed = 0;
+  MPI_Allreduce(&mine, &agreed, 1, MPI_INT, MPI_MAX, g_group.job->comm());
+  return agreed;
+}
+
 std::string TrafficReport() {
   if (!g_group.partition) return "";
   const MpiScenarioPartition::Traffic& t = g_group.partition->traffic();

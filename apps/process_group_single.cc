@@ -18,6 +18,8 @@ int StopExitCode() { return StopSignals::exit_code(); }
 const char* StopSignalName() { return StopSignals::signal_name(); }
 bool AbortAll(int, const std::string&) { return false; }
 bool AllOk(bool ok, const std::string&, int) { return ok; }
+std::vector<char> GatherBytes(std::span<const char> mine) { return {mine.begin(), mine.end()}; }
+int AgreeSignal() { return StopSignals::signal_number(); }
 std::string TrafficReport() { return ""; }
 
 }  // namespace processes

@@ -19,6 +19,7 @@
 #include "analysis/uncertainty.h"
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
+#include "apps/process_group.h"
 #include "apps/stop_signals.h"
 #include "io/atomic_file.h"
 #include "io/json_path.h"
@@ -219,6 +220,7 @@ int RunVerify(const VerifyFlags& flags) {
   std::optional<VerifyConfig> config;
   std::vector<Scenario> draws;
   long rejected = 0;
+  std::string error;
   try {
     VerifyConfigOptions o;
     if (!flags.gains.empty()) tuned = LoadTunedGainsFile(flags.gains);
@@ -227,15 +229,15 @@ int RunVerify(const VerifyFlags& flags) {
     o.samples = flags.samples;
     config = LoadVerifyConfigFile(flags.config, o);
     draws = DrawScenarios(config->scenario.scenario, config->uncertainty, &rejected);
+    if (const auto why = CheckOutput(flags, *config)) error = "usvtune verify: error: " + *why;
   } catch (const ConfigError& e) {
-    std::cerr << "usvtune verify: error: " << e.what() << "\n";
-    return kExitUsage;
+    error = std::string("usvtune verify: error: ") + e.what();
   } catch (const std::invalid_argument& e) {
-    std::cerr << "usvtune verify: error: " << flags.config << ": " << e.what() << "\n";
-    return kExitUsage;
+    error = "usvtune verify: error: " + flags.config + ": " + e.what();
   }
-  if (const auto why = CheckOutput(flags, *config)) {
-    std::cerr << "usvtune verify: error: " << *why << "\n";
+  // Under MPI, one rank's config error must not leave the others waiting.
+  if (!processes::AllOk(error.empty(), error, kExitUsage)) {
+    std::cerr << error << "\n";
     return kExitUsage;
   }
   const StopSignals signals(StopSignals::Mode::kGraceful);
@@ -243,12 +245,18 @@ int RunVerify(const VerifyFlags& flags) {
   options.threads = flags.threads;
   options.steady_start = config->scenario.steady_start;
   options.stop = &StopSignals::stop_flag();
-  const std::vector<MonteCarloRun> runs = RunMonteCarlo(draws, options);
-  if (StopSignals::stop_requested()) {
-    std::cerr << "usvtune verify: interrupted by " << StopSignals::signal_name()
+  // Under MPI each rank runs its block of the draws (every rank drew all of
+  // them, the same), rank 0 gathers them in draw order and writes alone.
+  const auto [first, end] = processes::RunBlock(static_cast<int>(draws.size()));
+  const std::vector<MonteCarloRun> mine =
+      RunMonteCarlo(std::span(draws).subspan(first, end - first), options);
+  const std::vector<MonteCarloRun> runs = processes::GatherRuns<MonteCarloRun>(mine);
+  if (const int signal = processes::AgreeSignal(); signal != 0) {
+    std::cerr << "usvtune verify: interrupted by " << StopSignals::name_of(signal)
               << "; nothing written\n";
-    return StopSignals::exit_code();
+    return 128 + signal;
   }
+  if (!processes::IsRoot()) return kExitOk;
   VerifyResults res{flags.config,
                     flags.gains.empty() ? "config" : flags.gains,
                     draws,

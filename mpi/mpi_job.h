@@ -6,7 +6,9 @@
 
 #include <mpi.h>
 
+#include <span>
 #include <string>
+#include <vector>
 
 namespace usvtune {
 
@@ -26,6 +28,10 @@ class MpiJob {
   int rank() const { return rank_; }
   int size() const { return size_; }
   MPI_Comm comm() const { return MPI_COMM_WORLD; }
+
+  // A collective: every rank's bytes to rank 0, concatenated in rank order
+  // there (MPI_Gatherv); empty on the other ranks.
+  std::vector<char> GatherToRoot(std::span<const char> mine) const;
 
   // Writes "usvtune: rank R: <message>" to stderr, unbuffered, and ends
   // every rank of the job with exit status `code` (MPI_Abort).
