@@ -52,6 +52,11 @@ int main(int argc, char** argv) {
   }
   for (const Subcommand& c : commands) {
     if (!c.app->parsed()) continue;
+    // Under MPI, tune and verify share their work among the ranks; every
+    // other command (bench included, for now) runs on rank 0 alone, as
+    // without mpirun, so that no two ranks write the same outputs.
+    const std::string& name = c.app->get_name();
+    if (!processes::IsRoot() && name != "tune" && name != "verify") return kExitOk;
     try {
       return c.run();
     } catch (const std::exception& e) {
