@@ -4,5 +4,7 @@
 # part (with apps/) that includes mpi.h.
 usvtune_library(usvtune_mpi EXPORT mpi
   SOURCES cost_breakdown_codec.cc mpi_job.cc mpi_scenario_partition.cc stop_agreement.cc
-  HEADERS cost_breakdown_codec.h mpi_job.h mpi_scenario_partition.h stop_agreement.h
+  # Not installed: the part serves the usvtune executable, and its headers
+  # need mpi.h, which a consumer of the installed package may lack.
+  PRIVATE_HEADERS cost_breakdown_codec.h mpi_job.h mpi_scenario_partition.h stop_agreement.h
   LINKS usvtune_analysis usvtune_tuning MPI::MPI_CXX)
