@@ -203,3 +203,7 @@ if(USVTUNE_BUILD_PYTHON AND USVTUNE_PLOT_PYTHON_STATUS EQUAL 0)
   set_tests_properties(python_example_tune_simulate_plot PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 120)
 endif()
+# The MPI scale-out, only in a build with it (tests/mpi/CMakeLists.txt).
+if(USVTUNE_WITH_MPI)
+  add_subdirectory(mpi)
+endif()
