@@ -33,6 +33,13 @@ using testing::MakeForeignLog;
 HullIdentifierOptions Options() {
   HullIdentifierOptions o;
   o.threads = 1;
+  // A clean log is fitted exactly: the poorly excited quadratic terms then
+  // creep to their bound along a flat valley for 100–135 iterations
+  // (RESULTS.md, "Identification on foreign logs"), right at the default
+  // limit of 100 per fit, where the last bits of a build decide the outcome
+  // (the sanitizer build stopped at the limit). These tests are about where
+  // the fit lands, not how fast, so they allow more.
+  o.max_iterations = 300;
   return o;
 }
 
