@@ -267,7 +267,9 @@ TEST(BatchSimulator, RefusesLanesOfAnotherStructure) {
   e.controller.adrc.omega0 = {20.0, 20.0, 20.0};  // gains may differ
   EXPECT_EQ(BatchSimulator<K>::Incompatible(a, e), "");
   const std::vector<const Scenario*> mixed = {&a, &b};
-  if (K >= 2) EXPECT_THROW(BatchSimulator<K>{mixed}, std::invalid_argument);
+  if (K >= 2) {
+    EXPECT_THROW(BatchSimulator<K>{mixed}, std::invalid_argument);
+  }
 }
 
 // The robust cost with its scenarios in lanes against the scalar path:

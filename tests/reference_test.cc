@@ -210,7 +210,9 @@ TEST(Reference, SequenceFollowsTheDirectEvaluation) {
     }
     // The phasor is used at all (not the direct path everywhere) for the
     // periodic ones, whose rotations do round.
-    if (o.type != ReferenceOptions::Type::kLine) EXPECT_GT(worst, 0.0);
+    if (o.type != ReferenceOptions::Type::kLine) {
+      EXPECT_GT(worst, 0.0);
+    }
     // Out of order: the direct value.
     const ReferenceSample back = seq.At(17);
     const ReferenceSample want = direct.Evaluate(17 * Ts);

@@ -36,28 +36,27 @@ class Reference {
  public:
   explicit Reference(const ReferenceOptions& options = {}) : o_(options) {}
 
+  // Every case returns a sample it filled (GCC 12 warned of a maybe
+  // uninitialized one when the periodic case fell through the switch).
   ReferenceSample Evaluate(double t) const {
-    if (periodic()) {
-      const double th = Phase(t);
-      return Periodic(t, th, std::cos(th), std::sin(th));
-    }
-    ReferenceSample s;
     switch (o_.type) {
-      case ReferenceOptions::Type::kPaper:
-      case ReferenceOptions::Type::kCircle:
-        break;  // above
       case ReferenceOptions::Type::kLine: {
         const double c = std::cos(o_.psi0), sn = std::sin(o_.psi0);
-        s.r = {o_.x0 + o_.speed * t * c, o_.y0 + o_.speed * t * sn, o_.psi0};
-        s.rd = {o_.speed * c, o_.speed * sn, 0.0};
-        s.rdd = Eigen::Vector3d::Zero();
-        break;
+        return {{o_.x0 + o_.speed * t * c, o_.y0 + o_.speed * t * sn, o_.psi0},
+                {o_.speed * c, o_.speed * sn, 0.0},
+                Eigen::Vector3d::Zero()};
       }
-      case ReferenceOptions::Type::kTable:
+      case ReferenceOptions::Type::kTable: {
+        ReferenceSample s;
         o_.table->Evaluate(t, &s.r, &s.rd, &s.rdd);
+        return s;
+      }
+      case ReferenceOptions::Type::kPaper:
+      case ReferenceOptions::Type::kCircle:
         break;
     }
-    return s;
+    const double th = Phase(t);
+    return Periodic(t, th, std::cos(th), std::sin(th));
   }
 
   const ReferenceOptions& options() const { return o_; }
