@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -18,71 +17,14 @@
 #include "io/config_reader.h"
 #include "io/output_directory.h"
 #include "io/output_paths.h"
+#include "io/tuning/analyzed_controllers.h"
 #include "io/tuning/loop_analysis_writer.h"
-#include "io/tuning/tune_config_reader.h"
-#include "io/tuning/tuned_gains_reader.h"
-#include "optimizers/tuning/gain_space.h"
 
 namespace usvtune::cli {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr const char* kName = "usvtune analyze";
-
-// The controllers to analyse: the config's, or each (or the one chosen)
-// of the gains file applied to it. Throws ConfigError.
-std::vector<AnalyzedController> Controllers(const LoadedConfig& config, const AnalyzeFlags& flags) {
-  const Scenario& base = config.scenario;
-  if (base.controller.type == ControllerOptions::Type::kOpenLoop)
-    throw ConfigError(flags.config +
-                      ": controller.type: the loop analysis needs an ADRC or PID controller");
-  std::vector<std::pair<ControllerVariant, std::optional<Gains>>> list;
-  if (flags.gains.empty()) {
-    if (!flags.variant.empty())
-      throw ConfigError("--variant " + flags.variant +
-                        ": selects a variant of a --gains file; without --gains the config's "
-                        "controller is analysed");
-    list.emplace_back(base.controller.type == ControllerOptions::Type::kPid
-                          ? ControllerVariant::Pid()
-                          : ControllerVariant::Adrc(base.controller.adrc.observer),
-                      std::nullopt);
-  } else {
-    const TunedGains tuned = LoadTunedGainsFile(flags.gains);
-    if (!flags.variant.empty()) {
-      const std::vector<ControllerVariant> v = ParseVariantList(flags.variant);
-      if (v.size() != 1) throw ConfigError("--variant " + flags.variant + ": name one variant");
-      if (!tuned.by_variant.count(v[0]))
-        throw ConfigError(flags.gains + ": variants: holds no " + v[0].name() + " (--variant " +
-                          flags.variant + ")");
-      list.emplace_back(v[0], tuned.by_variant.at(v[0]));
-    } else {
-      for (const auto& [kind, gains] : tuned.by_variant) list.emplace_back(kind, gains);
-    }
-  }
-  std::vector<AnalyzedController> out;
-  for (const auto& [kind, gains] : list) {
-    Scenario s = base;
-    if (gains) GainSpace(kind, GainSpaceOptions{}).Apply(*gains, &s);
-    AnalyzedController c;
-    c.variant = kind;
-    c.has_omegad = kind.has_omegad();
-    if (kind.is_pid()) {
-      // The gains as analysed; explicit Kp, Ki, Kd have no ωc (NaN).
-      const PidOptions& p = s.controller.pid;
-      c.gains.omegac = p.omegac;
-      if (p.gains) c.gains.omegac.fill(std::numeric_limits<double>::quiet_NaN());
-      c.gains.omegaf = p.omegaf;
-    } else {
-      const AdrcOptions& o = s.controller.adrc;
-      c.gains.omega0 = o.omega0;
-      c.gains.omegac = o.omegac;
-      for (int i = 0; i < 3; ++i) c.gains.omegad[i] = o.omegad[i].empty() ? 0.0 : o.omegad[i][0];
-    }
-    c.channels = AnalyzeScenarioLoops(s);
-    out.push_back(std::move(c));
-  }
-  return out;
-}
 
 // Writes DIR: built beside it, then swapped in (io/output_directory.h), so
 // that DIR is never half written. Returns the exit status.
@@ -153,7 +95,7 @@ int RunAnalyze(const AnalyzeFlags& flags) {
   std::vector<AnalyzedController> analysed;
   try {
     config = LoadConfigFile(flags.config);
-    analysed = Controllers(*config, flags);
+    analysed = AnalyzeControllers(*config, flags.config, flags.gains, flags.variant);
   } catch (const ConfigError& e) {
     std::cerr << kName << ": error: " << e.what() << "\n";
     return kExitUsage;

@@ -9,19 +9,10 @@
 #include "apps/stop_signals.h"
 #include "io/atomic_file.h"
 #include "io/config_reader.h"
-#include "io/export/c_header_writer.h"
-#include "io/export/controller_json_writer.h"
-#include "io/export/matlab_writer.h"
-#include "io/export/ros2_yaml_writer.h"
+#include "io/export/export_format.h"
 #include "io/hull_params_file.h"
 
 namespace usvtune::cli {
-namespace {
-
-constexpr const char* kFormats[] = {"json", "c-header", "ros2-yaml", "matlab"};
-
-}  // namespace
-
 Subcommand AddExportCommand(CLI::App& parent) {
   auto flags = std::make_shared<ExportFlags>();
   CLI::App* cmd = parent.add_subcommand(
@@ -65,15 +56,7 @@ int RunExport(const ExportFlags& flags) {
   const StopSignals signals(StopSignals::Mode::kExitNow);
   std::string text;
   try {
-    bool known = false;
-    for (const char* f : kFormats) known |= flags.format == f;
-    if (!known)
-      throw ConfigError("--format " + flags.format +
-                        ": unknown format; expected json, c-header, ros2-yaml or matlab");
-    if (flags.format == "ros2-yaml" && !IsRos2NodeName(flags.node_name))
-      throw ConfigError("--node-name " + flags.node_name +
-                        ": must be a ROS 2 node name (letters, digits, _; not starting with a "
-                        "digit)");
+    CheckExportFormat(flags.format, flags.node_name);
     if (flags.hull.empty() && (flags.rigid_mass || flags.rigid_inertia))
       throw ConfigError("--rigid-mass, --rigid-inertia: only with --hull");
     const ControllerSource src = LoadControllerSource(flags.source);
@@ -93,14 +76,7 @@ int RunExport(const ExportFlags& flags) {
     }
     const NamedPath outputs[] = {{"--out", flags.out}};
     if (const auto clash = FindOutputClash(outputs, inputs)) throw ConfigError(*clash);
-    if (flags.format == "json")
-      text = ControllerJsonText(src.params, info);
-    else if (flags.format == "c-header")
-      text = ControllerCHeaderText(src.params, info);
-    else if (flags.format == "ros2-yaml")
-      text = ControllerRos2YamlText(src.params, info, flags.node_name);
-    else
-      text = ControllerMatlabText(src.params, info);
+    text = ExportText(src.params, info, flags.format, flags.node_name);
   } catch (const ConfigError& e) {
     std::cerr << kPrefix << e.what() << "\n";
     return kExitUsage;

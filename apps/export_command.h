@@ -9,6 +9,7 @@
 
 #include "apps/controller_source.h"
 #include "apps/subcommand.h"
+#include "io/export/export_format.h"
 
 namespace usvtune::cli {
 
@@ -16,7 +17,7 @@ struct ExportFlags {
   ControllerSourceFlags source;  // --gains / --config, --variant, --set
   std::string format;            // json | c-header | ros2-yaml | matlab
   std::string out;
-  std::string node_name = "usvtune_controller";  // ros2-yaml
+  std::string node_name = kDefaultRos2NodeName;  // ros2-yaml
   std::string hull;                              // --hull hull.json
   std::optional<double> rigid_mass, rigid_inertia;
   bool quiet = false;

@@ -10,5 +10,8 @@ void RegisterSimulate(pybind11::module_& m);    // simulate_binding.cc: simulate
 void RegisterEso(pybind11::module_& m);         // eso_binding.cc: design_eso
 void RegisterController(pybind11::module_& m);  // controller_binding.cc: Controller
 void RegisterTune(pybind11::module_& m);        // tune_binding.cc: tune
+void RegisterVerify(pybind11::module_& m);      // verify_binding.cc: verify
+void RegisterAnalyze(pybind11::module_& m);     // analyze_binding.cc: analyze
+void RegisterExport(pybind11::module_& m);      // export_binding.cc: export
 
 }  // namespace usvtune::python

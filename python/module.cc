@@ -20,4 +20,7 @@ PYBIND11_MODULE(usvtune, m) {
   usvtune::python::RegisterEso(m);
   usvtune::python::RegisterController(m);
   usvtune::python::RegisterTune(m);
+  usvtune::python::RegisterVerify(m);
+  usvtune::python::RegisterAnalyze(m);
+  usvtune::python::RegisterExport(m);
 }

@@ -2,8 +2,8 @@
 # bench --gains), and the loop-analysis outputs of analyze. The only io
 # target that links NLopt.
 usvtune_library(usvtune_io_tuning EXPORT io_tuning
-  SOURCES loop_analysis_writer.cc loop_margins_json.cc tune_config_reader.cc
+  SOURCES analyzed_controllers.cc loop_analysis_writer.cc loop_margins_json.cc tune_config_reader.cc
           tune_results_writer.cc tuned_gains_reader.cc
-  HEADERS loop_analysis_writer.h loop_margins_json.h tune_config_reader.h
+  HEADERS analyzed_controllers.h loop_analysis_writer.h loop_margins_json.h tune_config_reader.h
           tune_results_writer.h tuned_gains_reader.h
   LINKS usvtune_io usvtune_io_verification usvtune_tuning)
