@@ -1,16 +1,16 @@
 // The options of `export` and `replay` naming their controller; it is loaded
-// by io/export/controller_source.h.
+// by io/tuning/controller_source.h.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
-#include "io/export/controller_source.h"
+#include "io/tuning/controller_source.h"
 
 namespace usvtune::cli {
 
-// The flags are the spec of io/export/controller_source.h.
+// The flags are the spec of io/tuning/controller_source.h.
 using ControllerSourceFlags = ControllerSourceSpec;
 
 // --gains, --config, --variant, --set.

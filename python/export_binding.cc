@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "io/export/controller_source.h"
+#include "io/tuning/controller_source.h"
 #include "io/export/export_format.h"
 #include "python/bindings.h"
 #include "python/config_argument.h"

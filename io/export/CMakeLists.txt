@@ -3,12 +3,9 @@
 # parameter file and a MATLAB script, one writer per format; and the CSV
 # files of `usvtune replay`.
 usvtune_library(usvtune_io_export EXPORT io_export
-  SOURCES c_header_writer.cc controller_file_reader.cc controller_json_writer.cc controller_source.cc
-          export_format.cc matlab_writer.cc
-          ros2_yaml_writer.cc replay_log.cc
-          tuned_file_config.cc
-  HEADERS c_header_writer.h controller_file_reader.h controller_json_writer.h controller_source.h
-          export_format.h export_info.h
-          export_text.h hull_coefficients.h matlab_writer.h ros2_yaml_writer.h
+  SOURCES c_header_writer.cc controller_file_reader.cc controller_json_writer.cc
+          export_format.cc matlab_writer.cc ros2_yaml_writer.cc replay_log.cc tuned_file_config.cc
+  HEADERS c_header_writer.h controller_file_reader.h controller_json_writer.h
+          export_format.h export_info.h export_text.h hull_coefficients.h matlab_writer.h ros2_yaml_writer.h
           replay_log.h tuned_file_config.h
-  LINKS usvtune_io usvtune_io_tuning usvtune_runtime)
+  LINKS usvtune_io usvtune_runtime)

@@ -1,4 +1,4 @@
-#include "io/export/controller_source.h"
+#include "io/tuning/controller_source.h"
 
 #include <filesystem>
 #include <optional>
