@@ -66,6 +66,24 @@ def tune(config: Config, variants: Union[None, str, Sequence[str]] = None, *, se
     """The `usvtune tune --out` JSON as a dict; max_time [s]. Releases the GIL; Ctrl-C raises
     TuneInterrupted with the best point so far."""
 
+def verify(config: Config, gains: Union[None, str, os.PathLike[str]] = None,
+           variant: Union[None, str] = None, samples: Union[None, int] = None, *,
+           threads: int = 0) -> dict[str, Any]:
+    """The verify.json of `usvtune verify --out DIR` as a dict (Monte Carlo over the config's
+    "uncertainty"; errors [m, rad], forces [N, N m]). Releases the GIL; same for any threads."""
+
+def analyze(config: Config, gains: Union[None, str, os.PathLike[str]] = None,
+            variant: Union[None, str] = None) -> dict[str, Any]:
+    """The analysis.json of `usvtune analyze --out DIR` as a dict: loop margins per channel
+    (GM [dB], PM [deg], DM [s], Ms, Mt, noise gains, spectral radius)."""
+
+def export(gains_or_config: Union[str, os.PathLike[str]], format: str = "json",
+           variant: Union[None, str] = None, *,
+           config: Union[None, str, os.PathLike[str]] = None, set: Sets = None,
+           node_name: str = "usvtune_controller") -> str:
+    """The text `usvtune export --format FORMAT --out FILE` writes ('json', 'c-header',
+    'ros2-yaml', 'matlab') for a tune results file's variant or a config's ADRC."""
+
 class Controller:
     """The deployable runtime ADRC (double), stepped once per period Ts."""
     Ts: float  # [s]
