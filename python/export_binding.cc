@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "io/tuning/controller_source.h"
 #include "io/export/export_format.h"
+#include "io/tuning/controller_source.h"
 #include "python/bindings.h"
 #include "python/config_argument.h"
 
