@@ -9,12 +9,15 @@ pybind11_add_module(usvtune_python MODULE NO_EXTRAS
   simulate_binding.cc
   eso_binding.cc
   controller_binding.cc
-  tune_binding.cc)
+  tune_binding.cc
+  identify_binding.cc
+  bench_binding.cc)
 set_target_properties(usvtune_python PROPERTIES OUTPUT_NAME usvtune CXX_VISIBILITY_PRESET hidden
   # Beside its stub, so that `PYTHONPATH=build/python python3` finds both.
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(usvtune_python PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(usvtune_python PRIVATE usvtune_io usvtune_io_tuning usvtune_io_export Python3::NumPy)
+target_link_libraries(usvtune_python PRIVATE usvtune_io usvtune_io_tuning usvtune_io_export
+  usvtune_io_identification usvtune_identification_solver usvtune_io_bench Python3::NumPy)
 target_compile_definitions(usvtune_python PRIVATE USVTUNE_VERSION="${PROJECT_VERSION}")
 usvtune_warnings(usvtune_python)
 configure_file(usvtune.pyi ${CMAKE_CURRENT_BINARY_DIR}/usvtune.pyi COPYONLY)

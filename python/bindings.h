@@ -10,5 +10,7 @@ void RegisterSimulate(pybind11::module_& m);    // simulate_binding.cc: simulate
 void RegisterEso(pybind11::module_& m);         // eso_binding.cc: design_eso
 void RegisterController(pybind11::module_& m);  // controller_binding.cc: Controller
 void RegisterTune(pybind11::module_& m);        // tune_binding.cc: tune
+void RegisterIdentify(pybind11::module_& m);    // identify_binding.cc: identify
+void RegisterBench(pybind11::module_& m);       // bench_binding.cc: bench
 
 }  // namespace usvtune::python

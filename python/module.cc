@@ -20,4 +20,6 @@ PYBIND11_MODULE(usvtune, m) {
   usvtune::python::RegisterEso(m);
   usvtune::python::RegisterController(m);
   usvtune::python::RegisterTune(m);
+  usvtune::python::RegisterIdentify(m);
+  usvtune::python::RegisterBench(m);
 }

@@ -162,8 +162,10 @@ void WriteDiscretizationCsv(const fs::path& path, const BenchConfig& c,
   f.Commit();
 }
 
-nlohmann::ordered_json Manifest(const BenchConfig& c, std::span<const BenchResult> results,
-                                const BenchTiming& timing) {
+}  // namespace
+
+nlohmann::ordered_json BenchManifestJson(const BenchConfig& c, std::span<const BenchResult> results,
+                                         const BenchTiming& timing) {
   using nlohmann::ordered_json;
   ordered_json scenarios = ordered_json::array();
   for (const BenchScenarioInfo& s : c.scenarios) {
@@ -221,6 +223,26 @@ nlohmann::ordered_json Manifest(const BenchConfig& c, std::span<const BenchResul
       {"timing",
        {{"matrix_s", timing.matrix_s}, {"total_s", timing.total_s}, {"threads", timing.threads}}}};
 }
+
+nlohmann::ordered_json BenchResultsJson(const BenchConfig& c,
+                                        std::span<const BenchResult> results) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const BenchScenarioInfo& s : c.scenarios)
+    for (std::size_t v = 0; v < s.variants.size(); ++v) {
+      const BenchResult& r = results[s.first_run + v];
+      for (int ch = 0; ch < 3; ++ch) {
+        nlohmann::ordered_json& metrics = out[s.name][s.variants[v]][kChannels[ch]];
+        for (std::size_t m = 0; m < kBenchMetricNames.size(); ++m) {
+          const double x = r.channel[ch].*kBenchMetricFields[m];
+          metrics[kBenchMetricNames[m]] = std::isfinite(x) ? nlohmann::ordered_json(x) : nullptr;
+        }
+        metrics["stable"] = r.status.stable;
+      }
+    }
+  return out;
+}
+
+namespace {
 
 // ---- report.md, one function per section --------------------------------
 
@@ -496,10 +518,10 @@ void WriteBenchOutputs(const fs::path& dir, const BenchConfig& c,
   WriteResultsCsv(dir / "results.csv", c, results);
   if (!c.omega0_sweep.empty()) WriteSweepCsv(dir / "omega0_sweep.csv", c, results);
   if (!c.discretization.empty()) WriteDiscretizationCsv(dir / "discretization.csv", c, results);
-  WriteFileAtomically(
-      (dir / "bench.json").string(),
-      Manifest(c, results, timing).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
-          "\n");
+  WriteFileAtomically((dir / "bench.json").string(),
+                      BenchManifestJson(c, results, timing)
+                              .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                          "\n");
   WriteFileAtomically((dir / "report.md").string(), FormatBenchReport(c, results, timing));
 }
 

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <span>
 #include <string>
@@ -53,6 +54,17 @@ struct BenchTiming {
   double total_s = 0.0;   // wall time of all runs, logs included [s]
   int threads = 1;
 };
+
+// bench.json's content (the manifest; NaN is written as null).
+nlohmann::ordered_json BenchManifestJson(const BenchConfig& config,
+                                         std::span<const BenchResult> results,
+                                         const BenchTiming& timing);
+
+// The main runs' metrics, results.csv as JSON:
+// {scenario: {variant: {channel: {metric: value, …, "stable": bool}}}}, an
+// undefined metric as null.
+nlohmann::ordered_json BenchResultsJson(const BenchConfig& config,
+                                        std::span<const BenchResult> results);
 
 // results.csv, bench.json, the study CSVs and report.md; throws OutputError.
 void WriteBenchOutputs(const std::filesystem::path& dir, const BenchConfig& config,
