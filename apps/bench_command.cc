@@ -1,6 +1,5 @@
 #include "apps/bench_command.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +15,7 @@
 #include "io/atomic_file.h"
 #include "io/bench/bench_config_reader.h"
 #include "io/bench/bench_report_writer.h"
+#include "io/bench/bench_run.h"
 #include "io/json_path.h"
 #include "io/output_directory.h"
 #include "io/output_paths.h"
@@ -25,7 +25,6 @@ namespace usvtune::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 // The exit of a bench stopped by a signal, before anything was swapped in.
 int Stopped(const std::string& out) {
@@ -113,9 +112,6 @@ int RunBench(const BenchFlags& flags) {
   BenchTiming timing;
   timing.threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  const BenchScenarioInfo& last = c.scenarios.back();
-  const std::size_t main_runs = last.first_run + last.variants.size();
-  const std::span<const BenchRun> runs(c.runs);
 
   std::optional<StagedDirectory> staging;
   std::vector<BenchResult> results;
@@ -125,7 +121,7 @@ int RunBench(const BenchFlags& flags) {
     // Each log is written by the worker that ran it, while the other
     // worker simulates.
     // The callback gets the index in its batch; `first` is where the batch starts in c.runs.
-    const auto write_log_from = [&](std::size_t first) -> BenchLogCallback {
+    const BenchLogFactory write_log_from = [&](std::size_t first) -> BenchLogCallback {
       return [&, first](std::size_t k, std::span<const StepSample> samples) {
         if (StopSignals::stop_requested()) return;
         AtomicFile f(BenchRunLogPath(staging->path(), c, first + k).string(),
@@ -134,15 +130,8 @@ int RunBench(const BenchFlags& flags) {
         f.Commit();
       };
     };
-    const auto start = Clock::now();
-    results = RunObserverBench(runs.first(main_runs), options, write_log_from(0));
-    timing.matrix_s = std::chrono::duration<double>(Clock::now() - start).count();
+    results = RunBenchConfig(c, options, write_log_from, &timing);
     if (StopSignals::stop_requested()) return Stopped(flags.out);
-    const std::vector<BenchResult> studies =
-        RunObserverBench(runs.subspan(main_runs), options, write_log_from(main_runs));
-    timing.total_s = std::chrono::duration<double>(Clock::now() - start).count();
-    if (StopSignals::stop_requested()) return Stopped(flags.out);
-    results.insert(results.end(), studies.begin(), studies.end());
     WriteBenchOutputs(staging->path(), c, results, timing);
   } catch (const OutputError& e) {
     if (StopSignals::stop_requested()) return Stopped(flags.out);

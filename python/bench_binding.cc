@@ -4,9 +4,7 @@
 // (docs/python.md, "bench"). The runs go without the GIL.
 #include <pybind11/pybind11.h>
 
-#include <chrono>
 #include <optional>
-#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,14 +12,13 @@
 #include "analysis/observer_bench.h"
 #include "io/bench/bench_config_reader.h"
 #include "io/bench/bench_report_writer.h"
+#include "io/bench/bench_run.h"
 #include "io/tuning/tuned_gains_reader.h"
 #include "python/bindings.h"
 #include "python/config_argument.h"
 
 namespace usvtune::python {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 py::object Bench(py::handle config, py::handle set, py::handle gains, py::handle threads) {
   std::optional<TunedGains> tuned;
@@ -42,19 +39,10 @@ py::object Bench(py::handle config, py::handle set, py::handle gains, py::handle
   BenchTiming timing;
   timing.threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  // The main matrix, then the studies, as the CLI times them (bench.json "timing").
-  const BenchScenarioInfo& last = c.scenarios.back();
-  const std::size_t main_runs = last.first_run + last.variants.size();
-  const std::span<const BenchRun> runs(c.runs);
   std::vector<BenchResult> results;
   {
     py::gil_scoped_release release;
-    const auto start = Clock::now();
-    results = RunObserverBench(runs.first(main_runs), options);
-    timing.matrix_s = std::chrono::duration<double>(Clock::now() - start).count();
-    const std::vector<BenchResult> studies = RunObserverBench(runs.subspan(main_runs), options);
-    timing.total_s = std::chrono::duration<double>(Clock::now() - start).count();
-    results.insert(results.end(), studies.begin(), studies.end());
+    results = RunBenchConfig(c, options, nullptr, &timing);
   }
   nlohmann::ordered_json out = BenchManifestJson(c, results, timing);
   out["results"] = BenchResultsJson(c, results);

@@ -63,6 +63,14 @@ py::object ToPython(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
+void RaiseWithAttribute(const py::object& type, const std::string& message, const char* attribute,
+                        const py::object& value) {
+  py::object e = type(message);
+  e.attr(attribute) = value;
+  PyErr_SetObject(type.ptr(), e.ptr());
+  throw py::error_already_set();
+}
+
 void RegisterErrors(py::module_& m) {
   static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
   config_error.doc() =

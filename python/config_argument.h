@@ -55,4 +55,9 @@ py::object ToPython(const nlohmann::json& j);
 // file, the JSON path and a did-you-mean.
 void RegisterErrors(py::module_& m);
 
+// Raises `type(message)` with e.<attribute> = value (TuneInterrupted's
+// .result, IdentificationFailed's .table).
+[[noreturn]] void RaiseWithAttribute(const py::object& type, const std::string& message,
+                                     const char* attribute, const py::object& value);
+
 }  // namespace usvtune::python

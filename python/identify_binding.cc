@@ -54,10 +54,9 @@ py::object Identify(py::handle logs, py::handle config, py::handle set) {
     result = IdentifyHull(data, c.identifier);
   }
   if (result.failure != HullFitFailure::kNone) {
-    py::object e = (*identification_failed)("identify: the fit failed: " + result.failure_message);
-    e.attr("table") = IdentificationTable(result, data);
-    PyErr_SetObject(identification_failed->ptr(), e.ptr());
-    throw py::error_already_set();
+    RaiseWithAttribute(*identification_failed,
+                       "identify: the fit failed: " + result.failure_message, "table",
+                       py::str(IdentificationTable(result, data)));
   }
   return ToPython(HullResultJson(result, paths, c.resolved));
 }

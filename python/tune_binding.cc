@@ -81,11 +81,9 @@ py::object Tune(py::handle config, py::handle variants, py::handle set, py::hand
   py::object out = ToPython(TuneResultsToJson(results, tc, source));
   if (signal_error) {
     if (!signal_error->matches(PyExc_KeyboardInterrupt)) throw std::move(*signal_error);
-    py::object e = (*tune_interrupted)(
-        "tune interrupted: the best gains so far are in this exception's .result");
-    e.attr("result") = out;
-    PyErr_SetObject(tune_interrupted->ptr(), e.ptr());
-    throw py::error_already_set();
+    RaiseWithAttribute(*tune_interrupted,
+                       "tune interrupted: the best gains so far are in this exception's .result",
+                       "result", out);
   }
   return out;
 }

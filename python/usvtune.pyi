@@ -83,3 +83,17 @@ class Controller:
     def disturbance(self) -> Array:
         """f_hat after the last step [m/s^2, m/s^2, rad/s^2]."""
     def reset(self) -> None: ...
+
+class IdentificationFailed(RuntimeError):
+    """identify() found no usable θ (the CLI's exit 3); .table is the CLI's table of the fit."""
+    table: str
+
+def identify(logs: Union[str, os.PathLike[str], Sequence[Union[str, os.PathLike[str]]]],
+             config: Union[None, Config] = None, *, set: Sets = None) -> dict[str, Any]:
+    """The `usvtune identify --out` hull.json as a dict: params [SI, as vessel.params], std,
+    ci95, correlation, noise_std, nrmse, solver (time_s [s]), warnings. Releases the GIL."""
+
+def bench(config: Config, *, set: Sets = None, gains: Union[None, Config] = None,
+          threads: Union[None, int] = None) -> dict[str, Any]:
+    """The `usvtune bench` bench.json as a dict plus "results": {scenario: {variant: {channel:
+    {metric: value or None, "stable": bool}}}} (results.csv). Writes nothing; releases the GIL."""
