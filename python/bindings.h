@@ -13,5 +13,7 @@ void RegisterTune(pybind11::module_& m);        // tune_binding.cc: tune
 void RegisterVerify(pybind11::module_& m);      // verify_binding.cc: verify
 void RegisterAnalyze(pybind11::module_& m);     // analyze_binding.cc: analyze
 void RegisterExport(pybind11::module_& m);      // export_binding.cc: export
+void RegisterIdentify(pybind11::module_& m);    // identify_binding.cc: identify
+void RegisterBench(pybind11::module_& m);       // bench_binding.cc: bench
 
 }  // namespace usvtune::python

@@ -23,4 +23,6 @@ PYBIND11_MODULE(usvtune, m) {
   usvtune::python::RegisterVerify(m);
   usvtune::python::RegisterAnalyze(m);
   usvtune::python::RegisterExport(m);
+  usvtune::python::RegisterIdentify(m);
+  usvtune::python::RegisterBench(m);
 }
