@@ -196,8 +196,9 @@ TEST(PidLoopAnalysis, MarginsRespectTheSensitivityPeakBounds) {
   for (const Case& c : Cases()) {
     const LoopMargins m = Margins(c);
     ASSERT_GT(m.ms, 1.0);
-    if (std::isfinite(m.gain_margin_db))
+    if (std::isfinite(m.gain_margin_db)) {
       EXPECT_GE(std::pow(10.0, m.gain_margin_db / 20), m.ms / (m.ms - 1) * (1 - 1e-6));
+    }
     EXPECT_GE(m.phase_margin_deg, 2 * std::asin(1 / (2 * m.ms)) * 180 / std::numbers::pi - 1e-6);
     EXPECT_LE(std::abs(m.mt - m.ms), 1.0 + 1e-9);  // |T| = |1 − S|
   }
