@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/sim/batch_simulator.h"
+#include "core/sim/lanes.h"
 #include "core/sim/simulator.h"
 
 namespace usvtune {
@@ -98,6 +100,66 @@ long WorstRun(std::span<const MonteCarloRun> runs) {
   return worst;
 }
 
+// A BatchSample's lane as the StepSample the scalar simulator hands its
+// sink: the fields CampaignSink and MetricsAccumulator read (τ_w and f
+// are not asked for, as in the scalar run).
+template <int K>
+void LaneSample(const BatchSample<K>& b, int l, StepSample* s) {
+  s->k = b.k;
+  s->t = b.t;
+  for (int i = 0; i < 6; ++i) s->x[i] = b.x[i][l];
+  for (int i = 0; i < 3; ++i) {
+    s->ref.r[i] = b.r[i][l];
+    s->ref.rd[i] = b.rd[i][l];
+    s->ref.rdd[i] = b.rdd[i][l];
+    s->y[i] = b.y[i][l];
+    s->tau_b[i] = b.tau_b[i][l];
+    s->u_applied[i] = b.u_applied[i][l];
+    s->p_hat[i] = b.p_hat[i][l];
+    s->v_hat[i] = b.v_hat[i][l];
+    s->f_hat[i] = b.f_hat[i][l];
+  }
+}
+
+// Runs [begin, end) (at most kDefaultLanes) of `scenarios` into runs[begin …]:
+// together in one BatchSimulator when they can share it (issue 12 point 2;
+// each lane gives its scalar run's numbers, core/sim/batch_simulator.h), else
+// one by one, which also reports a scenario the simulator refuses. Each
+// lane's samples go, while it is active, to its own CampaignSink, so a run's
+// figures do not depend on its lane companions.
+void RunGroup(std::span<const Scenario> scenarios, std::size_t begin, std::size_t end,
+              double steady_start, std::vector<MonteCarloRun>* runs) {
+  constexpr int K = kDefaultLanes;
+  std::vector<const Scenario*> group;
+  for (std::size_t i = begin; i < end; ++i) group.push_back(&scenarios[i]);
+  std::optional<BatchSimulator<K>> sim;
+  if (group.size() > 1) {
+    try {
+      sim.emplace(group);
+    } catch (const std::exception&) {
+      // Not batchable together (or one of them not at all): the scalar path.
+    }
+  }
+  if (!sim) {
+    for (std::size_t i = begin; i < end; ++i)
+      (*runs)[i] = RunMonteCarloCase(scenarios[i], steady_start);
+    return;
+  }
+  std::vector<CampaignSink> sinks;
+  sinks.reserve(group.size());
+  for (const Scenario* s : group) sinks.emplace_back(*s, steady_start);
+  StepSample one;
+  const std::array<RunStatus, K> status = sim->Run([&](const BatchSample<K>& b) {
+    for (std::size_t l = 0; l < sinks.size(); ++l) {
+      if (!b.active[static_cast<int>(l)]) continue;
+      LaneSample(b, static_cast<int>(l), &one);
+      sinks[l](one);
+    }
+  });
+  for (std::size_t l = 0; l < group.size(); ++l)
+    (*runs)[begin + l] = sinks[l].Finish(status[l], group[l]->sim.error_bound);
+}
+
 }  // namespace
 
 MonteCarloRun RunMonteCarloCase(const Scenario& scenario, double steady_start) {
@@ -110,18 +172,21 @@ MonteCarloRun RunMonteCarloCase(const Scenario& scenario, double steady_start) {
 std::vector<MonteCarloRun> RunMonteCarlo(std::span<const Scenario> scenarios,
                                          const MonteCarloOptions& options) {
   std::vector<MonteCarloRun> runs(scenarios.size());
+  // Work item i: runs [i K, (i + 1) K), the lanes of one batch.
+  constexpr std::size_t K = kDefaultLanes;
+  const std::size_t items = (scenarios.size() + K - 1) / K;
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max<int>(1, static_cast<int>(scenarios.size())));
+  threads = std::clamp(threads, 1, std::max<int>(1, static_cast<int>(items)));
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr first_error;
   std::mutex error_mutex;
   const auto worker = [&] {
     const auto stopped = [&] { return options.stop && options.stop->load(); };
-    for (std::size_t i; !failed.load() && !stopped() && (i = next.fetch_add(1)) < runs.size();) {
+    for (std::size_t i; !failed.load() && !stopped() && (i = next.fetch_add(1)) < items;) {
       try {
-        runs[i] = RunMonteCarloCase(scenarios[i], options.steady_start);
+        RunGroup(scenarios, i * K, std::min(runs.size(), (i + 1) * K), options.steady_start, &runs);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!first_error) first_error = std::current_exception();

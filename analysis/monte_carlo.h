@@ -1,7 +1,11 @@
 // A Monte Carlo campaign (equations.md §17.2): every drawn Scenario run to
 // its end (or its first failing sample), on a pool of threads, each run
 // into its own slot, so the runs and the statistics over them (taken in run
-// order) are bit-identical for any thread count.
+// order) are bit-identical for any thread count. Runs i K … i K + K − 1
+// (K = kDefaultLanes, core/sim/lanes.h) go through one BatchSimulator when
+// they can share it (the draws of one campaign usually can: they differ in
+// hull, gains' b0, seeds), else one by one; a lane gives its scalar run's
+// numbers (core/sim/batch_simulator.h), so the grouping changes no result.
 //
 // Per run: stability, and per channel max |e| over the whole run and over
 // the steady window (run_metrics.h), the RMS error, the peak |τ|, and the
@@ -39,8 +43,8 @@ struct MonteCarloRun {
 struct MonteCarloOptions {
   int threads = 0;            // worker threads; 0: std::thread::hardware_concurrency()
   double steady_start = 0.0;  // start of the steady window of max_steady_error [s]
-  // Polled between runs: once set, no further run starts; the runs not
-  // started are left default (the caller discards them).
+  // Polled between batches of runs: once set, no further run starts; the
+  // runs not started are left default (the caller discards them).
   const std::atomic<bool>* stop = nullptr;
 };
 

@@ -113,21 +113,35 @@ int RunBench(const BenchFlags& flags) {
   timing.threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
 
+  // The figures draw the main runs' logs: without logs there is nothing to draw.
+  const bool plots = !flags.no_plots && c.logs != BenchLogs::kNone;
   std::optional<StagedDirectory> staging;
   std::vector<BenchResult> results;
   try {
     staging.emplace(dir);
-    PrepareBenchDirectory(staging->path(), c);
+    PrepareBenchDirectory(staging->path(), c, plots);
     // Each log is written by the worker that ran it, while the other
     // worker simulates.
     // The callback gets the index in its batch; `first` is where the batch starts in c.runs.
+    const std::size_t main_runs = c.scenarios.back().first_run + c.scenarios.back().variants.size();
     const BenchLogFactory write_log_from = [&](std::size_t first) -> BenchLogCallback {
       return [&, first](std::size_t k, std::span<const StepSample> samples) {
         if (StopSignals::stop_requested()) return;
-        AtomicFile f(BenchRunLogPath(staging->path(), c, first + k).string(),
+        const std::size_t run = first + k;
+        AtomicFile f(BenchRunLogPath(staging->path(), c, run).string(),
                      AtomicFile::Durability::kNoSync);
         WriteBenchLogCsv(samples, f.stream());
         f.Commit();
+        // The same numbers as arrays for the plot script (the main runs are
+        // what it draws), so that it need not parse the CSV.
+        if (plots && run < main_runs) {
+          AtomicFile a(
+              BenchFigureDataPath(staging->path(), c.runs[run].scenario, c.runs[run].variant)
+                  .string(),
+              AtomicFile::Durability::kNoSync);
+          WriteBenchFigureData(samples, a.stream());
+          a.Commit();
+        }
       };
     };
     results = RunBenchConfig(c, options, write_log_from, &timing);
@@ -139,13 +153,16 @@ int RunBench(const BenchFlags& flags) {
     return kExitFailure;
   }
   if (StopSignals::stop_requested()) return Stopped(flags.out);
-  // The figures draw the main runs' logs: without logs there is nothing to draw.
-  const bool plots = !flags.no_plots && c.logs != BenchLogs::kNone;
   const int plotted =
       plots ? RunPlotScript("usvtune bench", PlotScriptPath("USVTUNE_PLOT_SCRIPT", "plot_bench.py"),
                             staging->path())
             : kExitOk;
   if (StopSignals::stop_requested()) return Stopped(flags.out);
+  if (plots) {
+    // The plot script's arrays are not part of the output.
+    std::error_code ec;
+    fs::remove_all(BenchFigureDataDirectory(staging->path()), ec);
+  }
   try {
     staging->SwapIntoPlace();
   } catch (const OutputError& e) {

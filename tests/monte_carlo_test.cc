@@ -127,6 +127,47 @@ TEST(MonteCarlo, ThreadCountChangesNoBit) {
     ExpectSameBits(sa.metrics[k].p95, sb.metrics[k].p95);
 }
 
+// The campaign runs its draws kDefaultLanes at a time through the batched
+// simulator (analysis/monte_carlo.h). A lane does the scalar run's IEEE
+// operations in the same order (core/sim/batch_simulator.h), so every
+// figure must be the scalar run's to the bit: no tolerance. The draws mix
+// saturation and noise with two runs that leave a tightened error bound
+// early (their lanes are masked while the others go on); a PID draw in the
+// middle cannot share a batch, so its group takes the scalar path, and the
+// last group is short (spare lanes).
+TEST(MonteCarlo, BatchedRunsAreTheScalarRuns) {
+  std::vector<Scenario> draws = NoisyDraws();
+  draws[1].sim.error_bound = Eigen::Vector3d(1e-3, 1e-3, 1e-3);
+  draws[6].sim.error_bound = Eigen::Vector3d(0.05, 0.05, 0.05);
+  Scenario pid = draws[1];
+  pid.controller.type = ControllerOptions::Type::kPid;
+  draws.insert(draws.begin() + 5, pid);
+  MonteCarloOptions options;
+  options.threads = 2;
+  const std::vector<MonteCarloRun> batched = RunMonteCarlo(draws, options);
+  ASSERT_EQ(batched.size(), draws.size());
+  long unstable = 0;
+  for (std::size_t i = 0; i < draws.size(); ++i) {
+    SCOPED_TRACE("draw " + std::to_string(i));
+    const MonteCarloRun scalar = RunMonteCarloCase(draws[i], options.steady_start);
+    EXPECT_EQ(batched[i].status.stable, scalar.status.stable);
+    EXPECT_EQ(batched[i].status.failure, scalar.status.failure);
+    EXPECT_EQ(batched[i].status.samples, scalar.status.samples);
+    ExpectSameBits(batched[i].status.t_fail, scalar.status.t_fail);
+    ExpectSameBits(batched[i].severity, scalar.severity);
+    for (int c = 0; c < 3; ++c) {
+      ExpectSameBits(batched[i].summary.channel[c].iae, scalar.summary.channel[c].iae);
+      ExpectSameBits(batched[i].summary.channel[c].effort, scalar.summary.channel[c].effort);
+    }
+    for (const MonteCarloMetric& m : MonteCarloMetrics())
+      ExpectSameBits(m.value(batched[i], m.channel), m.value(scalar, m.channel));
+    unstable += !scalar.status.stable;
+  }
+  // The mix the comment promises: some lanes stop early, some go on.
+  EXPECT_GT(unstable, 0);
+  EXPECT_LT(unstable, static_cast<long>(draws.size()) - 1);
+}
+
 // Counts what the campaign's sink should: samples with some |τ_i| at τ_max,i.
 struct Recorder {
   Eigen::Vector3d limit;

@@ -66,6 +66,9 @@ OVERLAP = 0.01
 
 LOG_COLUMNS = ("t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,"
                "tauw_n,fhat_x,fhat_y,fhat_n,f_x,f_y,f_n").split(",")
+# Where `usvtune bench` puts the logs' arrays while it runs this script
+# (io/bench/bench_report_writer.h, BenchFigureDataDirectory).
+FIGURE_DATA = ".figure_data"
 RESULTS_COLUMNS = ("scenario", "variant", "channel", "metric", "value")
 SWEEP_COLUMNS = ("variant", "omega0", "channel", "max_steady_error")
 DISCRETIZATION_COLUMNS = ("form", "Ts", "variant", "channel", "max_steady_error")
@@ -142,8 +145,16 @@ def parse_float(path, line, column, text):
         fail_input(path, f'line {line}: column "{column}": "{text}" is not a number')
 
 
-def read_log(path):
-    """Reads one run log into {column: numpy array}, checking every column."""
+def read_log(path, arrays=None):
+    """Reads one run log into {column: numpy array}, checking every column.
+
+    `arrays`: the log's columns as a .npy of shape (columns, rows) that
+    `usvtune bench` writes beside its logs while it runs this script
+    (DIR/.figure_data/, removed afterwards): the same doubles, loaded in
+    milliseconds instead of parsed (issue 12 point 5). The CSV then gives
+    only its header. Without it (a bench directory plotted by hand), the
+    CSV is parsed.
+    """
     import numpy as np
     if not os.path.isfile(path):
         fail_input(path, "missing run log")
@@ -156,6 +167,17 @@ def read_log(path):
             if col not in header:
                 fail_input(path, f'missing column "{col}" (expected the columns '
                                  f'{",".join(LOG_COLUMNS)})')
+        if arrays is not None and os.path.isfile(arrays):
+            try:
+                data = np.load(arrays, allow_pickle=False)
+            except (OSError, ValueError) as e:
+                fail_input(arrays, f"unreadable arrays: {e}")
+            if data.ndim != 2 or data.shape[0] != len(header) or data.dtype != np.float64:
+                fail_input(arrays, f"expected float64 arrays of shape ({len(header)}, rows) "
+                                   f"as {path}'s header, got {data.dtype} {data.shape}")
+            if data.shape[1] == 0:
+                fail_input(arrays, "no data rows (expected at least one sample)")
+            return {name: data[i] for i, name in enumerate(header)}
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # "input contained no data": checked below
@@ -295,7 +317,8 @@ def read_bench(d):
         s["variants"] = list(listed)
         s["runs"] = {}
         for v in listed:
-            log = read_log(os.path.join(d, "logs", s["name"], v + ".csv"))
+            log = read_log(os.path.join(d, "logs", s["name"], v + ".csv"),
+                           os.path.join(d, FIGURE_DATA, s["name"], v + ".npy"))
             stable = results[(s["name"], v)][("x", "stable")] == 1.0
             s["runs"][v] = {"log": log, "stable": stable,
                             "metrics": results[(s["name"], v)]}

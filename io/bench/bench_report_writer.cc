@@ -1,11 +1,15 @@
 #include "io/bench/bench_report_writer.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/estimation/eso_design.h"
 #include "io/atomic_file.h"
@@ -20,6 +24,21 @@ namespace fs = std::filesystem;
 constexpr const char* kChannels[3] = {"x", "y", "psi"};
 constexpr const char* kErrorColumns[3] = {"e_x [m]", "e_y [m]", "e_ψ [rad]"};
 constexpr const char* kFormNames[2] = {"current", "predictive"};
+
+// One bench log row: the run-log columns, then f and the observer's first
+// two states p̂, v̂ (equations.md §8) per channel, BenchLogHeader's order.
+constexpr int kBenchLogColumns = kRunLogColumns + 9;
+using BenchLogRow = std::array<double, kBenchLogColumns>;
+
+BenchLogRow ToBenchLogRow(const StepSample& s) {
+  BenchLogRow out;
+  const RunLogRow row = ToRunLogRow(s);
+  std::copy(row.begin(), row.end(), out.begin());
+  int c = kRunLogColumns;
+  for (const Eigen::Vector3d* v : {&s.f, &s.p_hat, &s.v_hat})
+    for (int i = 0; i < 3; ++i) out[c++] = (*v)[i];
+  return out;
+}
 
 // The shortest form that reads back to the same double (io/shortest_number.h).
 void AppendNumber(double x, std::string* line) {
@@ -450,20 +469,56 @@ void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out) {
   std::string line;
   for (const StepSample& s : samples) {
     line.clear();
-    const RunLogRow row = ToRunLogRow(s);
+    const BenchLogRow row = ToBenchLogRow(s);
     for (std::size_t c = 0; c < row.size(); ++c) {
       if (c) line += ',';
       AppendNumber(row[c], &line);
     }
-    // f, then the observer's first two states p̂, v̂ (equations.md §8) per channel.
-    for (const Eigen::Vector3d* v : {&s.f, &s.p_hat, &s.v_hat})
-      for (int i = 0; i < 3; ++i) {
-        line += ',';
-        AppendNumber((*v)[i], &line);
-      }
     line += '\n';
     out << line;
   }
+}
+
+void WriteBenchFigureData(std::span<const StepSample> samples, std::ostream& out) {
+  static_assert(std::endian::native == std::endian::little, "the .npy header says '<f8'");
+  const std::size_t n = samples.size();
+  // Format 1.0 (numpy.lib.format): magic, version, a 2-byte little-endian
+  // header length, then a Python dict literal padded with spaces to a
+  // multiple of 64 bytes and ended by '\n'.
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
+                       std::to_string(kBenchLogColumns) + ", " + std::to_string(n) + "), }";
+  constexpr std::size_t kPrefix = 10;  // magic (6), version (2), length (2)
+  const std::size_t total = (kPrefix + header.size() + 1 + 63) / 64 * 64;
+  header.append(total - kPrefix - header.size() - 1, ' ').push_back('\n');
+  const std::size_t len = header.size();
+  const char prefix[kPrefix] = {'\x93',
+                                'N',
+                                'U',
+                                'M',
+                                'P',
+                                'Y',
+                                1,
+                                0,
+                                static_cast<char>(len & 0xff),
+                                static_cast<char>(len >> 8)};
+  out.write(prefix, kPrefix);
+  out << header;
+  // Row c of the array is column c of the log: each column contiguous, as
+  // the figures read them.
+  std::vector<double> columns(kBenchLogColumns * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const BenchLogRow row = ToBenchLogRow(samples[k]);
+    for (int c = 0; c < kBenchLogColumns; ++c) columns[c * n + k] = row[c];
+  }
+  out.write(reinterpret_cast<const char*>(columns.data()),
+            static_cast<std::streamsize>(columns.size() * sizeof(double)));
+}
+
+fs::path BenchFigureDataDirectory(const fs::path& dir) { return dir / ".figure_data"; }
+
+fs::path BenchFigureDataPath(const fs::path& dir, const std::string& scenario,
+                             const std::string& variant) {
+  return BenchFigureDataDirectory(dir) / scenario / (variant + ".npy");
 }
 
 fs::path BenchLogPath(const fs::path& dir, const std::string& scenario,
@@ -484,10 +539,13 @@ fs::path BenchRunLogPath(const fs::path& dir, const BenchConfig& c, std::size_t 
   return BenchLogPath(dir, c.runs[run].scenario, c.runs[run].variant);
 }
 
-void PrepareBenchDirectory(const fs::path& dir, const BenchConfig& config) {
+void PrepareBenchDirectory(const fs::path& dir, const BenchConfig& config, bool figure_data) {
   std::vector<fs::path> dirs = {dir};
   if (config.logs != BenchLogs::kNone)
     for (const BenchScenarioInfo& s : config.scenarios) dirs.push_back(dir / "logs" / s.name);
+  if (figure_data)
+    for (const BenchScenarioInfo& s : config.scenarios)
+      dirs.push_back(BenchFigureDataDirectory(dir) / s.name);
   if (config.logs == BenchLogs::kAll) {
     if (!config.omega0_sweep.empty()) dirs.push_back(dir / "study_logs" / "omega0_sweep");
     if (!config.discretization.empty()) dirs.push_back(dir / "study_logs" / "discretization");

@@ -34,6 +34,22 @@ namespace usvtune {
 std::string BenchLogHeader();
 void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out);
 
+// The same numbers as WriteBenchLogCsv, for the plot script only: a NumPy
+// .npy file (format 1.0, little-endian float64) of shape (columns, samples),
+// row c holding the log's column c in BenchLogHeader's order. `bench` writes
+// it under BenchFigureDataDirectory while the figures are drawn and removes
+// it before the output is swapped in, so that tools/plot_bench.py loads the
+// arrays instead of parsing 200 MB of CSV (issue 12 point 5); the CSV logs
+// stay the output. The values are the doubles the CSV's shortest decimals
+// read back to, so the figures are the same.
+void WriteBenchFigureData(std::span<const StepSample> samples, std::ostream& out);
+
+// DIR/.figure_data: the directory of the plot script's arrays, one
+// <scenario>/<variant>.npy per main run, beside DIR/logs/.
+std::filesystem::path BenchFigureDataDirectory(const std::filesystem::path& dir);
+std::filesystem::path BenchFigureDataPath(const std::filesystem::path& dir,
+                                          const std::string& scenario, const std::string& variant);
+
 // DIR/logs/<scenario>/<variant>.csv
 std::filesystem::path BenchLogPath(const std::filesystem::path& dir, const std::string& scenario,
                                    const std::string& variant);
@@ -46,8 +62,10 @@ std::filesystem::path BenchRunLogPath(const std::filesystem::path& dir, const Be
                                       std::size_t run);
 
 // Creates DIR and the log directories config.logs asks for (DIR/logs/<scenario>/
-// for every scenario, DIR/study_logs/<study>/); throws OutputError.
-void PrepareBenchDirectory(const std::filesystem::path& dir, const BenchConfig& config);
+// for every scenario, DIR/study_logs/<study>/), and with `figure_data` the
+// scenarios' directories under BenchFigureDataDirectory; throws OutputError.
+void PrepareBenchDirectory(const std::filesystem::path& dir, const BenchConfig& config,
+                           bool figure_data = false);
 
 struct BenchTiming {
   double matrix_s = 0.0;  // wall time of the main matrix [s]
