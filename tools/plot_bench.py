@@ -1172,6 +1172,7 @@ def draw_all(scenarios, sweep, disc, out_dir, processes):
     # about a fifth of the drawing time.
     matplotlib.rcParams["axes.titley"] = 1.0
     import matplotlib.pyplot as plt
+    widen_mathtext_cache()
     names = []
     for s in scenarios:
         names += s["variants"]
@@ -1194,13 +1195,46 @@ def draw_all(scenarios, sweep, disc, out_dir, processes):
     _JOBS = (plt, styles, out_dir, jobs)
     if processes > 1 and len(jobs) > 1:
         # Figures are independent: forked workers share the logs read above.
+        # The heaviest first (longest processing time first), so that the
+        # workers do not end with one of them drawing a 3 x 3 figure while
+        # the others wait; the names are returned in the jobs' order.
         import multiprocessing
+        order = sorted(range(len(jobs)), key=lambda k: -JOB_WEIGHT.get(jobs[k][1].__name__, 1))
         with multiprocessing.get_context("fork").Pool(min(processes, len(jobs))) as pool:
-            return pool.map(_draw_job, range(len(jobs)), chunksize=1)
+            drawn = pool.map(_draw_job, order, chunksize=1)
+        names = [None] * len(jobs)
+        for k, name in zip(order, drawn):
+            names[k] = name
+        return names
     return [_draw_job(k) for k in range(len(jobs))]
 
 
+# Relative drawing cost of each figure (the panels and series it draws),
+# for the order above; a figure not listed counts 1.
+JOB_WEIGHT = {"figure_errors": 9, "figure_inputs": 9, "figure_estimates": 8,
+              "figure_states": 6, "figure_positions": 4, "figure_xy": 3,
+              "figure_table3": 2}
+
+
 _JOBS = None
+
+
+def widen_mathtext_cache():
+    """matplotlib keeps its last 50 parsed math texts (an lru_cache on
+    MathTextParser._parse_cached); one figure of this script holds more
+    than that (labels, titles, log tick labels at several sizes), so the
+    same texts were parsed again for every figure, pyparsing's work, about
+    a tenth of the drawing. A larger cache returns the same parse objects:
+    the pixels do not change. Skipped if a matplotlib version lays it out
+    otherwise."""
+    import functools
+    try:
+        from matplotlib.mathtext import MathTextParser
+        cached = MathTextParser.__dict__["_parse_cached"]
+        if hasattr(cached, "cache_info") and cached.cache_info().maxsize < 4096:
+            MathTextParser._parse_cached = functools.lru_cache(4096)(cached.__wrapped__)
+    except (ImportError, KeyError, AttributeError):
+        pass
 
 
 def _draw_job(k):
@@ -1213,22 +1247,44 @@ def _draw_job(k):
 
 
 def write_png(fig, path):
-    """What fig.savefig(path, dpi=DPI) writes, at a quarter less CPU: every
-    figure is opaque, so its pixels go out as RGB, not RGBA (a quarter fewer
-    bytes to filter and compress, and no copy of the canvas), at zlib level
-    1 (the same pixels as the default level 6 in a third less time, files a
-    few per cent larger). A figure with any transparent pixel keeps RGBA."""
+    """What fig.savefig(path, dpi=DPI) writes, at less than half the CPU:
+    the same decoded pixels, PNG written here with zlib. Every figure is
+    opaque, so its pixels go out as RGB, not RGBA (a quarter fewer bytes;
+    a figure with any transparent pixel keeps RGBA). Each row is stored
+    with PNG's "Up" filter (its difference from the row above, one numpy
+    subtraction): a plot's rows mostly repeat the row above, so they
+    compress to runs of zeros at zlib level 1, where PIL's per-row
+    adaptive filter choice costs about as much as the compression (the
+    files come out slightly smaller). The pHYs (DPI) and Software chunks
+    are savefig's."""
+    import zlib
+    import struct
     import matplotlib
     import numpy as np
-    from PIL import Image, PngImagePlugin  # what matplotlib's savefig writes PNGs with
     fig.canvas.draw()
     rgba = np.asarray(fig.canvas.buffer_rgba())
-    pixels = rgba[..., :3] if bool((rgba[..., 3] == 255).all()) else rgba
-    info = PngImagePlugin.PngInfo()
-    info.add_text("Software", f"matplotlib version{matplotlib.__version__}, "
-                              "https://matplotlib.org/")
-    Image.fromarray(pixels).save(path, format="png", compress_level=1, dpi=(DPI, DPI),
-                                 pnginfo=info)
+    opaque = bool((rgba[..., 3] == 255).all())
+    pixels = rgba[..., :3] if opaque else rgba
+    h, w, channels = pixels.shape
+    rows = np.empty((h, w * channels + 1), dtype=np.uint8)
+    rows[:, 0] = 2  # filter type Up; the row above the first is zero
+    body = rows[:, 1:].reshape(h, w, channels)
+    body[0] = pixels[0]
+    np.subtract(pixels[1:], pixels[:-1], out=body[1:])  # modulo 256, as PNG's filter
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    ppm = int(DPI / 0.0254 + 0.5)  # pixels per metre, as PIL writes the DPI
+    software = f"matplotlib version{matplotlib.__version__}, https://matplotlib.org/"
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n")
+        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2 if opaque else 6, 0, 0, 0)))
+        f.write(chunk(b"tEXt", b"Software\0" + software.encode("latin-1")))
+        f.write(chunk(b"pHYs", struct.pack(">IIB", ppm, ppm, 1)))
+        f.write(chunk(b"IDAT", zlib.compress(rows, 1)))
+        f.write(chunk(b"IEND", b""))
 
 
 def replace_dir(tmp, final):
