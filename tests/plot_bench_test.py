@@ -291,6 +291,37 @@ class PlotBenchTest(unittest.TestCase):
             self.assertGreater(ink, 0.01, f"{name}: almost blank ({ink:.3%} inked)")
             self.assertGreater(colours, 50, f"{name}: only {colours} colours")
 
+    def test_arrays_beside_the_logs_give_the_same_figures(self):
+        # usvtune bench hands the script each log's numbers as a .npy of
+        # shape (columns, rows) in DIR/.figure_data/ (the CSV's doubles,
+        # io/bench/bench_report_writer.h): the figures must be the CSV's
+        # pixel for pixel, and the script must read the arrays (a malformed
+        # one is an input error naming it).
+        import matplotlib.image as mpimg
+        self.assertEqual(self.good_run.returncode, 0, self.good_run.stderr)
+        d = os.path.join(self.root, "arrays")
+        shutil.copytree(self.good, d, ignore=shutil.ignore_patterns("figures"))
+        arrays = []
+        for scenario in os.listdir(os.path.join(d, "logs")):
+            for name in os.listdir(os.path.join(d, "logs", scenario)):
+                data = np.loadtxt(os.path.join(d, "logs", scenario, name), delimiter=",",
+                                  skiprows=1, ndmin=2)
+                path = os.path.join(d, ".figure_data", scenario, name[:-4] + ".npy")
+                os.makedirs(os.path.dirname(path), exist_ok=True)
+                np.save(path, np.ascontiguousarray(data.T))
+                arrays.append(path)
+        run = self.run_script(d, "--quiet")
+        self.assertEqual(run.returncode, 0, run.stderr)
+        for name in self.expected():
+            want = mpimg.imread(os.path.join(self.good, "figures", name))
+            got = mpimg.imread(os.path.join(d, "figures", name))
+            np.testing.assert_array_equal(got, want, err_msg=name)
+        np.save(arrays[0], np.zeros((3, 5)))
+        run = self.run_script(d, "--quiet")
+        self.assertEqual(run.returncode, 2, run.stderr)
+        self.assertIn(arrays[0], run.stderr)
+        self.assertIn("shape", run.stderr)
+
     def test_stdout_lists_each_written_figure(self):
         lines = self.good_run.stdout.split()
         self.assertEqual(sorted(os.path.basename(p) for p in lines), sorted(self.expected()))
