@@ -1173,6 +1173,7 @@ def draw_all(scenarios, sweep, disc, out_dir, processes):
     matplotlib.rcParams["axes.titley"] = 1.0
     import matplotlib.pyplot as plt
     widen_mathtext_cache()
+    share_text_metrics()
     names = []
     for s in scenarios:
         names += s["variants"]
@@ -1217,6 +1218,32 @@ JOB_WEIGHT = {"figure_errors": 9, "figure_inputs": 9, "figure_estimates": 8,
 
 
 _JOBS = None
+
+
+def share_text_metrics():
+    """matplotlib caches a text's size (width, height, descent) per
+    renderer, and every figure has its own renderer, so each figure measured
+    its tick labels, titles and axis labels anew: about a tenth of the
+    drawing. What an Agg renderer returns depends only on the text, the font
+    properties and its DPI (RendererAgg.get_text_width_height_descent), so
+    here the sizes are shared between figures, keyed by the renderer's type
+    and DPI instead of its identity: the same numbers, hence the same
+    pixels. Skipped if a matplotlib version lays it out otherwise."""
+    try:
+        import matplotlib.text as mtext
+        if not callable(getattr(mtext, "_get_text_metrics_with_cache", None)):
+            return
+    except ImportError:
+        return
+    sizes = {}
+
+    def metrics(renderer, text, fontprop, ismath, dpi):
+        key = (type(renderer), getattr(renderer, "dpi", None), text, fontprop.copy(), ismath, dpi)
+        got = sizes.get(key)
+        if got is None:
+            got = sizes[key] = renderer.get_text_width_height_descent(text, fontprop, ismath)
+        return got
+    mtext._get_text_metrics_with_cache = metrics
 
 
 def widen_mathtext_cache():
