@@ -242,6 +242,34 @@ TEST_F(CliBench, MissingPlotScriptIsReportedOnceAndEverythingElseWritten) {
     EXPECT_TRUE(fs::is_regular_file(Work("out") / f)) << f;
 }
 
+// While the plot script runs, each main run's log is also an array in
+// DIR/.figure_data/<scenario>/<variant>.npy (the plot script's input, the
+// CSV's numbers); it is gone from the directory that is swapped in. A stand-in
+// script checks the arrays against the CSV logs (the same doubles: the CSV's
+// shortest decimals read back exactly) and says what it found.
+TEST_F(CliBench, ThePlotScriptGetsTheLogsAsArraysThatAreNotKept) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no /usr/bin/python3 with matplotlib";
+  WriteWork("check_arrays.py", R"(import glob, os, sys
+import numpy as np
+d = sys.argv[-1]
+found = 0
+for csv in glob.glob(os.path.join(d, "logs", "*", "*.csv")):
+    s, v = csv.split(os.sep)[-2], os.path.basename(csv)[:-4]
+    a = np.load(os.path.join(d, ".figure_data", s, v + ".npy"))
+    b = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2).T
+    found += a.shape == b.shape and np.array_equal(a, b)
+os.makedirs(os.path.join(d, "figures"))
+open(os.path.join(d, "figures", "found.txt"), "w").write(str(found))
+)");
+  ::setenv("USVTUNE_PLOT_SCRIPT", Work("check_arrays.py").c_str(), 1);
+  const Result r = RunLine("bench --config bench.json --out out --quiet");
+  ::unsetenv("USVTUNE_PLOT_SCRIPT");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Slurp(Work("out/figures/found.txt")), "4");  // 2 variants × 2 scenarios
+  EXPECT_FALSE(fs::exists(Work("out/.figure_data")));
+}
+
 // "logs": "none" writes no log and, as the figures draw the logs, does not
 // run the plot script (a missing one is not even reported); "all" adds one
 // log per study run, the same columns as a main run's.
