@@ -66,6 +66,9 @@ OVERLAP = 0.01
 
 LOG_COLUMNS = ("t,x,y,psi,u,v,r,xd,yd,psid,tau_x,tau_y,tau_n,tauw_x,tauw_y,"
                "tauw_n,fhat_x,fhat_y,fhat_n,f_x,f_y,f_n").split(",")
+# Where `usvtune bench` puts the logs' arrays while it runs this script
+# (io/bench/bench_report_writer.h, BenchFigureDataDirectory).
+FIGURE_DATA = ".figure_data"
 RESULTS_COLUMNS = ("scenario", "variant", "channel", "metric", "value")
 SWEEP_COLUMNS = ("variant", "omega0", "channel", "max_steady_error")
 DISCRETIZATION_COLUMNS = ("form", "Ts", "variant", "channel", "max_steady_error")
@@ -142,8 +145,16 @@ def parse_float(path, line, column, text):
         fail_input(path, f'line {line}: column "{column}": "{text}" is not a number')
 
 
-def read_log(path):
-    """Reads one run log into {column: numpy array}, checking every column."""
+def read_log(path, arrays=None):
+    """Reads one run log into {column: numpy array}, checking every column.
+
+    `arrays`: the log's columns as a .npy of shape (columns, rows) that
+    `usvtune bench` writes beside its logs while it runs this script
+    (DIR/.figure_data/, removed afterwards): the same doubles, loaded in
+    milliseconds instead of parsed (issue 12 point 5). The CSV then gives
+    only its header. Without it (a bench directory plotted by hand), the
+    CSV is parsed.
+    """
     import numpy as np
     if not os.path.isfile(path):
         fail_input(path, "missing run log")
@@ -156,6 +167,17 @@ def read_log(path):
             if col not in header:
                 fail_input(path, f'missing column "{col}" (expected the columns '
                                  f'{",".join(LOG_COLUMNS)})')
+        if arrays is not None and os.path.isfile(arrays):
+            try:
+                data = np.load(arrays, allow_pickle=False)
+            except (OSError, ValueError) as e:
+                fail_input(arrays, f"unreadable arrays: {e}")
+            if data.ndim != 2 or data.shape[0] != len(header) or data.dtype != np.float64:
+                fail_input(arrays, f"expected float64 arrays of shape ({len(header)}, rows) "
+                                   f"as {path}'s header, got {data.dtype} {data.shape}")
+            if data.shape[1] == 0:
+                fail_input(arrays, "no data rows (expected at least one sample)")
+            return {name: data[i] for i, name in enumerate(header)}
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # "input contained no data": checked below
@@ -295,7 +317,8 @@ def read_bench(d):
         s["variants"] = list(listed)
         s["runs"] = {}
         for v in listed:
-            log = read_log(os.path.join(d, "logs", s["name"], v + ".csv"))
+            log = read_log(os.path.join(d, "logs", s["name"], v + ".csv"),
+                           os.path.join(d, FIGURE_DATA, s["name"], v + ".npy"))
             stable = results[(s["name"], v)][("x", "stable")] == 1.0
             s["runs"][v] = {"log": log, "stable": stable,
                             "metrics": results[(s["name"], v)]}
@@ -1149,6 +1172,8 @@ def draw_all(scenarios, sweep, disc, out_dir, processes):
     # about a fifth of the drawing time.
     matplotlib.rcParams["axes.titley"] = 1.0
     import matplotlib.pyplot as plt
+    widen_mathtext_cache()
+    share_text_metrics()
     names = []
     for s in scenarios:
         names += s["variants"]
@@ -1171,13 +1196,72 @@ def draw_all(scenarios, sweep, disc, out_dir, processes):
     _JOBS = (plt, styles, out_dir, jobs)
     if processes > 1 and len(jobs) > 1:
         # Figures are independent: forked workers share the logs read above.
+        # The heaviest first (longest processing time first), so that the
+        # workers do not end with one of them drawing a 3 x 3 figure while
+        # the others wait; the names are returned in the jobs' order.
         import multiprocessing
+        order = sorted(range(len(jobs)), key=lambda k: -JOB_WEIGHT.get(jobs[k][1].__name__, 1))
         with multiprocessing.get_context("fork").Pool(min(processes, len(jobs))) as pool:
-            return pool.map(_draw_job, range(len(jobs)), chunksize=1)
+            drawn = pool.map(_draw_job, order, chunksize=1)
+        names = [None] * len(jobs)
+        for k, name in zip(order, drawn):
+            names[k] = name
+        return names
     return [_draw_job(k) for k in range(len(jobs))]
 
 
+# Relative drawing cost of each figure (the panels and series it draws),
+# for the order above; a figure not listed counts 1.
+JOB_WEIGHT = {"figure_errors": 9, "figure_inputs": 9, "figure_estimates": 8,
+              "figure_states": 6, "figure_positions": 4, "figure_xy": 3,
+              "figure_table3": 2}
+
+
 _JOBS = None
+
+
+def share_text_metrics():
+    """matplotlib caches a text's size (width, height, descent) per
+    renderer, and every figure has its own renderer, so each figure measured
+    its tick labels, titles and axis labels anew: about a tenth of the
+    drawing. What an Agg renderer returns depends only on the text, the font
+    properties and its DPI (RendererAgg.get_text_width_height_descent), so
+    here the sizes are shared between figures, keyed by the renderer's type
+    and DPI instead of its identity: the same numbers, hence the same
+    pixels. Skipped if a matplotlib version lays it out otherwise."""
+    try:
+        import matplotlib.text as mtext
+        if not callable(getattr(mtext, "_get_text_metrics_with_cache", None)):
+            return
+    except ImportError:
+        return
+    sizes = {}
+
+    def metrics(renderer, text, fontprop, ismath, dpi):
+        key = (type(renderer), getattr(renderer, "dpi", None), text, fontprop.copy(), ismath, dpi)
+        got = sizes.get(key)
+        if got is None:
+            got = sizes[key] = renderer.get_text_width_height_descent(text, fontprop, ismath)
+        return got
+    mtext._get_text_metrics_with_cache = metrics
+
+
+def widen_mathtext_cache():
+    """matplotlib keeps its last 50 parsed math texts (an lru_cache on
+    MathTextParser._parse_cached); one figure of this script holds more
+    than that (labels, titles, log tick labels at several sizes), so the
+    same texts were parsed again for every figure, pyparsing's work, about
+    a tenth of the drawing. A larger cache returns the same parse objects:
+    the pixels do not change. Skipped if a matplotlib version lays it out
+    otherwise."""
+    import functools
+    try:
+        from matplotlib.mathtext import MathTextParser
+        cached = MathTextParser.__dict__["_parse_cached"]
+        if hasattr(cached, "cache_info") and cached.cache_info().maxsize < 4096:
+            MathTextParser._parse_cached = functools.lru_cache(4096)(cached.__wrapped__)
+    except (ImportError, KeyError, AttributeError):
+        pass
 
 
 def _draw_job(k):
@@ -1190,22 +1274,44 @@ def _draw_job(k):
 
 
 def write_png(fig, path):
-    """What fig.savefig(path, dpi=DPI) writes, at a quarter less CPU: every
-    figure is opaque, so its pixels go out as RGB, not RGBA (a quarter fewer
-    bytes to filter and compress, and no copy of the canvas), at zlib level
-    1 (the same pixels as the default level 6 in a third less time, files a
-    few per cent larger). A figure with any transparent pixel keeps RGBA."""
+    """What fig.savefig(path, dpi=DPI) writes, at less than half the CPU:
+    the same decoded pixels, PNG written here with zlib. Every figure is
+    opaque, so its pixels go out as RGB, not RGBA (a quarter fewer bytes;
+    a figure with any transparent pixel keeps RGBA). Each row is stored
+    with PNG's "Up" filter (its difference from the row above, one numpy
+    subtraction): a plot's rows mostly repeat the row above, so they
+    compress to runs of zeros at zlib level 1, where PIL's per-row
+    adaptive filter choice costs about as much as the compression (the
+    files come out slightly smaller). The pHYs (DPI) and Software chunks
+    are savefig's."""
+    import zlib
+    import struct
     import matplotlib
     import numpy as np
-    from PIL import Image, PngImagePlugin  # what matplotlib's savefig writes PNGs with
     fig.canvas.draw()
     rgba = np.asarray(fig.canvas.buffer_rgba())
-    pixels = rgba[..., :3] if bool((rgba[..., 3] == 255).all()) else rgba
-    info = PngImagePlugin.PngInfo()
-    info.add_text("Software", f"matplotlib version{matplotlib.__version__}, "
-                              "https://matplotlib.org/")
-    Image.fromarray(pixels).save(path, format="png", compress_level=1, dpi=(DPI, DPI),
-                                 pnginfo=info)
+    opaque = bool((rgba[..., 3] == 255).all())
+    pixels = rgba[..., :3] if opaque else rgba
+    h, w, channels = pixels.shape
+    rows = np.empty((h, w * channels + 1), dtype=np.uint8)
+    rows[:, 0] = 2  # filter type Up; the row above the first is zero
+    body = rows[:, 1:].reshape(h, w, channels)
+    body[0] = pixels[0]
+    np.subtract(pixels[1:], pixels[:-1], out=body[1:])  # modulo 256, as PNG's filter
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    ppm = int(DPI / 0.0254 + 0.5)  # pixels per metre, as PIL writes the DPI
+    software = f"matplotlib version{matplotlib.__version__}, https://matplotlib.org/"
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n")
+        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2 if opaque else 6, 0, 0, 0)))
+        f.write(chunk(b"tEXt", b"Software\0" + software.encode("latin-1")))
+        f.write(chunk(b"pHYs", struct.pack(">IIB", ppm, ppm, 1)))
+        f.write(chunk(b"IDAT", zlib.compress(rows, 1)))
+        f.write(chunk(b"IEND", b""))
 
 
 def replace_dir(tmp, final):
