@@ -47,11 +47,25 @@ ordered_json HullResultJson(const HullIdentificationResult& r, const std::vector
   if (r.has_bias)
     j["bias"] = {{"value", {r.bias[0], r.bias[1], r.bias[2]}},
                  {"std", {Num(r.bias_std[0]), Num(r.bias_std[1]), Num(r.bias_std[2])}}};
+  // The identified actuator parameters (equations.md §13.8), not the
+  // gains g behind them.
+  if (r.has_gain) {
+    ordered_json act = ordered_json::object();
+    for (const GainEstimate& g : r.gain_estimates)
+      act[g.name] = {{"value", g.value},
+                     {"initial", g.initial},
+                     {"std", Num(g.std_dev)},
+                     {"ci95", {Num(g.lower95), Num(g.upper95)}},
+                     {"flag", g.flag}};
+    j["actuators"] = act;
+  }
   ordered_json noise, est, val;
   for (int c = 0; c < kIdentChannels; ++c) {
     if (!r.used[c]) continue;
     const std::string n(kIdentChannelNames[c]);
-    noise[n] = {{"value", Num(r.noise_std[c])}, {"estimated", r.noise_estimated[c]}};
+    noise[n] = {{"value", Num(r.noise_std[c])},
+                {"estimated", r.noise_estimated[c]},
+                {"discretization", Num(r.discretization_std[c])}};
     est[n] = Num(r.nrmse_estimation[c]);
     val[n] = Num(r.nrmse_validation[c]);
   }

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 #include "io/config_overrides.h"
@@ -34,6 +35,7 @@ constexpr std::array<std::string_view, 5> kActuatorKeys = {"layout", "columns", 
                                                            "matrix", "thrust_curve"};
 constexpr std::array<std::string_view, 2> kLayouts = {"twin", "matrix"};
 constexpr std::array<std::string_view, 2> kThrustCurveKeys = {"k1", "k2"};
+constexpr std::array<std::string_view, 2> kIdentifiableKeys = {"identify", "initial"};
 constexpr std::array<std::string_view, 2> kLossKeys = {"type", "scale"};
 constexpr std::array<std::string_view, 3> kLossTypes = {"none", "huber", "cauchy"};
 constexpr std::array<std::string_view, 5> kSolverKeys = {
@@ -234,6 +236,41 @@ class IdentReader {
                          {"correlation", o().warn_correlation}};
   }
 
+  // A value given as a number, or as {"identify": bool, "initial": number}
+  // when it may be fitted (equations.md §13.8); `resolved` keeps the form.
+  struct Identifiable {
+    double value = 0.0;
+    bool identify = false;
+    ordered_json resolved;
+  };
+  Identifiable ReadIdentifiable(const JsonNode& n, double fallback, Bound bound) {
+    Identifiable out;
+    if (n.present() && n.value->is_object()) {
+      r_.CheckKeys(n, kIdentifiableKeys);
+      r_.Require(n, "initial");
+      out.value = r_.Number(r_.Child(n, "initial"), 0.0, bound);
+      out.identify = r_.Bool(r_.Child(n, "identify"), false);
+      out.resolved = {{"identify", out.identify}, {"initial", out.value}};
+    } else {
+      out.value = r_.Number(n, fallback, bound);
+      out.resolved = out.value;
+    }
+    return out;
+  }
+
+  // An identified thrust gain scales every input: with no coefficient held
+  // at a nonzero value, it and the nine coefficients are determined only
+  // up to a common factor (equations.md §13.8), which no data can fix.
+  void RequireScaleFixed(const JsonNode& identify) {
+    for (const std::optional<double>& v : o().fixed)
+      if (v && *v != 0.0) return;
+    r_.Fail(identify.path,
+            "is true, but the thrust gain scales every force, so it and the nine hull "
+            "coefficients are determined only up to a common factor: fix m11 or m33 (or another "
+            "coefficient) at its known value in \"fixed\", or give the thrust curve without "
+            "\"identify\"");
+  }
+
   // The actuator columns and their map to τ (equations.md §13.8).
   void ReadActuators(const JsonNode& a) {
     if (!a.present()) {
@@ -264,9 +301,10 @@ class IdentReader {
                                " names; the twin layout needs 2 (left, right)");
       if (matrix.present()) r_.Fail(matrix.path, "is for layout \"matrix\", not \"twin\"");
       r_.Require(a, "lever_arm");
-      const double b = r_.Number(lever, 0.0, Bound::kPositive);
-      m = ActuatorMapping::Twin(names[0], names[1], b);
-      out["lever_arm"] = b;
+      const Identifiable b = ReadIdentifiable(lever, 0.0, Bound::kPositive);
+      m = ActuatorMapping::Twin(names[0], names[1], b.value);
+      m.identify_lever_arm = b.identify;
+      out["lever_arm"] = b.resolved;
     } else {
       if (lever.present()) r_.Fail(lever.path, "is for layout \"twin\", not \"matrix\"");
       r_.Require(a, "matrix");
@@ -293,15 +331,33 @@ class IdentReader {
       r_.ExpectObject(curve);
       r_.CheckKeys(curve, kThrustCurveKeys);
       ThrustCurve c;
-      c.k1 = r_.Number(r_.Child(curve, "k1"), 0.0);
-      c.k2 = r_.Number(r_.Child(curve, "k2"), 0.0);
+      const JsonNode n1 = r_.Child(curve, "k1"), n2 = r_.Child(curve, "k2");
+      const Identifiable k1 = ReadIdentifiable(n1, 0.0, Bound::kAny);
+      const Identifiable k2 = ReadIdentifiable(n2, 0.0, Bound::kAny);
+      c.k1 = k1.value;
+      c.k2 = k2.value;
       m.thrust_curve = c;
-      out["thrust_curve"] = {{"k1", c.k1}, {"k2", c.k2}};
+      m.identify_thrust_gain = k1.identify || k2.identify;
+      // One gain scales the whole curve: a nonzero coefficient left given
+      // would contradict it, and a zero one has nothing to scale.
+      for (const auto& [k, node, name] : {std::tuple{&k1, &n1, "k2"}, std::tuple{&k2, &n2, "k1"}}) {
+        if (k->identify && k->value == 0.0)
+          r_.Fail(r_.Child(*node, "identify").path,
+                  "is true for a coefficient of 0; a gain cannot scale it (give it a nonzero "
+                  "\"initial\", or no \"identify\")");
+        if (m.identify_thrust_gain && !k->identify && k->value != 0.0)
+          r_.Fail(node->path, "is given while " + std::string(name) +
+                                  " is identified: one thrust gain scales k1 and k2 together, so "
+                                  "give both \"identify\": true (or this one 0)");
+      }
+      if (m.identify_thrust_gain) RequireScaleFixed(r_.Child(k1.identify ? n1 : n2, "identify"));
+      out["thrust_curve"] = {{"k1", k1.resolved}, {"k2", k2.resolved}};
     } else {
       out["thrust_curve"] = nullptr;
     }
     std::string why;
     if (!m.IsValid(&why)) throw ConfigError(r_.source() + ": actuators." + why);
+    o().input_gain = m.InputGain();
     out_.log.actuators = std::move(m);
     res()["actuators"] = out;
   }

@@ -42,6 +42,12 @@ std::string IdentificationTable(const HullIdentificationResult& r,
                27)
         << "\n";
   }
+  for (const GainEstimate& g : r.gain_estimates)
+    o << Pad(g.name, 11) << Pad(Cell(g.value), 13) << Pad(Cell(g.std_dev, 3), 12)
+      << Pad("[" + Cell(g.lower95) + ", " + Cell(g.upper95) + "]", 27) << g.flag << "\n";
+  if (r.exact_fit)
+    o << "\nexact fit: no measurable noise; std reflect the model/integration error (see "
+         "warnings)\n";
   o << "\n" << Pad("channel", 11) << Pad("noise std", 14) << Pad("NRMSE est", 12) << "NRMSE val\n";
   for (int c = 0; c < kIdentChannels; ++c) {
     if (!r.used[c]) continue;

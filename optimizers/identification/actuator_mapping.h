@@ -5,6 +5,12 @@
 // logged shaft speeds n_i. The twin-thruster layout is the B of two
 // parallel thrusters at ±b/2 from the centre line. The estimation code sees
 // only τ; nothing here knows of files (io/identification reads the columns).
+//
+// The lever arm b and the thrust-curve gain k may be identified instead of
+// given: τ is then mapped with their initial values b₀, k₀ and the fit
+// scales it by the input gain g (input_gain.h, equations.md §13.8): an
+// identified b scales the yaw input, g_n = b/b₀; an identified k every
+// input, g = k/k₀; both: g_x = g_y = k/k₀, g_n = k b/(k₀ b₀).
 #pragma once
 
 #include <Eigen/Core>
@@ -13,6 +19,8 @@
 #include <span>
 #include <string>
 #include <vector>
+
+#include "optimizers/identification/input_gain.h"
 
 namespace usvtune {
 
@@ -26,6 +34,11 @@ struct ActuatorMapping {
   std::vector<std::string> columns;            // logged actuator columns, in B's column order
   Eigen::Matrix<double, 3, Eigen::Dynamic> B;  // τ = B f
   std::optional<ThrustCurve> thrust_curve;     // columns are shaft speeds when set
+  std::optional<double> lever_arm;             // b [m] of the twin layout (its initial value)
+  bool identify_lever_arm = false;             // twin only: b is fitted
+  // The thrust curve's gain is fitted: k1 and k2 scale together by k/k₀
+  // (their ratio, and a coefficient of 0, stay as given).
+  bool identify_thrust_gain = false;
 
   // Twin thrusters (columns left, right) at lever arm b: τ_x = F_l + F_r,
   // τ_y = 0, τ_n = (b/2)(F_l − F_r).
@@ -37,6 +50,10 @@ struct ActuatorMapping {
   std::array<bool, 3> AbsentInputs() const;
   // "columns: …", "matrix: …", "lever_arm: …", "thrust_curve.k1: …".
   bool IsValid(std::string* error) const;
+  // The input-gain block of the fit for the identified b and k (none: no
+  // directions), reporting "lever_arm" and "thrust_curve.k1"/".k2" (each
+  // nonzero coefficient) from the gains.
+  InputGainOptions InputGain() const;
 };
 
 }  // namespace usvtune

@@ -100,6 +100,16 @@ bool HullIdentifierOptions::IsValid(std::string* error) const {
     return fail("smoothing.order: " + std::to_string(smoothing.order) + " must be >= 2");
   if (!(warn_relative_std > 0) || !std::isfinite(warn_relative_std))
     return fail("warn_relative_std: " + Num(warn_relative_std) + " must be > 0");
+  if (!input_gain.IsValid(error)) return false;
+  // A gain that can scale every DOF at once leaves a common factor of the
+  // gains and all nine coefficients free (equations.md §13.8): only a
+  // coefficient held at a nonzero value removes it.
+  if (input_gain.ScalesEveryInput() &&
+      std::none_of(fixed.begin(), fixed.end(), [](const auto& v) { return v && *v != 0.0; }))
+    return fail(
+        "input_gain: the gains can scale every input together, so they and the nine "
+        "coefficients are determined only up to a common factor; fix a coefficient at a nonzero "
+        "value (e.g. fixed.m11 or fixed.m33)");
   if (!(warn_correlation > 0 && warn_correlation <= 1))
     return fail("warn_correlation: " + Num(warn_correlation) + " must be in (0, 1]");
   return true;

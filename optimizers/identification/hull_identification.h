@@ -16,6 +16,7 @@
 #include "core/model/vessel_model.h"
 #include "optimizers/identification/equation_error.h"
 #include "optimizers/identification/identification_data.h"
+#include "optimizers/identification/input_gain.h"
 #include "optimizers/identification/shooting_residual.h"
 
 namespace usvtune {
@@ -36,6 +37,9 @@ struct HullIdentifierOptions {
   // A value replaces the equation-error start for that parameter.
   std::array<std::optional<double>, HullParams::kSize> initial;
   bool estimate_bias = false;  // a constant force bias per DOF [N, N, N m]
+  // The per-DOF input gain g (τ → g ∘ τ + b; input_gain.h, equations.md
+  // §13.8); without directions g = 1 and nothing is added to the fit.
+  InputGainOptions input_gain;
   // Channels to fit ([x, y, ψ, u, v, r]); a channel must also be in the log.
   std::array<bool, kIdentChannels> use{true, true, true, true, true, true};
   // Given noise std per channel [m, m, rad, m/s, m/s, rad/s]; the others
@@ -100,13 +104,27 @@ struct HullIdentificationResult {
   Eigen::Matrix<double, 9, 9> correlation = Eigen::Matrix<double, 9, 9>::Identity();
   bool has_bias = false;
   Eigen::Vector3d bias = Eigen::Vector3d::Zero(), bias_std = Eigen::Vector3d::Zero();
+  // The input gain: g per DOF (1 when not identified), the covariance of
+  // log g (zero where held), and the reported parameters (a lever arm, a
+  // thrust gain) with std and 95 % interval by the delta method.
+  bool has_gain = false;
+  Eigen::Vector3d gain = Eigen::Vector3d::Ones();
+  Eigen::Matrix3d log_gain_covariance = Eigen::Matrix3d::Zero();
+  std::vector<GainEstimate> gain_estimates;
   std::array<bool, kIdentChannels> used{};         // channels fitted
   std::array<double, kIdentChannels> noise_std{};  // σ used in the final weights
   std::array<bool, kIdentChannels> noise_estimated{};
-  // Every estimated σ ended at its floor: the model reproduces the log to
-  // rounding (a noise-free log); the covariance is then that of noise at
-  // the floor, tiny and finite, rather than undefined.
+  // Every estimated σ ended at its floor, or the σ̂ are at the RK4
+  // discretization error of the fit's own integration (within
+  // kExactFitDiscretization in RMS ratio): the model
+  // reproduces the log to rounding or to its integrator's error (a
+  // noise-free log). The std then reflect that model/integration error, not
+  // noise, and an error of many "std" is no misfit (equations.md §13.5).
   bool exact_fit = false;
+  // Per channel, the RMS difference between the fitted free runs at the
+  // fit's RK4 step and at half of it, × 16/15 (Richardson: the error of the
+  // full step); NaN when unused.
+  std::array<double, kIdentChannels> discretization_std{};
   // RMSE / std of the logged channel, pooled over logs; NaN when unused
   // or (validation) without hold-out.
   std::array<double, kIdentChannels> nrmse_estimation{}, nrmse_validation{};
@@ -121,6 +139,13 @@ struct HullIdentificationResult {
   HullFitFailure failure = HullFitFailure::kNone;
   std::string failure_message;  // one line naming the cause; empty when usable
 };
+
+// Estimated σ̂ whose RMS ratio to the RK4 discretization error δ of the
+// fit's integration is at most this mark an exact fit (equations.md
+// §13.5): a log without noise leaves residuals of about δ (the fit
+// absorbs part of it into θ and trades channels); real noise is orders of
+// magnitude above.
+inline constexpr double kExactFitDiscretization = 2.0;
 
 // A sample count no log can have (the result of an overflow below).
 inline constexpr std::size_t kUnreachableSamples = SIZE_MAX;

@@ -9,7 +9,8 @@
 // core/model/rk4.h, at least `substeps` steps per sample interval and more
 // when the current θ has a time constant too short for them (StableSubsteps,
 // equations.md §13.3), the logged τ_k (+ the optional bias b) held over
-// [t_k, t_k+1). Residuals:
+// [t_k, t_k+1), scaled per DOF by the optional input gain g (input_gain.h,
+// τ → g ∘ τ + b). Residuals:
 //
 //   measurement  (x̂_c(t_k) − z_c,k) / σ_c   for each used channel c, at
 //                k = i0 … i1 − 1 (… i1 for the last segment of a log);
@@ -33,6 +34,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <tuple>
 #include <type_traits>
 #include <vector>
 
@@ -130,31 +132,38 @@ HullParamsT<T> HullFromBlock(const T* q) {
 }
 inline double BlockValue(int i, double theta) { return i < kLogParams ? std::log(theta) : theta; }
 
-// kBias: a bias block b (3) follows the θ block q (9). kNext: the next segment's
-// initial state (6) follows s_j (6). Parameter blocks, in order:
-// q, [b], s_j, [s_j+1].
-template <bool kBias, bool kNext>
+// kBias: a bias block b (3) follows the θ block q (9). kGain: the log input
+// gain log g (3) follows. kNext: the next segment's initial state (6)
+// follows s_j (6). Parameter blocks, in order: q, [b], [log g], s_j, [s_j+1].
+template <bool kBias, bool kNext, bool kGain = false>
 class ShootingResidual {
  public:
   explicit ShootingResidual(const ShootingSegment& seg) : seg_(seg) {}
 
-  template <typename T>
-  bool operator()(const T* q, const T* a, T* residual) const {
-    static_assert(sizeof(T) > 0 && !kBias && !kNext);
-    return Evaluate(q, static_cast<const T*>(nullptr), a, static_cast<const T*>(nullptr), residual);
-  }
-  template <typename T>
-  bool operator()(const T* q, const T* a, const T* b, T* residual) const {
-    static_assert(sizeof(T) > 0 && kBias != kNext);
-    if constexpr (kBias)
-      return Evaluate(q, a, b, static_cast<const T*>(nullptr), residual);
-    else
-      return Evaluate(q, static_cast<const T*>(nullptr), a, b, residual);
-  }
-  template <typename T>
-  bool operator()(const T* q, const T* bias, const T* s0, const T* s1, T* residual) const {
-    static_assert(sizeof(T) > 0 && kBias && kNext);
-    return Evaluate(q, bias, s0, s1, residual);
+  // Block indices.
+  static constexpr int kBiasBlock = kBias ? 1 : -1;
+  static constexpr int kGainBlock = kGain ? 1 + kBias : -1;
+  static constexpr int kS0Block = 1 + kBias + kGain;
+  static constexpr int kS1Block = kNext ? kS0Block + 1 : -1;
+  static constexpr int kBlocks = kS0Block + 1 + kNext;
+
+  // The blocks in the order above, then the residuals (Ceres' autodiff
+  // functor signature for any of the block layouts).
+  template <typename T, typename... Rest>
+  bool operator()(const T* q, Rest... rest) const {
+    static_assert(sizeof...(Rest) == kBlocks, "one pointer per block after q, then the residuals");
+    const std::tuple<Rest...> a(rest...);
+    const auto block = [&](auto index) -> const T* {
+      constexpr int i = decltype(index)::value;
+      if constexpr (i < 0)
+        return nullptr;
+      else
+        return std::get<i - 1>(a);
+    };
+    return Evaluate(q, block(std::integral_constant<int, kBiasBlock>()),
+                    block(std::integral_constant<int, kGainBlock>()),
+                    block(std::integral_constant<int, kS0Block>()),
+                    block(std::integral_constant<int, kS1Block>()), std::get<kBlocks - 1>(a));
   }
 
   const ShootingSegment& segment() const { return seg_; }
@@ -165,11 +174,12 @@ class ShootingResidual {
   // through operator() (shooting_sensitivity.h), with the same residuals.
   bool EvaluateWithJacobians(const double* const* blocks, double* residual,
                              double** jacobians) const {
-    constexpr int kS0 = kBias ? 2 : 1;
-    const double* bias = kBias ? blocks[1] : nullptr;
-    const double* s1 = kNext ? blocks[kS0 + 1] : nullptr;
-    if (jacobians == nullptr) return Evaluate(blocks[0], bias, blocks[kS0], s1, residual);
-    return EvaluateSensitivity(blocks[0], bias, blocks[kS0], s1, residual, jacobians);
+    const double* bias = kBias ? blocks[kBiasBlock] : nullptr;
+    const double* gain = kGain ? blocks[kGainBlock] : nullptr;
+    const double* s1 = kNext ? blocks[kS1Block] : nullptr;
+    if (jacobians == nullptr)
+      return Evaluate(blocks[0], bias, gain, blocks[kS0Block], s1, residual);
+    return EvaluateSensitivity(blocks[0], bias, gain, blocks[kS0Block], s1, residual, jacobians);
   }
 
  private:
@@ -223,34 +233,40 @@ class ShootingResidual {
     return 1.0;
   }
 
-  // Evaluate<double> with the forward sensitivity S = ∂x/∂(q, b, s0)
+  // Evaluate<double> with the forward sensitivity S = ∂x/∂(q, b, log g, s0)
   // carried along, and each residual row a multiple of a row of S.
-  bool EvaluateSensitivity(const double* q, const double* bias, const double* s0, const double* s1,
-                           double* residual, double** jac) const {
-    using L = SensitivityLayout<kBias>;
+  bool EvaluateSensitivity(const double* q, const double* bias, const double* log_gain,
+                           const double* s0, const double* s1, double* residual,
+                           double** jac) const {
+    using L = SensitivityLayout<kBias, kGain>;
     constexpr int P = HullParams::kSize;
-    constexpr int kS0 = kBias ? 2 : 1;
+    constexpr int kS0 = kS0Block;
     const IdentificationLog& log = *seg_.log;
-    const ShootingWeights& w = *seg_.weights;
+    const ShootingWeights& wt = *seg_.weights;
     const HullParams p = HullFromBlock(q);
     Vec6d x = Eigen::Map<const Vec6d>(s0);
     typename L::Matrix S = L::Matrix::Zero();
     for (int i = 0; i < 6; ++i) S(i, L::kState + i) = 1.0;
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     if constexpr (kBias) b = Eigen::Map<const Eigen::Vector3d>(bias);
+    Eigen::Vector3d g = Eigen::Vector3d::Ones();
+    if constexpr (kGain) g = Eigen::Map<const Eigen::Vector3d>(log_gain).array().exp();
     const int n_sub = StableSubsteps(p, seg_.max_speed, seg_.max_dt, seg_.substeps);
-    // Row `row` of the Jacobian: `g` times row `c` of S; −g e_c on s1.
-    const auto write = [&](int row, int c, double g, bool continuity) {
+    // Row `row` of the Jacobian: `w` times row `c` of S; −w e_c on s1.
+    const auto write = [&](int row, int c, double w, bool continuity) {
       if (jac[0])
-        for (int j = 0; j < P; ++j) jac[0][row * P + j] = g * S(c, L::kTheta + j);
+        for (int j = 0; j < P; ++j) jac[0][row * P + j] = w * S(c, L::kTheta + j);
       if constexpr (kBias)
         if (jac[1])
-          for (int j = 0; j < 3; ++j) jac[1][row * 3 + j] = g * S(c, L::kBiasCol + j);
+          for (int j = 0; j < 3; ++j) jac[1][row * 3 + j] = w * S(c, L::kBiasCol + j);
+      if constexpr (kGain)
+        if (jac[kGainBlock])
+          for (int j = 0; j < 3; ++j) jac[kGainBlock][row * 3 + j] = w * S(c, L::kGainCol + j);
       if (jac[kS0])
-        for (int j = 0; j < 6; ++j) jac[kS0][row * 6 + j] = g * S(c, L::kState + j);
+        for (int j = 0; j < 6; ++j) jac[kS0][row * 6 + j] = w * S(c, L::kState + j);
       if constexpr (kNext)
         if (jac[kS0 + 1])
-          for (int j = 0; j < 6; ++j) jac[kS0 + 1][row * 6 + j] = continuity && j == c ? -g : 0.0;
+          for (int j = 0; j < 6; ++j) jac[kS0 + 1][row * 6 + j] = continuity && j == c ? -w : 0.0;
     };
     int r = 0;
     for (std::size_t k = seg_.i0;; ++k) {
@@ -258,21 +274,23 @@ class ShootingResidual {
         const Vec6d& z = log.z[k];
         for (int c = 0; c < kIdentChannels; ++c)
           if (seg_.used[c]) {
-            const double e = (x[c] - z[c]) * w.inv_sigma[c];
-            residual[r] = Robust(e, w.loss, w.loss_scale);
-            write(r, c, RobustSlope(e, residual[r], w.loss, w.loss_scale) * w.inv_sigma[c], false);
+            const double e = (x[c] - z[c]) * wt.inv_sigma[c];
+            residual[r] = Robust(e, wt.loss, wt.loss_scale);
+            write(r, c, RobustSlope(e, residual[r], wt.loss, wt.loss_scale) * wt.inv_sigma[c],
+                  false);
             ++r;
           }
       }
       if (k == seg_.i1) break;
       if (!(std::abs(x[3]) + std::abs(x[4]) + std::abs(x[5]) < kDivergedSpeed)) return false;
-      StepVesselWithSensitivity<kBias>(p, Eigen::Vector3d(log.tau_b[k] + b),
-                                       log.t[k + 1] - log.t[k], n_sub, &x, &S);
+      const Eigen::Vector3d gained = g.cwiseProduct(log.tau_b[k]);
+      StepVesselWithSensitivity<kBias, kGain>(p, Eigen::Vector3d(gained + b), gained,
+                                              log.t[k + 1] - log.t[k], n_sub, &x, &S);
     }
     if constexpr (kNext)
       for (int i = 0; i < 6; ++i) {
-        residual[r] = (x[i] - s1[i]) * w.inv_continuity[i];
-        write(r, i, w.inv_continuity[i], true);
+        residual[r] = (x[i] - s1[i]) * wt.inv_continuity[i];
+        write(r, i, wt.inv_continuity[i], true);
         ++r;
       }
     for (int i = 0; i < r; ++i)
@@ -282,7 +300,8 @@ class ShootingResidual {
   }
 
   template <typename T>
-  bool Evaluate(const T* q, const T* bias, const T* s0, const T* s1, T* residual) const {
+  bool Evaluate(const T* q, const T* bias, const T* log_gain, const T* s0, const T* s1,
+                T* residual) const {
     const IdentificationLog& log = *seg_.log;
     const ShootingWeights& w = *seg_.weights;
     const HullParamsT<T> p = HullFromBlock(q);
@@ -291,6 +310,11 @@ class ShootingResidual {
     Vec3<T> b = Vec3<T>::Zero();
     if constexpr (kBias)
       for (int i = 0; i < 3; ++i) b[i] = bias[i];
+    Vec3<T> g = Vec3<T>::Ones();
+    if constexpr (kGain) {
+      using std::exp;
+      for (int i = 0; i < 3; ++i) g[i] = exp(log_gain[i]);
+    }
     HullParams pv;
     for (int i = 0; i < HullParams::kSize; ++i) pv[i] = ValueOf(p[i]);
     const int n_sub = StableSubsteps(pv, seg_.max_speed, seg_.max_dt, seg_.substeps);
@@ -306,7 +330,7 @@ class ShootingResidual {
       if (!(std::abs(ValueOf(x[3])) + std::abs(ValueOf(x[4])) + std::abs(ValueOf(x[5])) <
             kDivergedSpeed))
         return false;
-      const Vec3<T> tau = log.tau_b[k].template cast<T>() + b;
+      const Vec3<T> tau = g.cwiseProduct(log.tau_b[k].template cast<T>()) + b;
       x = StepVessel<T>(p, x, tau, log.t[k + 1] - log.t[k], n_sub);
     }
     if constexpr (kNext)
@@ -324,7 +348,8 @@ class ShootingResidual {
 inline std::vector<Vec6d> SimulateSamples(
     const IdentificationLog& log, std::size_t i0, std::size_t i1, const HullParams& p,
     const Eigen::Vector3d& bias, const Vec6d& x0, int min_substeps,
-    const Eigen::Vector3d& max_speed = Eigen::Vector3d::Zero()) {
+    const Eigen::Vector3d& max_speed = Eigen::Vector3d::Zero(),
+    const Eigen::Vector3d& gain = Eigen::Vector3d::Ones()) {
   double dt_max = 0.0;
   for (std::size_t k = i0; k < i1; ++k) dt_max = std::max(dt_max, log.t[k + 1] - log.t[k]);
   const int substeps = StableSubsteps(p, max_speed, dt_max, min_substeps);
@@ -334,8 +359,8 @@ inline std::vector<Vec6d> SimulateSamples(
   for (std::size_t k = i0;; ++k) {
     out.push_back(x);
     if (k == i1) break;
-    x = StepVessel<double>(p, x, Eigen::Vector3d(log.tau_b[k] + bias), log.t[k + 1] - log.t[k],
-                           substeps);
+    x = StepVessel<double>(p, x, Eigen::Vector3d(gain.cwiseProduct(log.tau_b[k]) + bias),
+                           log.t[k + 1] - log.t[k], substeps);
   }
   return out;
 }

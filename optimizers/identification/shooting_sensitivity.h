@@ -1,7 +1,7 @@
 // Forward sensitivities of the RK4 free run of a shooting segment
 // (equations.md §13.3, (13.1b)): the Jacobian of the integrated state with respect
-// to the θ block q (log masses, damping), the bias b and the segment's
-// initial state s, in doubles.
+// to the θ block q (log masses, damping), the bias b, the log input gain
+// log g (input_gain.h) and the segment's initial state s, in doubles.
 //
 // The RK4 map x_k+1 = Φ(x_k; q, b) is differentiated exactly, stage by
 // stage: with K_i = ∂k_i/∂(q, b, s), each stage k_i = f(x + a_i h k_i−1)
@@ -20,24 +20,27 @@
 
 namespace usvtune {
 
-// Columns of the sensitivity: q (9), then b (3) when estimated, then s (6).
-template <bool kBias>
+// Columns of the sensitivity: q (9), then b (3) when estimated, then
+// log g (3) when estimated, then s (6).
+template <bool kBias, bool kGain = false>
 struct SensitivityLayout {
   static constexpr int kTheta = 0;
   static constexpr int kBiasCol = HullParams::kSize;
-  static constexpr int kState = HullParams::kSize + (kBias ? 3 : 0);
+  static constexpr int kGainCol = kBiasCol + (kBias ? 3 : 0);
+  static constexpr int kState = kGainCol + (kGain ? 3 : 0);
   static constexpr int kCols = kState + 6;
   using Matrix = Eigen::Matrix<double, 6, kCols, Eigen::RowMajor>;
 };
 
 // ẋ = f(x) (the model of core/model/vessel_model.h, bit for bit) and
-// ∂ẋ/∂(q, b, s) = A S + G for the sensitivity S of x.
-template <bool kBias>
+// ∂ẋ/∂(q, b, log g, s) = A S + G for the sensitivity S of x. `tau` is the
+// whole input g ∘ τ + b, `gained` its part g ∘ τ (used only with kGain).
+template <bool kBias, bool kGain = false>
 Vec6<double> DerivativeWithSensitivity(const HullParams& p, const Vec6<double>& x,
-                                       const Vec3<double>& tau,
-                                       const typename SensitivityLayout<kBias>::Matrix& S,
-                                       typename SensitivityLayout<kBias>::Matrix* dS) {
-  using L = SensitivityLayout<kBias>;
+                                       const Vec3<double>& tau, const Vec3<double>& gained,
+                                       const typename SensitivityLayout<kBias, kGain>::Matrix& S,
+                                       typename SensitivityLayout<kBias, kGain>::Matrix* dS) {
+  using L = SensitivityLayout<kBias, kGain>;
   const double c = std::cos(x[2]), s = std::sin(x[2]);
   const Vec3<double> nu = x.tail<3>();
   const Vec6<double> f = VesselDerivative<double>(p, c, s, nu, tau);
@@ -75,28 +78,35 @@ Vec6<double> DerivativeWithSensitivity(const HullParams& p, const Vec6<double>& 
     (*dS)(4, L::kBiasCol + 1) += i2;
     (*dS)(5, L::kBiasCol + 2) += i3;
   }
+  if constexpr (kGain) {
+    // ∂(g_i τ_i / m_i)/∂log g_i = g_i τ_i / m_i (equations.md §13.8).
+    (*dS)(3, L::kGainCol + 0) += gained[0] * i1;
+    (*dS)(4, L::kGainCol + 1) += gained[1] * i2;
+    (*dS)(5, L::kGainCol + 2) += gained[2] * i3;
+  }
   return f;
 }
 
 // One sample interval of StepVessel (shooting_residual.h) with the
 // sensitivity carried along: x is updated by the same expressions as
-// Rk4Step, so it equals StepVessel<double> bit for bit.
-template <bool kBias>
-void StepVesselWithSensitivity(const HullParams& p, const Vec3<double>& tau, double dt,
-                               int substeps, Vec6<double>* x,
-                               typename SensitivityLayout<kBias>::Matrix* S) {
-  using M = typename SensitivityLayout<kBias>::Matrix;
+// Rk4Step, so it equals StepVessel<double> bit for bit. `tau` = g ∘ τ + b,
+// `gained` = g ∘ τ as in DerivativeWithSensitivity.
+template <bool kBias, bool kGain = false>
+void StepVesselWithSensitivity(const HullParams& p, const Vec3<double>& tau,
+                               const Vec3<double>& gained, double dt, int substeps, Vec6<double>* x,
+                               typename SensitivityLayout<kBias, kGain>::Matrix* S) {
+  using M = typename SensitivityLayout<kBias, kGain>::Matrix;
   const double h = dt / substeps;
   const double half = h / 2.0;
   M K1, K2, K3, K4;
   for (int i = 0; i < substeps; ++i) {
-    const Vec6<double> k1 = DerivativeWithSensitivity<kBias>(p, *x, tau, *S, &K1);
-    const Vec6<double> k2 = DerivativeWithSensitivity<kBias>(p, Vec6<double>(*x + half * k1), tau,
-                                                             M(*S + half * K1), &K2);
-    const Vec6<double> k3 = DerivativeWithSensitivity<kBias>(p, Vec6<double>(*x + half * k2), tau,
-                                                             M(*S + half * K2), &K3);
-    const Vec6<double> k4 =
-        DerivativeWithSensitivity<kBias>(p, Vec6<double>(*x + h * k3), tau, M(*S + h * K3), &K4);
+    const Vec6<double> k1 = DerivativeWithSensitivity<kBias, kGain>(p, *x, tau, gained, *S, &K1);
+    const Vec6<double> k2 = DerivativeWithSensitivity<kBias, kGain>(
+        p, Vec6<double>(*x + half * k1), tau, gained, M(*S + half * K1), &K2);
+    const Vec6<double> k3 = DerivativeWithSensitivity<kBias, kGain>(
+        p, Vec6<double>(*x + half * k2), tau, gained, M(*S + half * K2), &K3);
+    const Vec6<double> k4 = DerivativeWithSensitivity<kBias, kGain>(
+        p, Vec6<double>(*x + h * k3), tau, gained, M(*S + h * K3), &K4);
     *x = *x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     *S = *S + (h / 6.0) * (K1 + 2.0 * K2 + 2.0 * K3 + K4);
   }

@@ -2,5 +2,5 @@
 usvtune_library(usvtune_identification_solver EXPORT identification_solver
   SOURCES hull_identifier.cc
   HEADERS hull_identifier.h
-  PRIVATE_HEADERS shooting_cost.h
+  PRIVATE_HEADERS input_gain_manifold.h shooting_cost.h
   LINKS usvtune_identification usvtune_text Ceres::ceres)

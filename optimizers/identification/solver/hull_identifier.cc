@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "core/text/number_text.h"
+#include "optimizers/identification/solver/input_gain_manifold.h"
 #include "optimizers/identification/solver/shooting_cost.h"
 
 namespace usvtune {
@@ -168,6 +169,11 @@ class ShootingProblem {
   ceres::Problem& problem() { return problem_; }
   double* theta_block() { return q_.data(); }
   double* bias() { return bias_.data(); }
+  double* log_gain() { return log_gain_.data(); }
+  // g = exp(log g) per DOF; 1 without a gain block.
+  Eigen::Vector3d gain_vector() const {
+    return Eigen::Vector3d(log_gain_[0], log_gain_[1], log_gain_[2]).array().exp();
+  }
   ShootingWeights& weights() { return weights_; }
   const std::vector<SegmentRef>& segments() const { return segments_; }
   long free_parameters() const { return free_parameters_; }
@@ -210,8 +216,9 @@ class ShootingProblem {
       const IdentificationLog& log = logs_[s.log];
       Vec6d x0;
       for (int i = 0; i < 6; ++i) x0[i] = s.state[i];
-      const std::vector<Vec6d> x = SimulateSamples(log, s.first, s.last, p, bias_vector(), x0,
-                                                   o_.substeps, plans_[s.log].max_speed);
+      const std::vector<Vec6d> x =
+          SimulateSamples(log, s.first, s.last, p, bias_vector(), x0, o_.substeps,
+                          plans_[s.log].max_speed, gain_vector());
       const std::size_t m = s.last - s.first + (s.has_next ? 0 : 1);
       for (std::size_t k = 0; k < m; ++k)
         for (int c = 0; c < kIdentChannels; ++c)
@@ -222,6 +229,37 @@ class ShootingProblem {
             if (abs) (*abs)[c].push_back(std::abs(e));
           }
     }
+  }
+
+  // Per used channel, the RMS RK4 error of the segments' free runs at the
+  // current θ (equations.md §13.5): the run at the fit's step against one
+  // at half of it, × 16/15 (RK4's global error falls 16-fold per halving,
+  // so that difference is 15/16 of the full step's error). NaN if unused.
+  std::array<double, kIdentChannels> DiscretizationStd() const {
+    std::array<double, kIdentChannels> ss{}, cnt{}, out{};
+    const HullParams p = theta();
+    for (const SegmentRef& s : segments_) {
+      const IdentificationLog& log = logs_[s.log];
+      const Eigen::Vector3d& speed = plans_[s.log].max_speed;
+      const Vec6d x0 = Eigen::Map<const Vec6d>(s.state);
+      double dt_max = 0.0;
+      for (std::size_t k = s.first; k < s.last; ++k)
+        dt_max = std::max(dt_max, log.t[k + 1] - log.t[k]);
+      const int n = StableSubsteps(p, speed, dt_max, o_.substeps);
+      const std::vector<Vec6d> full =
+          SimulateSamples(log, s.first, s.last, p, bias_vector(), x0, n, speed, gain_vector());
+      const std::vector<Vec6d> half =
+          SimulateSamples(log, s.first, s.last, p, bias_vector(), x0, 2 * n, speed, gain_vector());
+      for (std::size_t k = 0; k < full.size(); ++k)
+        for (int c = 0; c < kIdentChannels; ++c)
+          if (plans_[s.log].used[c]) {
+            const double e = (16.0 / 15.0) * (full[k][c] - half[k][c]);
+            ss[c] += e * e;
+            cnt[c] += 1;
+          }
+    }
+    for (int c = 0; c < kIdentChannels; ++c) out[c] = cnt[c] > 0 ? std::sqrt(ss[c] / cnt[c]) : kNaN;
+    return out;
   }
 
   // σ per channel → measurement and continuity weights (equations.md §13: continuity
@@ -267,9 +305,11 @@ class ShootingProblem {
     seg.weights = &weights_;
     std::vector<double*> blocks = {q_.data()};
     if (o_.estimate_bias) blocks.push_back(bias_.data());
+    const bool gain = o_.input_gain.identified();
+    if (gain) blocks.push_back(log_gain_.data());
     blocks.push_back(s.state);
     if (s.has_next) blocks.push_back((&s + 1)->state);
-    problem_.AddResidualBlock(MakeShootingCost(seg, o_.estimate_bias), nullptr, blocks);
+    problem_.AddResidualBlock(MakeShootingCost(seg, o_.estimate_bias, gain), nullptr, blocks);
   }
 
   // Fixed parameters and held states: a subset manifold (or a constant
@@ -280,6 +320,12 @@ class ShootingProblem {
     const int held = Hold(fixed);
     SetBounds();
     free_parameters_ = P - held + (o_.estimate_bias ? 3 : 0);
+    // log g on the span of the gain directions (input_gain.h); all three
+    // free need no manifold.
+    const auto& dirs = o_.input_gain.directions;
+    if (dirs.cols() > 0 && dirs.cols() < 3)
+      problem_.SetManifold(log_gain_.data(), new InputGainManifold(dirs));
+    free_parameters_ += dirs.cols();
     for (const SegmentRef& s : segments_) {
       std::vector<int> held;
       for (int i = 0; i < 6; ++i)
@@ -336,6 +382,7 @@ class ShootingProblem {
   const HullIdentifierOptions& o_;
   std::array<double, P> q_{};
   std::array<double, 3> bias_{};
+  std::array<double, 3> log_gain_{};  // log g: 0 is g = 1, the mapped input as logged
   std::vector<double> states_;
   std::vector<SegmentRef> segments_;
   ShootingWeights weights_;
@@ -391,6 +438,15 @@ ParameterColumns FreeParameterColumns(ShootingProblem& sp, const HullIdentifierO
     for (int i = 0; i < 3; ++i) {
       cols.names.emplace_back(bias_names[i]);
       cols.scale.push_back(force_scale[i]);
+    }
+  }
+  // The gain's tangent columns (Ceres' Jacobian is in the manifold's
+  // tangent space): changes of log g, relative like those of log m.
+  if (o.input_gain.identified()) {
+    cols.blocks.push_back(sp.log_gain());
+    for (const std::string& n : o.input_gain.names) {
+      cols.names.push_back(n);
+      cols.scale.push_back(1.0);
     }
   }
   return cols;
@@ -667,6 +723,27 @@ void ReestimateNoiseStd(const ShootingProblem& sp, const HullIdentifierOptions& 
     }
 }
 
+// Whether the residuals are at the RK4 discretization error δ of the
+// fitted free runs (equations.md §13.5): the mean of (δ_c / σ̂_c)² over the
+// estimated channels is at least 1 / kExactFitDiscretization². On a log
+// without noise the cost at the truth is about Σ_c n_c (δ_c/σ̂_c)², and the
+// fit's, by σ̂'s definition (13.5), Σ_c n_c (1 − p/N) below it, so the mean
+// is about 1 or more (the fit trades the channels against one another, so
+// one channel alone may sit well above its δ); with noise it is (δ/σ)².
+bool AtDiscretizationLevel(const std::array<bool, kIdentChannels>& estimated,
+                           const std::array<double, kIdentChannels>& sigma,
+                           const std::array<double, kIdentChannels>& discretization) {
+  double sum = 0.0;
+  int n = 0;
+  for (int c = 0; c < kIdentChannels; ++c)
+    if (estimated[c]) {
+      const double ratio = discretization[c] / sigma[c];
+      sum += std::isfinite(ratio) ? ratio * ratio : 0.0;
+      ++n;
+    }
+  return n > 0 && sum / n >= 1.0 / (kExactFitDiscretization * kExactFitDiscretization);
+}
+
 // Whether every estimated σ is at its floor: the model reproduces the log
 // to rounding (equations.md §13.5).
 bool AtNoiseFloor(const ShootingProblem& sp, const std::array<bool, kIdentChannels>& estimated,
@@ -732,6 +809,7 @@ void TakeFit(const ceres::Solver::Summary& cs, const ShootingProblem& sp,
     res->at_bound[i] = sp.AtBound(i);
   }
   res->bias = sp.bias_vector();
+  res->gain = sp.gain_vector();
   for (int c = 0; c < kIdentChannels; ++c) res->noise_std[c] = res->used[c] ? sigma[c] : kNaN;
 }
 
@@ -761,6 +839,7 @@ struct ParameterCovariance {
   Eigen::Matrix<double, P, P, Eigen::RowMajor> q =
       Eigen::Matrix<double, P, P, Eigen::RowMajor>::Zero();
   Eigen::Matrix3d bias = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d log_gain = Eigen::Matrix3d::Zero();
 };
 
 // 5. Covariance of the θ block (and b) with the final weights, the
@@ -777,6 +856,7 @@ ParameterCovariance ComputeCovariance(ShootingProblem* sp, const HullIdentifierO
   std::vector<std::pair<const double*, const double*>> blocks = {
       {sp->theta_block(), sp->theta_block()}};
   if (o.estimate_bias) blocks.push_back({sp->bias(), sp->bias()});
+  if (o.input_gain.identified()) blocks.push_back({sp->log_gain(), sp->log_gain()});
   ParameterCovariance out;
   bool& ok = res->summary.covariance_ok;
   ok = Solved(res->summary) && HasFreeParameters(*res, o) && cov.Compute(blocks, &sp->problem());
@@ -785,6 +865,12 @@ ParameterCovariance ComputeCovariance(ShootingProblem* sp, const HullIdentifierO
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> b;
     cov.GetCovarianceBlock(sp->bias(), sp->bias(), b.data());
     out.bias = b;
+  }
+  if (ok && o.input_gain.identified()) {
+    // In the ambient log g (A Σ_φ Aᵀ): what EstimateGainParameters needs.
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> g;
+    cov.GetCovarianceBlock(sp->log_gain(), sp->log_gain(), g.data());
+    out.log_gain = g;
   }
   return out;
 }
@@ -862,6 +948,8 @@ void MarkUndetermined(ShootingProblem* sp, const std::vector<IdentificationLog>&
   }
   for (const char* b : {"bias_x", "bias_y", "bias_n"})
     if (Contains(found, b)) res->undetermined.emplace_back(b);
+  for (const std::string& g : o.input_gain.names)
+    if (Contains(found, g)) res->undetermined.push_back(g);
   const char* pronoun = res->undetermined.size() == 1 ? "it" : "them";
   res->failure = HullFitFailure::kUndetermined;
   res->failure_message =
@@ -885,7 +973,7 @@ void DiagnoseFailure(ShootingProblem* sp, const std::vector<IdentificationLog>& 
     if (!((i < kLogParams ? res->theta[i] > 0 : res->theta[i] >= res->lower_bound[i]) &&
           std::isfinite(res->theta[i])))
       ran_off.emplace_back(HullParams::kNames[i]);
-  if (!Solved(sum) || !res->bias.allFinite()) {
+  if (!Solved(sum) || !res->bias.allFinite() || !res->gain.allFinite()) {
     res->failure = HullFitFailure::kSolver;
     res->failure_message =
         sum.status == HullIdentificationSummary::Status::kFailure
@@ -926,6 +1014,16 @@ void CorrelationsAndWarnings(const ParameterCovariance& cov, const HullIdentifie
       res->flag[i] = "poorly excited";
       res->warnings.push_back(std::string(HullParams::kNames[i]) + ": relative std " + Num(rel) +
                               " > " + Num(o.warn_relative_std) + " (poorly excited)");
+    }
+  }
+  for (GainEstimate& g : res->gain_estimates) {
+    const double rel = g.std_dev / g.value;
+    if (rel > o.warn_relative_std) {
+      g.flag = "poorly excited";
+      res->warnings.push_back(g.name + ": relative std " + Num(rel) + " > " +
+                              Num(o.warn_relative_std) +
+                              " (poorly excited: with the coefficients it scales free, the data "
+                              "see it only through the Coriolis and Munk couplings)");
     }
   }
   for (int i = 0; i < P; ++i)
@@ -1012,17 +1110,17 @@ void ComputeNrmse(const std::vector<IdentificationLog>& logs, const std::vector<
     const SegmentRef& last = sp.segments()[s + plan.starts.size() - 1];
     s += plan.starts.size();
     Vec6d x0 = Eigen::Map<const Vec6d>(first.state);
-    const std::vector<Vec6d> x_est =
-        SimulateSamples(logs[l], 0, plan.est_end, theta, res->bias, x0, o.substeps, plan.max_speed);
+    const std::vector<Vec6d> x_est = SimulateSamples(logs[l], 0, plan.est_end, theta, res->bias, x0,
+                                                     o.substeps, plan.max_speed, res->gain);
     Accumulate(logs[l], plan, 0, x_est, 0, &est, &res->samples_estimation);
     if (plan.est_end + 1 < logs[l].size()) {
       const Vec6d xl = Eigen::Map<const Vec6d>(last.state);
       const Vec6d xe = SimulateSamples(logs[l], last.first, plan.est_end, theta, res->bias, xl,
-                                       o.substeps, plan.max_speed)
+                                       o.substeps, plan.max_speed, res->gain)
                            .back();
       const std::vector<Vec6d> x_val =
           SimulateSamples(logs[l], plan.est_end, logs[l].size() - 1, theta, res->bias, xe,
-                          o.substeps, plan.max_speed);
+                          o.substeps, plan.max_speed, res->gain);
       Accumulate(logs[l], plan, plan.est_end, x_val, 1, &val, &res->samples_validation);
     }
   }
@@ -1057,6 +1155,7 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   ShootingProblem sp(logs, plans, smoothed, start, o);
   if (o.estimate_bias) sp.set_bias(ee.bias);
   res.has_bias = o.estimate_bias;
+  res.has_gain = o.input_gain.identified();
 
   // 3.–4. Fit, with σ re-estimation, from a start whose cost is finite.
   std::array<double, kIdentChannels> sigma = FirstNoiseStd(logs, plans, o, &res);
@@ -1068,16 +1167,30 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
     if (o.fixed[i]) res.initial[i] = *o.fixed[i];
   const ceres::Solver::Summary cs = Fit(&sp, o, &sigma, &res);
   TakeFit(cs, sp, o, sigma, &res);
-  res.exact_fit = AtNoiseFloor(sp, res.noise_estimated, sigma);
-  if (res.exact_fit)
+  res.discretization_std = sp.DiscretizationStd();
+  if (AtNoiseFloor(sp, res.noise_estimated, sigma)) {
+    res.exact_fit = true;
     res.warnings.push_back(
-        "the fit is exact to the data: every estimated noise std is at its floor (1e-9 of the "
-        "channel's RMS); std and intervals are those of noise at that floor, i.e. the data "
-        "determine the parameters to about that precision");
+        "exact fit: every estimated noise std is at its floor (1e-9 of the channel's RMS); std "
+        "and intervals are those of noise at that floor, i.e. the data determine the parameters "
+        "to about that precision");
+  } else if (AtDiscretizationLevel(res.noise_estimated, sigma, res.discretization_std)) {
+    res.exact_fit = true;
+    res.warnings.push_back(
+        "exact fit: the estimated noise std are at the RK4 discretization error of the fit's "
+        "integration (within " +
+        Num(kExactFitDiscretization) +
+        "x in RMS ratio); the log has no measurable noise, so std and intervals reflect the "
+        "model/integration "
+        "error, not noise, and an estimate several std from a reference is no misfit");
+  }
 
   // 5. Covariance, then what it says about the fit.
   const ParameterCovariance cov = ComputeCovariance(&sp, o, &res);
   SetIntervals(cov, &res);
+  res.log_gain_covariance = cov.log_gain;
+  res.gain_estimates = EstimateGainParameters(o.input_gain, res.gain.array().log(), cov.log_gain,
+                                              res.summary.covariance_ok);
   DiagnoseFailure(&sp, logs, o, &res);
   CorrelationsAndWarnings(cov, o, &res);
   AbsentInputWarnings(logs, &res);

@@ -12,8 +12,9 @@
 
 namespace usvtune {
 
-// Parameter blocks q (9), [b (3)], s_j (6), [s_j+1 (6)], as ShootingResidual.
-template <bool kBias, bool kNext>
+// Parameter blocks q (9), [b (3)], [log g (3)], s_j (6), [s_j+1 (6)], as
+// ShootingResidual.
+template <bool kBias, bool kNext, bool kGain = false>
 class ShootingCost final : public ceres::CostFunction {
  public:
   explicit ShootingCost(const ShootingSegment& seg) : residual_(seg) {
@@ -21,6 +22,7 @@ class ShootingCost final : public ceres::CostFunction {
     std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
     sizes->push_back(HullParams::kSize);
     if (kBias) sizes->push_back(3);
+    if (kGain) sizes->push_back(3);
     sizes->push_back(6);
     if (kNext) sizes->push_back(6);
   }
@@ -31,11 +33,18 @@ class ShootingCost final : public ceres::CostFunction {
   }
 
  private:
-  ShootingResidual<kBias, kNext> residual_;
+  ShootingResidual<kBias, kNext, kGain> residual_;
 };
 
-// The cost function of `seg`, with or without a bias block.
-inline ceres::CostFunction* MakeShootingCost(const ShootingSegment& seg, bool bias) {
+// The cost function of `seg`, with or without a bias block and a gain block.
+inline ceres::CostFunction* MakeShootingCost(const ShootingSegment& seg, bool bias,
+                                             bool gain = false) {
+  if (gain) {
+    if (bias && seg.has_next) return new ShootingCost<true, true, true>(seg);
+    if (bias) return new ShootingCost<true, false, true>(seg);
+    if (seg.has_next) return new ShootingCost<false, true, true>(seg);
+    return new ShootingCost<false, false, true>(seg);
+  }
   if (bias && seg.has_next) return new ShootingCost<true, true>(seg);
   if (bias) return new ShootingCost<true, false>(seg);
   if (seg.has_next) return new ShootingCost<false, true>(seg);
