@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
@@ -156,12 +157,16 @@ void BM_ForeignLog(benchmark::State& state) {
   // Labelled by the reported std, not by the exit status: a converged fit
   // whose worst excited parameter is more than 3 std off is not "ok"
   // (issue 16: the noisy fit lands within 3 reported std). An exact fit's
-  // std is that of noise at the floor, so its error/std says nothing.
+  // std reflect the RK4 discretization error between the log's integrator
+  // and the fit's (or rounding), not noise (equations.md §13.5), so its
+  // error/std says nothing: it is labelled by its relative error.
   std::string label;
+  char rel[32];
+  std::snprintf(rel, sizeof rel, "%.2g", worst_rel);
   if (r.failure != HullFitFailure::kNone)
     label = "FAILED: " + r.failure_message;
   else if (r.exact_fit)
-    label = "exact fit";
+    label = std::string("exact fit, max rel. error ") + rel;
   else if (!(worst_z <= 3.0))
     label = "OFF: " + std::to_string(worst_z) + " std";
   else

@@ -56,6 +56,9 @@ TEST(ForeignLogIdentification, CleanTenHertzLogWithoutQuadraticDamping) {
   EXPECT_EQ(r.summary.status, HullIdentificationSummary::Status::kConverged);
   for (int i = 0; i < 6; ++i)
     EXPECT_NEAR(r.theta[i] / truth[i], 1.0, 1e-3) << HullParams::kNames[i];
+  // Its residuals are that discretization error, not noise: an exact fit
+  // (equations.md §13.5), whose std do not measure the error to the truth.
+  EXPECT_TRUE(r.exact_fit);
   // Xuu, Yvv, Nrr: the optimum is at or within the discretization error of 0.
   // Relative to the linear term at the largest speeds (≤ 1 m/s, 0.3 m/s,
   // 0.2 rad/s), a quadratic term of 1e-3 · D / speed would be the 1e-3
@@ -106,6 +109,7 @@ TEST(ForeignLogIdentification, NoisyTenHertzLogLandsWithinThreeStd) {
     const IdentificationLog log = MakeForeignLog(truth, 10.0, 300.0, scale, 7);
     const HullIdentificationResult r = IdentifyHull({log}, Options());
     ExpectWithinThreeStd(r, truth, "noise x" + std::to_string(scale));
+    EXPECT_FALSE(r.exact_fit);  // noise 1e3 above the discretization error
     // The start is integrable: no time constant below the floor of
     // kMinTimeConstantSamples sample intervals.
     for (int i = 0; i < 3; ++i)

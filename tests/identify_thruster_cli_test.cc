@@ -3,8 +3,10 @@
 // tools/make_twin_thruster_log.py's own Fossen integration (not usvtune
 // simulate), identified end to end from thruster forces
 // (configs/identify_twin_thruster.json) and from shaft speeds through a
-// thrust curve (configs/identify_twin_thruster_rpm.json); a bad actuator
-// field exits 2 and writes nothing.
+// thrust curve (configs/identify_twin_thruster_rpm.json), and with the
+// thrust gain k identified against a fixed mass
+// (configs/identify_twin_thruster_gain.json); a bad actuator field, or a
+// thrust gain with nothing to fix its scale, exits 2 and writes nothing.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -54,6 +56,37 @@ TEST_F(CliIdentifyThrusters, ShippedTwinThrusterExampleEndToEnd) {
       named |= w.get<std::string>().rfind("tau_y is 0 in every log", 0) == 0;
     EXPECT_TRUE(named) << config << ": " << hull["warnings"].dump();
   }
+}
+
+TEST_F(CliIdentifyThrusters, ShippedThrustGainExampleRecoversK) {
+  // The script's curve is k1 = 2e-5; the config starts at 1.5e-5 with m11
+  // fixed at the truth, so the surge equation fixes the scale. Within 4
+  // reported std, as the coefficients above.
+  const Result r = RunLine("identify --log " + kLog + " --config " + kConfigs +
+                           "identify_twin_thruster_gain.json --out hull.json");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("thrust_curve.k1"), std::string::npos) << r.out;
+  const json hull = json::parse(Slurp(Work("hull.json")));
+  const json& k = hull["actuators"]["thrust_curve.k1"];
+  ASSERT_TRUE(k["std"].is_number()) << hull["actuators"].dump();
+  const double est = k["value"].get<double>(), sd = k["std"].get<double>();
+  EXPECT_GT(sd, 0);
+  EXPECT_LE(std::abs(est - 2e-5), 4 * sd) << est << " +- " << sd;
+  EXPECT_EQ(k["initial"].get<double>(), 1.5e-5);
+  EXPECT_LE(k["ci95"][0].get<double>(), est);
+  EXPECT_GE(k["ci95"][1].get<double>(), est);
+  EXPECT_EQ(hull["params"]["m11"].get<double>(), 25.8);
+}
+
+TEST_F(CliIdentifyThrusters, ThrustGainWithoutFixedScaleExitsTwo) {
+  WriteWork("gain.json", R"({"actuators": {"layout": "twin", "columns": ["n_l", "n_r"],
+      "lever_arm": 0.5, "thrust_curve": {"k1": {"identify": true, "initial": 1.5e-5}}}})");
+  const Result r = RunLine("identify --log " + kLog + " --config gain.json --out hull.json");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("gain.json: actuators.thrust_curve.k1.identify"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("fix m11 or m33"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Work("hull.json")));
 }
 
 TEST_F(CliIdentifyThrusters, BadActuatorFieldExitsTwoAndWritesNothing) {
