@@ -22,9 +22,12 @@
 //     "actuators": {                logged actuator columns instead of tau_*
 //       "layout": "twin" | "matrix",
 //       "columns": ["F_l", "F_r"],  twin: left, right
-//       "lever_arm": 0.5,           twin: b [m], τ_n = (b/2)(F_l − F_r)
+//       "lever_arm": 0.5,           twin: b [m], τ_n = (b/2)(F_l − F_r); or
+//                                   {"identify": true, "initial": 0.5} to fit b
 //       "matrix": [[…], […], […]],  matrix: B (3 rows × columns), τ = B f
-//       "thrust_curve": {"k1": 1e-4, "k2": 0}   optional: f = k1 n|n| + k2 n
+//       "thrust_curve": {"k1": 1e-4, "k2": 0}   optional: f = k1 n|n| + k2 n;
+//                                   a coefficient {"identify": true, "initial": …}
+//                                   fits the curve's gain (needs a fixed coefficient)
 //     }
 //   }
 #pragma once

@@ -828,10 +828,11 @@ std::array<bool, P> Held(const HullIdentificationResult& res) {
 }
 
 // Whether anything has a covariance: a free θ off its bounds, or an
-// estimated bias.
+// estimated bias or input gain.
 bool HasFreeParameters(const HullIdentificationResult& res, const HullIdentifierOptions& o) {
   const std::array<bool, P> held = Held(res);
-  return std::find(held.begin(), held.end(), false) != held.end() || o.estimate_bias;
+  return std::find(held.begin(), held.end(), false) != held.end() || o.estimate_bias ||
+         o.input_gain.identified();
 }
 
 // Of the θ block: log m for the masses, the coefficient itself for damping.
