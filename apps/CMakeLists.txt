@@ -7,6 +7,7 @@ add_executable(usvtune
   identify_command.cc
   bench_command.cc
   verify_command.cc
+  merge_command.cc
   analyze_command.cc
   controller_source.cc
   export_command.cc

@@ -1,16 +1,22 @@
 #include "apps/bench_command.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "analysis/observer_bench.h"
 #include "apps/cli_checks.h"
 #include "apps/exit_codes.h"
 #include "apps/plot_script.h"
+#include "apps/process_group.h"
 #include "apps/stop_signals.h"
 #include "io/atomic_file.h"
 #include "io/bench/bench_config_reader.h"
@@ -31,6 +37,54 @@ int Stopped(const std::string& out) {
   std::cerr << "usvtune bench: interrupted by " << StopSignals::signal_name() << "; --out " << out
             << " is left as it was\n";
   return StopSignals::exit_code();
+}
+
+// The other ranks' logs to rank 0, which writes them into `staging` (null:
+// it only takes part). In rounds, so that rank 0 holds one log per rank at
+// a time: in round k every rank r > 0 sends the k-th run of its block as
+// an 8-byte length and the bytes (length 0: the run keeps no log). A first
+// write error goes to *error and the rounds go on (every rank joins every
+// round).
+void RelayLogs(const BenchConfig& c, std::vector<std::string>& held, const fs::path* staging,
+               std::string* error) {
+  const int n = static_cast<int>(c.runs.size()), ranks = processes::Size();
+  if (ranks == 1) return;
+  int rounds = 0;
+  for (int r = 0; r < ranks; ++r) {
+    const auto [first, end] = ContiguousBlock(n, ranks, r);
+    rounds = std::max(rounds, end - first);
+  }
+  for (int k = 0; k < rounds; ++k) {
+    std::vector<char> mine;
+    if (!processes::IsRoot() && k < static_cast<int>(held.size())) {
+      const std::uint64_t length = held[k].size();
+      mine.resize(sizeof length);
+      std::memcpy(mine.data(), &length, sizeof length);
+      mine.insert(mine.end(), held[k].begin(), held[k].end());
+      std::string().swap(held[k]);  // sent: free it
+    }
+    const std::vector<char> all = processes::GatherBytes(mine);
+    if (!processes::IsRoot()) continue;
+    std::size_t at = 0;
+    for (int r = 1; r < ranks; ++r) {
+      const auto [first, end] = ContiguousBlock(n, ranks, r);
+      if (k >= end - first) continue;
+      std::uint64_t length = 0;
+      std::memcpy(&length, all.data() + at, sizeof length);
+      at += sizeof length;
+      if (length > 0 && staging != nullptr && error->empty()) {
+        try {
+          AtomicFile f(BenchRunLogPath(*staging, c, first + k).string(),
+                       AtomicFile::Durability::kNoSync);
+          f.stream().write(all.data() + at, static_cast<std::streamsize>(length));
+          f.Commit();
+        } catch (const OutputError& e) {
+          *error = e.what();
+        }
+      }
+      at += length;
+    }
+  }
 }
 
 }  // namespace
@@ -82,29 +136,29 @@ Subcommand AddBenchCommand(CLI::App& parent) {
 int RunBench(const BenchFlags& flags) {
   std::optional<TunedGains> tuned;
   std::optional<BenchConfig> config;
+  std::string error;
+  const fs::path dir = OutputDirectoryPath(flags.out);
   try {
     if (!flags.gains.empty()) tuned = LoadTunedGainsFile(flags.gains);
     config = LoadBenchConfigFile(flags.config, flags.sets, tuned ? &*tuned : nullptr);
+    std::vector<NamedPath> inputs = {{"the config file", flags.config}};
+    if (!flags.gains.empty()) inputs.push_back({"the --gains file", flags.gains});
+    inputs.insert(inputs.end(), config->inputs.begin(), config->inputs.end());
+    std::optional<std::string> why = FindInputInsideOutputDirectory({"--out", flags.out}, inputs);
+    if (!why) why = CheckReplaceableDirectory(flags.out, dir, "bench.json", "bench");
+    if (why) error = "usvtune bench: error: " + *why;
   } catch (const ConfigError& e) {
-    std::cerr << "usvtune bench: error: " << e.what() << "\n";
+    error = std::string("usvtune bench: error: ") + e.what();
+  }
+  // Under MPI, one rank's config error must not leave the others waiting.
+  if (!processes::AllOk(error.empty(), error, kExitUsage)) {
+    std::cerr << error << "\n";
     return kExitUsage;
   }
   const BenchConfig& c = *config;
-  const fs::path dir = OutputDirectoryPath(flags.out);
-  {
-    std::vector<NamedPath> inputs = {{"the config file", flags.config}};
-    if (!flags.gains.empty()) inputs.push_back({"the --gains file", flags.gains});
-    inputs.insert(inputs.end(), c.inputs.begin(), c.inputs.end());
-    std::optional<std::string> why = FindInputInsideOutputDirectory({"--out", flags.out}, inputs);
-    if (!why) why = CheckReplaceableDirectory(flags.out, dir, "bench.json", "bench");
-    if (why) {
-      std::cerr << "usvtune bench: error: " << *why << "\n";
-      return kExitUsage;
-    }
-  }
 
-  // The run is built in a staging directory and swapped in at the end, so
-  // a stop (a signal, a write error) leaves DIR as it was.
+  // The run is built in a staging directory (rank 0's) and swapped in at
+  // the end, so a stop (a signal, a write error) leaves DIR as it was.
   const StopSignals signals(StopSignals::Mode::kGraceful);
   BenchOptions options;
   options.threads = flags.threads >= 0 ? flags.threads : c.threads;
@@ -113,25 +167,71 @@ int RunBench(const BenchFlags& flags) {
   timing.threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
 
+  const bool root = processes::IsRoot();
   std::optional<StagedDirectory> staging;
-  std::vector<BenchResult> results;
-  try {
-    staging.emplace(dir);
-    PrepareBenchDirectory(staging->path(), c);
-    // Each log is written by the worker that ran it, while the other
-    // worker simulates.
-    // The callback gets the index in its batch; `first` is where the batch starts in c.runs.
-    const BenchLogFactory write_log_from = [&](std::size_t first) -> BenchLogCallback {
-      return [&, first](std::size_t k, std::span<const StepSample> samples) {
-        if (StopSignals::stop_requested()) return;
-        AtomicFile f(BenchRunLogPath(staging->path(), c, first + k).string(),
-                     AtomicFile::Durability::kNoSync);
-        WriteBenchLogCsv(samples, f.stream());
-        f.Commit();
-      };
+  if (root) {
+    try {
+      staging.emplace(dir);
+      PrepareBenchDirectory(staging->path(), c);
+    } catch (const OutputError& e) {
+      staging.reset();  // before AllOk, which may end the job
+      error = std::string("usvtune bench: error: ") + e.what();
+    }
+  }
+  if (!processes::AllOk(error.empty(), error, kExitFailure)) {
+    std::cerr << error << "\n";
+    return kExitFailure;
+  }
+
+  // Under MPI each rank runs its contiguous block of c.runs (docs/scale_out.md).
+  // Rank 0 writes its logs as they come, from the worker that ran them;
+  // the other ranks keep theirs as bytes for RelayLogs.
+  const auto [first, end] = processes::RunBlock(static_cast<int>(c.runs.size()));
+  std::vector<std::string> held(root ? 0 : end - first);
+  const BenchLogFactory write_log_from = [&](std::size_t batch) -> BenchLogCallback {
+    // The callback gets the index in its batch; `batch` is where it starts in c.runs.
+    return [&, batch](std::size_t k, std::span<const StepSample> samples) {
+      if (StopSignals::stop_requested()) return;
+      if (!root) {
+        std::ostringstream bytes;
+        WriteBenchLogCsv(samples, bytes);
+        held[batch + k - first] = std::move(bytes).str();
+        return;
+      }
+      AtomicFile f(BenchRunLogPath(staging->path(), c, batch + k).string(),
+                   AtomicFile::Durability::kNoSync);
+      WriteBenchLogCsv(samples, f.stream());
+      f.Commit();
     };
-    results = RunBenchConfig(c, options, write_log_from, &timing);
-    if (StopSignals::stop_requested()) return Stopped(flags.out);
+  };
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<BenchResult> mine;
+  // A write error on rank 0 is reported after the exchanges below, which
+  // every rank joins (a rank leaving early would leave the others waiting).
+  std::string write_error;
+  try {
+    mine = RunBenchConfig(c, options, write_log_from, &timing,
+                          {static_cast<std::size_t>(first), static_cast<std::size_t>(end)});
+  } catch (const OutputError& e) {
+    write_error = e.what();
+  }
+  if (const int signal = processes::AgreeSignal(); signal != 0) {
+    if (root)
+      std::cerr << "usvtune bench: interrupted by " << StopSignals::name_of(signal) << "; --out "
+                << flags.out << " is left as it was\n";
+    return 128 + signal;
+  }
+  const std::vector<BenchResult> results = processes::GatherRuns<BenchResult>(mine);
+  RelayLogs(c, held, root && write_error.empty() ? &staging->path() : nullptr, &write_error);
+  // The slowest rank's matrix; everything until rank 0 has every log.
+  const std::vector<BenchTiming> timings = processes::GatherRuns<BenchTiming>({&timing, 1});
+  if (!root) return kExitOk;
+  for (const BenchTiming& t : timings) timing.matrix_s = std::max(timing.matrix_s, t.matrix_s);
+  timing.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (StopSignals::stop_requested()) return Stopped(flags.out);
+  try {
+    if (!write_error.empty()) throw OutputError(write_error);
     WriteBenchOutputs(staging->path(), c, results, timing);
   } catch (const OutputError& e) {
     if (StopSignals::stop_requested()) return Stopped(flags.out);

@@ -11,6 +11,7 @@
 #include "apps/exit_codes.h"
 #include "apps/export_command.h"
 #include "apps/identify_command.h"
+#include "apps/merge_command.h"
 #include "apps/process_group.h"
 #include "apps/replay_command.h"
 #include "apps/simulate_command.h"
@@ -39,10 +40,10 @@ int main(int argc, char** argv) {
       "undetermined (nothing written), 128 + N stopped by signal N (130 SIGINT, "
       "143 SIGTERM; no temporary left).");
 
-  std::vector<Subcommand> commands = {AddSimulateCommand(app), AddTuneCommand(app),
-                                      AddIdentifyCommand(app), AddBenchCommand(app),
-                                      AddVerifyCommand(app),   AddAnalyzeCommand(app),
-                                      AddExportCommand(app),   AddReplayCommand(app)};
+  std::vector<Subcommand> commands = {
+      AddSimulateCommand(app), AddTuneCommand(app),   AddIdentifyCommand(app),
+      AddBenchCommand(app),    AddVerifyCommand(app), AddAnalyzeCommand(app),
+      AddExportCommand(app),   AddReplayCommand(app), AddMergeCommand(app)};
 
   try {
     app.parse(argc, argv);
@@ -52,11 +53,12 @@ int main(int argc, char** argv) {
   }
   for (const Subcommand& c : commands) {
     if (!c.app->parsed()) continue;
-    // Under MPI, tune and verify share their work among the ranks; every
-    // other command (bench included, for now) runs on rank 0 alone, as
-    // without mpirun, so that no two ranks write the same outputs.
+    // Under MPI, tune, verify and bench share their work among the ranks;
+    // every other command runs on rank 0 alone, as without mpirun, so that
+    // no two ranks write the same outputs.
     const std::string& name = c.app->get_name();
-    if (!processes::IsRoot() && name != "tune" && name != "verify") return kExitOk;
+    if (!processes::IsRoot() && name != "tune" && name != "verify" && name != "bench")
+      return kExitOk;
     try {
       return c.run();
     } catch (const std::exception& e) {

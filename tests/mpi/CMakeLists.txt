@@ -8,7 +8,8 @@ gtest_discover_tests(cost_breakdown_codec_test DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 60 LABELS mpi)
 
 if(TARGET usvtune)
-  foreach(script tune_ranks tune_edge_sets tune_rank_fails tune_sigint tune_max_time verify_ranks)
+  foreach(script tune_ranks tune_edge_sets tune_rank_fails tune_sigint tune_max_time verify_ranks
+         bench_ranks verify_shard_ranks)
     add_test(NAME mpi_${script}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:usvtune>
                      ${PROJECT_SOURCE_DIR})
