@@ -44,11 +44,12 @@ int Stopped(const std::string& out) {
 // a time: in round k every rank r > 0 sends the k-th run of its block as
 // an 8-byte length and the bytes (length 0: the run keeps no log). A first
 // write error goes to *error and the rounds go on (every rank joins every
-// round).
-void RelayLogs(const BenchConfig& c, std::vector<std::string>& held, const fs::path* staging,
-               std::string* error) {
+// round). Returns the bytes rank 0 received (0 elsewhere).
+std::uint64_t RelayLogs(const BenchConfig& c, std::vector<std::string>& held,
+                        const fs::path* staging, std::string* error) {
   const int n = static_cast<int>(c.runs.size()), ranks = processes::Size();
-  if (ranks == 1) return;
+  std::uint64_t received = 0;
+  if (ranks == 1) return received;
   int rounds = 0;
   for (int r = 0; r < ranks; ++r) {
     const auto [first, end] = ContiguousBlock(n, ranks, r);
@@ -64,6 +65,7 @@ void RelayLogs(const BenchConfig& c, std::vector<std::string>& held, const fs::p
       std::string().swap(held[k]);  // sent: free it
     }
     const std::vector<char> all = processes::GatherBytes(mine);
+    received += all.size();
     if (!processes::IsRoot()) continue;
     std::size_t at = 0;
     for (int r = 1; r < ranks; ++r) {
@@ -85,6 +87,7 @@ void RelayLogs(const BenchConfig& c, std::vector<std::string>& held, const fs::p
       at += length;
     }
   }
+  return received;
 }
 
 }  // namespace
@@ -222,13 +225,23 @@ int RunBench(const BenchFlags& flags) {
     return 128 + signal;
   }
   const std::vector<BenchResult> results = processes::GatherRuns<BenchResult>(mine);
-  RelayLogs(c, held, root && write_error.empty() ? &staging->path() : nullptr, &write_error);
+  const auto relay_start = std::chrono::steady_clock::now();
+  const std::uint64_t relayed =
+      RelayLogs(c, held, root && write_error.empty() ? &staging->path() : nullptr, &write_error);
+  const double relay_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - relay_start).count();
   // The slowest rank's matrix; everything until rank 0 has every log.
   const std::vector<BenchTiming> timings = processes::GatherRuns<BenchTiming>({&timing, 1});
   if (!root) return kExitOk;
   for (const BenchTiming& t : timings) timing.matrix_s = std::max(timing.matrix_s, t.matrix_s);
   timing.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  // What the job cost in traffic, as tune's "mpi:" line (rank 0). The
+  // results' gather before the relay waited for the slowest rank, so the
+  // time is the transport and rank 0's writing of the logs.
+  if (processes::Size() > 1 && !flags.quiet)
+    std::cerr << "usvtune bench: mpi: " << processes::Size() << " ranks, " << relayed
+              << " bytes of logs to rank 0 in " << relay_s << " s\n";
   if (StopSignals::stop_requested()) return Stopped(flags.out);
   try {
     if (!write_error.empty()) throw OutputError(write_error);
