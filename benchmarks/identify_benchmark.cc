@@ -126,7 +126,7 @@ BENCHMARK(BM_IntervalCoverage)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond
 
 // Issue 16: logs from an independent RK4 of the Fossen model
 // (testing/foreign_log_maker.h), τ_y = 0, no quadratic damping, 120 s.
-// Args: sample rate [Hz]; noise in percent of the issue's sensor noise;
+// Args: sample rate [Hz]; noise in percent of the issue's sensor noise (0, 25, 100);
 // start 0 = equation error, 1 = poor (masses ×0.25, linear damping ×4,
 // quadratic damping 1: every time constant 16 times too short). Counters:
 // the worst relative error of the masses and linear damping, and the worst
@@ -174,7 +174,7 @@ void BM_ForeignLog(benchmark::State& state) {
   state.counters["at_bound"] = at_bound;
 }
 BENCHMARK(BM_ForeignLog)
-    ->ArgsProduct({{5, 10, 20, 100}, {0, 100}, {0, 1}, {120}})
+    ->ArgsProduct({{5, 10, 20, 100}, {0, 25, 100}, {0, 1}, {120}})
     ->Args({10, 100, 0, 900})
     ->Args({10, 100, 1, 900})
     ->Iterations(1)

@@ -95,15 +95,28 @@ inline double FastestRate(const HullParams& p, const Eigen::Vector3d& max_speed)
 // h·λ ≤ 1 for the fastest rate λ of θ (RK4 is stable on the real axis up to
 // h·λ ≈ 2.785; at 1 its one-step error on e^{-λh} is below 1 %), so that a
 // trial θ with a short time constant is integrated instead of blowing up.
-// Capped at kMaxStableSubsteps: beyond it the trial is rejected by the divergence
-// test. With the logged hull's time constants far above dt this is
-// `min_substeps`, so a fit at the truth integrates exactly like the log.
-inline constexpr int kMaxStableSubsteps = 256;
+// Capped at kMaxStableSubsteps. With the logged hull's time constants far
+// above dt this is `min_substeps`, so a fit at the truth integrates exactly
+// like the log.
+//
+// The cap is also where a fit stops integrating: a trial θ with a time
+// constant below dt / kMaxStableSubsteps describes nothing the samples can
+// resolve, and the shooting residual rejects it (ResolvableRate) instead of
+// integrating it at the cap. (At 256 such trials were integrated, one in the
+// first iterations from a poor start took 256 RK4 steps per sample and the
+// iteration seconds: benchmarks/RESULTS.md, issue 16 speed.)
+inline constexpr int kMaxStableSubsteps = 32;
 inline int StableSubsteps(const HullParams& p, const Eigen::Vector3d& max_speed, double dt,
                           int min_substeps) {
   const double need = std::ceil(dt * FastestRate(p, max_speed));
   if (!(need < kMaxStableSubsteps)) return std::max(min_substeps, kMaxStableSubsteps);  // NaN too
   return std::max(min_substeps, static_cast<int>(need));
+}
+
+// Whether θ's fastest rate needs no more than kMaxStableSubsteps RK4 steps
+// per interval dt (false for a NaN rate too).
+inline bool ResolvableRate(const HullParams& p, const Eigen::Vector3d& max_speed, double dt) {
+  return dt * FastestRate(p, max_speed) <= kMaxStableSubsteps;
 }
 
 // The model integrated over one sample interval [t_k, t_k+1) with τ held.
@@ -238,6 +251,7 @@ class ShootingResidual {
     for (int i = 0; i < 6; ++i) S(i, L::kState + i) = 1.0;
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     if constexpr (kBias) b = Eigen::Map<const Eigen::Vector3d>(bias);
+    if (!ResolvableRate(p, seg_.max_speed, seg_.max_dt)) return false;
     const int n_sub = StableSubsteps(p, seg_.max_speed, seg_.max_dt, seg_.substeps);
     // Row `row` of the Jacobian: `g` times row `c` of S; −g e_c on s1.
     const auto write = [&](int row, int c, double g, bool continuity) {
@@ -293,6 +307,7 @@ class ShootingResidual {
       for (int i = 0; i < 3; ++i) b[i] = bias[i];
     HullParams pv;
     for (int i = 0; i < HullParams::kSize; ++i) pv[i] = ValueOf(p[i]);
+    if (!ResolvableRate(pv, seg_.max_speed, seg_.max_dt)) return false;
     const int n_sub = StableSubsteps(pv, seg_.max_speed, seg_.max_dt, seg_.substeps);
     int r = 0;
     for (std::size_t k = seg_.i0;; ++k) {

@@ -680,21 +680,237 @@ bool AtNoiseFloor(const ShootingProblem& sp, const std::array<bool, kIdentChanne
   return any;
 }
 
-// 3.–4. One fit with every σ given; else fit, estimate σ, refit. Returns
-// Ceres' summary of the last fit; `sigma` ends as the final weights' σ.
-ceres::Solver::Summary Fit(ShootingProblem* sp, const HullIdentifierOptions& o,
+// ---- Bounds as an active set (equations.md §13.3) ----
+//
+// Ceres projects every step onto the box. A damping coefficient whose
+// optimum is on its bound (a hull without quadratic damping: Xuu = 0) is
+// pushed against it by every step; the projection cuts that component, so
+// the quadratic model promises a decrease the projected step never gives,
+// the step ratio sits near 0.25 or below, the trust region shrinks and the
+// rest creeps (benchmarks/RESULTS.md: 60–135 iterations, and the clean
+// 10 Hz log at max_iterations). So a free parameter that stays on its
+// bound for kBoundStallIterations accepted steps is held there, the rest
+// solved without it (a Gauss–Newton problem again); then the KKT sign
+// decides: one whose cost gradient points into the box is released and
+// the fit resumed.
+constexpr int kBoundStallIterations = 3;
+constexpr int kMaxActiveSetRounds = 6;
+
+// Stops the solve when a watched damping parameter stalls at its lower
+// bound: for kBoundStallIterations accepted steps in a row it is on the
+// bound, or within 1e-3 of its starting distance and has at least halved
+// that distance (the geometric creep of a trust-region step towards a
+// bound it does not quite reach). It
+// reads the parameters of every iteration
+// (Solver::Options::update_state_every_iteration).
+class BoundStallCallback final : public ceres::IterationCallback {
+ public:
+  BoundStallCallback(ShootingProblem* sp, const std::array<bool, P>& held) : sp_(sp), held_(held) {
+    for (int i = 0; i < P; ++i) start_[i] = distance_[i] = Distance(i);
+  }
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    bool stop = false;
+    for (int i = kLogParams; i < P; ++i) {
+      if (held_[i]) continue;
+      const double d = Distance(i);
+      // Near the bound only: a coefficient falling fast from a poor start
+      // halves its distance too, far from the bound.
+      const bool creeping =
+          std::isfinite(d) && (d <= 0.0 || (d <= 0.5 * distance_[i] && d <= 1e-3 * start_[i]));
+      distance_[i] = d;
+      count_[i] = creeping ? count_[i] + 1 : 0;
+      stalled_[i] = count_[i] >= kBoundStallIterations;
+      stop = stop || stalled_[i];
+    }
+    return stop ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+  const std::array<bool, P>& stalled() const { return stalled_; }
+
+ private:
+  // q_i above its lower bound (inf without one).
+  double Distance(int i) {
+    const double* q = sp_->theta_block();
+    return q[i] - sp_->problem().GetParameterLowerBound(q, i);
+  }
+  ShootingProblem* sp_;
+  const std::array<bool, P>& held_;
+  std::array<double, P> start_{}, distance_{};  // at the solve's start, at the last step
+  std::array<int, P> count_{};
+  std::array<bool, P> stalled_{};
+};
+
+// The parameters of `active` (held on their bound) whose cost gradient
+// points into the box: moving them off the bound lowers the cost.
+std::array<bool, P> ReleasedFromBound(ShootingProblem* sp, const HullIdentifierOptions& o,
+                                      const std::array<bool, P>& active) {
+  std::array<bool, P> released{};
+  sp->Hold({});  // the full gradient of the θ block, in q
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = {sp->theta_block()};
+  eo.num_threads = o.threads;
+  std::vector<double> g;
+  double cost = 0.0;
+  const bool ok = sp->problem().Evaluate(eo, &cost, nullptr, &g, nullptr);
+  const double* q = sp->theta_block();
+  for (int i = 0; i < P && ok; ++i) {
+    if (!active[i]) continue;
+    const double lo = sp->problem().GetParameterLowerBound(q, i);
+    // On the lower bound, dC/dq < 0 says up is downhill; on the upper, > 0.
+    released[i] = std::abs(q[i] - lo) <= std::abs(sp->problem().GetParameterUpperBound(q, i) - q[i])
+                      ? g[i] < 0
+                      : g[i] > 0;
+  }
+  return released;
+}
+
+// One Ceres solve with the bounds as an active set (above). `active`
+// enters as the parameters held on their bound at the start and leaves as
+// those held at the end; the problem is left with only the fixed ones
+// held. The iterations of every round are added to `iterations`, at most
+// `so.max_num_iterations` over the rounds. Returns the last round's
+// summary.
+ceres::Solver::Summary SolveWithActiveBounds(ShootingProblem* sp, const HullIdentifierOptions& o,
+                                             ceres::Solver::Options so, std::array<bool, P>* active,
+                                             int* iterations, double* solver_time_s) {
+  std::array<bool, P> fixed{};
+  for (int i = 0; i < P; ++i) fixed[i] = o.fixed[i].has_value();
+  const int budget = so.max_num_iterations;
+  int used = 0;
+  ceres::Solver::Summary cs;
+  so.update_state_every_iteration = true;
+  for (int round = 0; round < kMaxActiveSetRounds; ++round) {
+    std::array<bool, P> held;
+    for (int i = 0; i < P; ++i) held[i] = fixed[i] || (*active)[i];
+    sp->Hold(held);
+    BoundStallCallback stall(sp, held);
+    so.callbacks = {&stall};
+    so.max_num_iterations = std::max(1, budget - used);
+    ceres::Solve(so, &sp->problem(), &cs);
+    used += static_cast<int>(cs.iterations.size()) - 1;
+    *solver_time_s += cs.total_time_in_seconds;
+    if (cs.termination_type == ceres::USER_SUCCESS) {
+      double* q = sp->theta_block();
+      for (int i = 0; i < P; ++i)
+        if (stall.stalled()[i]) {
+          (*active)[i] = true;
+          q[i] = sp->problem().GetParameterLowerBound(q, i);  // onto it, from its creep
+        }
+      if (used < budget && round + 1 < kMaxActiveSetRounds) continue;
+      // Out of iterations or rounds with parameters still stalling: what
+      // Ceres would have said at the limit.
+      cs.termination_type = ceres::NO_CONVERGENCE;
+      cs.message = "Maximum number of iterations reached while holding parameters at a bound.";
+      break;
+    }
+    if (cs.termination_type != ceres::CONVERGENCE) break;
+    const std::array<bool, P> released = ReleasedFromBound(sp, o, *active);
+    if (std::find(released.begin(), released.end(), true) == released.end()) break;
+    for (int i = 0; i < P; ++i) (*active)[i] = (*active)[i] && !released[i];
+    if (used >= budget) {
+      cs.termination_type = ceres::NO_CONVERGENCE;
+      break;
+    }
+  }
+  *iterations += used;
+  sp->Hold(fixed);
+  return cs;
+}
+
+// ---- The coarse first fit (equations.md §13.3) ----
+//
+// From a start far from the optimum (the benchmark's poor start: masses
+// ×¼, linear damping ×4, every time constant 16× too short) a free run
+// over a 5 s segment leaves the log within a fraction of it, and the fit
+// falls into a wrong basin: the sway of a τ_y = 0 log, driven only by
+// m11 u r, is damped away (m22, Yv, Yvv → ×6, ×9, 1e6) or the iterations
+// run out (benchmarks/RESULTS.md, 20 Hz and 100 Hz poor starts). On
+// segments of kCoarseSegmentFraction of the length, each free run stays
+// near the data it starts from, and the same starts converge; the fit on
+// the configured segments then starts at that optimum (a few iterations).
+constexpr double kCoarseSegmentFraction = 0.4;  // of segment_length_s (2 s of the default 5 s)
+// Without a σ to estimate there is one fit, and the coarse one runs only
+// when the start's cost per measurement residual is above this (an RMS
+// residual of ~14 σ; good starts measured 1–150, poor ones 700–6e7).
+constexpr double kFarStartCost = 100.0;
+constexpr double kCoarseTolerance = 1e-6;  // relative cost / step change that ends the coarse fit
+
+// The coarse fit from sp's θ, b and σ, its result written into sp: θ, b,
+// and each segment's initial state as the coarse free run predicts it
+// (components nothing observes keep theirs); with `estimate`, σ̂ from its
+// residuals into `sigma` and sp's weights. `active` receives the
+// parameters it held on a bound. False, with sp unchanged, when the
+// coarse solve failed.
+bool CoarseFit(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
+               const std::vector<LogPlan>& plans, const std::vector<SmoothedLog>& smoothed,
+               const HullIdentifierOptions& o, bool estimate,
+               std::array<double, kIdentChannels>* sigma, std::array<bool, P>* active,
+               HullIdentificationResult* res) {
+  HullIdentifierOptions oc = o;
+  oc.segment_length_s = kCoarseSegmentFraction * o.segment_length_s;
+  // It only has to find the basin: the final fit polishes.
+  oc.function_tolerance = std::max(o.function_tolerance, kCoarseTolerance);
+  oc.parameter_tolerance = std::max(o.parameter_tolerance, kCoarseTolerance);
+  std::vector<LogPlan> coarse_plans = PlanLogs(logs, oc);
+  for (std::size_t l = 0; l < logs.size(); ++l) coarse_plans[l].max_speed = plans[l].max_speed;
+  ShootingProblem coarse(logs, coarse_plans, smoothed, sp->theta(), oc);
+  coarse.set_bias(sp->bias_vector());
+  coarse.SetNoiseStd(*sigma, res->used);
+  const ceres::Solver::Summary cs =
+      SolveWithActiveBounds(&coarse, oc, SolverOptions(oc), active, &res->summary.iterations,
+                            &res->summary.solver_time_s);
+  ++res->summary.fits;
+  if (cs.termination_type == ceres::FAILURE || !std::isfinite(cs.final_cost)) return false;
+  const HullParams theta = coarse.theta();
+  const Eigen::Vector3d bias = coarse.bias_vector();
+  // Each configured segment's start, from the coarse segment holding it.
+  const std::vector<SegmentRef>& cseg = coarse.segments();
+  for (const SegmentRef& s : sp->segments()) {
+    std::size_t j = 0;
+    while (!(cseg[j].log == s.log && cseg[j].first <= s.first &&
+             (s.first < cseg[j].last || !cseg[j].has_next)))
+      ++j;
+    const Vec6d x0 = Eigen::Map<const Vec6d>(cseg[j].state);
+    const Vec6d x = SimulateSamples(logs[s.log], cseg[j].first, s.first, theta, bias, x0,
+                                    o.substeps, plans[s.log].max_speed)
+                        .back();
+    if (!x.allFinite()) continue;
+    for (int i = 0; i < 6; ++i)
+      if (!plans[s.log].held[i]) s.state[i] = x[i];
+  }
+  sp->set_theta(theta);
+  sp->set_bias(bias);
+  if (estimate) {
+    ReestimateNoiseStd(coarse, oc, res->noise_estimated, sigma);
+    sp->SetNoiseStd(*sigma, res->used);
+  }
+  return true;
+}
+
+// 3.–4. The coarse fit (above), then the fit on the configured segments;
+// with σ to estimate, σ̂ after each (so two fits, as before the coarse
+// one existed), and without, the coarse fit only from a far start.
+// Returns Ceres' summary of the last fit; `sigma` ends as the final
+// weights' σ.
+ceres::Solver::Summary Fit(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
+                           const std::vector<LogPlan>& plans,
+                           const std::vector<SmoothedLog>& smoothed, const HullIdentifierOptions& o,
                            std::array<double, kIdentChannels>* sigma,
                            HullIdentificationResult* res) {
   const bool estimate = std::find(res->noise_estimated.begin(), res->noise_estimated.end(), true) !=
                         res->noise_estimated.end();
-  const ceres::Solver::Options so = SolverOptions(o);
   HullIdentificationSummary& sum = res->summary;
+  std::array<bool, P> active{};  // held on a bound, carried into the next fit
+  const bool coarse =
+      estimate || !(CurrentCost(sp, o) <= kFarStartCost * double(sp->measurements()));
+  bool coarse_ok = false;
+  if (coarse) coarse_ok = CoarseFit(sp, logs, plans, smoothed, o, estimate, sigma, &active, res);
+  if (!coarse_ok) active.fill(false);
+  const int fits = estimate && !coarse_ok ? 2 : 1;
   ceres::Solver::Summary cs;
-  const int fits = estimate ? 2 : 1;
   for (int f = 0; f < fits; ++f) {
-    ceres::Solve(so, &sp->problem(), &cs);
-    sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
-    sum.solver_time_s += cs.total_time_in_seconds;
+    cs = SolveWithActiveBounds(sp, o, SolverOptions(o), &active, &sum.iterations,
+                               &sum.solver_time_s);
     ++sum.fits;
     if (estimate) {
       ReestimateNoiseStd(*sp, o, res->noise_estimated, sigma);
@@ -1066,7 +1282,7 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   res.initial = sp.theta();
   for (int i = 0; i < P; ++i)
     if (o.fixed[i]) res.initial[i] = *o.fixed[i];
-  const ceres::Solver::Summary cs = Fit(&sp, o, &sigma, &res);
+  const ceres::Solver::Summary cs = Fit(&sp, logs, plans, smoothed, o, &sigma, &res);
   TakeFit(cs, sp, o, sigma, &res);
   res.exact_fit = AtNoiseFloor(sp, res.noise_estimated, sigma);
   if (res.exact_fit)
