@@ -12,6 +12,10 @@
 //      `continuity_std_ratio` σ (shooting_residual.h), θ in log scale;
 //   4. a channel whose noise std is not given gets σ̂ from the residuals of a
 //      first fit (degrees of freedom counted), and the problem is refitted;
+//      that first fit runs on shorter segments (the coarse fit, which
+//      brings a poor start into the optimum's basin), and in every fit the
+//      damping terms that stall on their bound are held there as an active
+//      set (equations.md §13.3);
 //   5. ceres::Covariance of log θ at the optimum (σ̂ in the weights, so no
 //      guessed scale enters) gives std, 95 % intervals and correlations;
 //   6. simulated-versus-logged NRMSE per channel on the estimation and the
