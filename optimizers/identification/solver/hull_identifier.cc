@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string_view>
+#include <utility>
 
 #include "core/text/number_text.h"
 #include "optimizers/identification/solver/shooting_cost.h"
@@ -835,17 +836,26 @@ constexpr double kCoarseSegmentFraction = 0.4;  // of segment_length_s (2 s of t
 constexpr double kFarStartCost = 100.0;
 constexpr double kCoarseTolerance = 1e-6;  // relative cost / step change that ends the coarse fit
 
-// The coarse fit from sp's θ, b and σ, its result written into sp: θ, b,
-// and each segment's initial state as the coarse free run predicts it
-// (components nothing observes keep theirs); with `estimate`, σ̂ from its
-// residuals into `sigma` and sp's weights. `active` receives the
-// parameters it held on a bound. False, with sp unchanged, when the
-// coarse solve failed.
-bool CoarseFit(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
-               const std::vector<LogPlan>& plans, const std::vector<SmoothedLog>& smoothed,
-               const HullIdentifierOptions& o, bool estimate,
-               std::array<double, kIdentChannels>* sigma, std::array<bool, P>* active,
-               HullIdentificationResult* res) {
+// A coarse fit's outcome, for the fit on the configured segments.
+struct CoarseResult {
+  bool ok = false;  // the solve ended finite
+  double cost = kNaN;
+  HullParams theta;
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  std::vector<Vec6d> states;  // per configured segment of sp, its start
+  std::array<double, kIdentChannels> sigma{};
+  std::array<bool, P> active{};  // held on a bound
+};
+
+// The coarse fit from `from` (and sp's b and σ): θ, b, each configured
+// segment's initial state as the coarse free run predicts it, the
+// parameters held on a bound and, with `estimate`, σ̂ from its residuals.
+CoarseResult CoarseFit(const ShootingProblem& sp, const HullParams& from,
+                       const std::vector<IdentificationLog>& logs,
+                       const std::vector<LogPlan>& plans, const std::vector<SmoothedLog>& smoothed,
+                       const HullIdentifierOptions& o, bool estimate,
+                       const std::array<double, kIdentChannels>& sigma,
+                       HullIdentificationResult* res) {
   HullIdentifierOptions oc = o;
   oc.segment_length_s = kCoarseSegmentFraction * o.segment_length_s;
   // It only has to find the basin: the final fit polishes.
@@ -853,38 +863,53 @@ bool CoarseFit(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
   oc.parameter_tolerance = std::max(o.parameter_tolerance, kCoarseTolerance);
   std::vector<LogPlan> coarse_plans = PlanLogs(logs, oc);
   for (std::size_t l = 0; l < logs.size(); ++l) coarse_plans[l].max_speed = plans[l].max_speed;
-  ShootingProblem coarse(logs, coarse_plans, smoothed, sp->theta(), oc);
-  coarse.set_bias(sp->bias_vector());
-  coarse.SetNoiseStd(*sigma, res->used);
+  ShootingProblem coarse(logs, coarse_plans, smoothed, from, oc);
+  coarse.set_bias(sp.bias_vector());
+  coarse.SetNoiseStd(sigma, res->used);
+  CoarseResult out;
   const ceres::Solver::Summary cs =
-      SolveWithActiveBounds(&coarse, oc, SolverOptions(oc), active, &res->summary.iterations,
+      SolveWithActiveBounds(&coarse, oc, SolverOptions(oc), &out.active, &res->summary.iterations,
                             &res->summary.solver_time_s);
   ++res->summary.fits;
-  if (cs.termination_type == ceres::FAILURE || !std::isfinite(cs.final_cost)) return false;
-  const HullParams theta = coarse.theta();
-  const Eigen::Vector3d bias = coarse.bias_vector();
+  out.ok = cs.termination_type != ceres::FAILURE && std::isfinite(cs.final_cost);
+  if (!out.ok) return out;
+  out.cost = cs.final_cost;
+  out.theta = coarse.theta();
+  out.bias = coarse.bias_vector();
   // Each configured segment's start, from the coarse segment holding it.
   const std::vector<SegmentRef>& cseg = coarse.segments();
-  for (const SegmentRef& s : sp->segments()) {
+  for (const SegmentRef& s : sp.segments()) {
     std::size_t j = 0;
     while (!(cseg[j].log == s.log && cseg[j].first <= s.first &&
              (s.first < cseg[j].last || !cseg[j].has_next)))
       ++j;
     const Vec6d x0 = Eigen::Map<const Vec6d>(cseg[j].state);
-    const Vec6d x = SimulateSamples(logs[s.log], cseg[j].first, s.first, theta, bias, x0,
-                                    o.substeps, plans[s.log].max_speed)
-                        .back();
-    if (!x.allFinite()) continue;
+    out.states.push_back(SimulateSamples(logs[s.log], cseg[j].first, s.first, out.theta, out.bias,
+                                         x0, o.substeps, plans[s.log].max_speed)
+                             .back());
+  }
+  out.sigma = sigma;
+  if (estimate) ReestimateNoiseStd(coarse, oc, res->noise_estimated, &out.sigma);
+  return out;
+}
+
+// A coarse result into sp (components nothing observes keep their state).
+void ApplyCoarse(const CoarseResult& c, const std::vector<LogPlan>& plans, bool estimate,
+                 ShootingProblem* sp, std::array<double, kIdentChannels>* sigma,
+                 std::array<bool, P>* active, const HullIdentificationResult& res) {
+  for (std::size_t k = 0; k < sp->segments().size(); ++k) {
+    const SegmentRef& s = sp->segments()[k];
+    if (!c.states[k].allFinite()) continue;
     for (int i = 0; i < 6; ++i)
-      if (!plans[s.log].held[i]) s.state[i] = x[i];
+      if (!plans[s.log].held[i]) s.state[i] = c.states[k][i];
   }
-  sp->set_theta(theta);
-  sp->set_bias(bias);
+  sp->set_theta(c.theta);
+  sp->set_bias(c.bias);
+  *active = c.active;
   if (estimate) {
-    ReestimateNoiseStd(coarse, oc, res->noise_estimated, sigma);
-    sp->SetNoiseStd(*sigma, res->used);
+    *sigma = c.sigma;
+    sp->SetNoiseStd(*sigma, res.used);
   }
-  return true;
 }
 
 // 3.–4. The coarse fit (above), then the fit on the configured segments;
@@ -895,7 +920,7 @@ bool CoarseFit(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
 ceres::Solver::Summary Fit(ShootingProblem* sp, const std::vector<IdentificationLog>& logs,
                            const std::vector<LogPlan>& plans,
                            const std::vector<SmoothedLog>& smoothed, const HullIdentifierOptions& o,
-                           std::array<double, kIdentChannels>* sigma,
+                           const HullParams* alternative, std::array<double, kIdentChannels>* sigma,
                            HullIdentificationResult* res) {
   const bool estimate = std::find(res->noise_estimated.begin(), res->noise_estimated.end(), true) !=
                         res->noise_estimated.end();
@@ -904,8 +929,24 @@ ceres::Solver::Summary Fit(ShootingProblem* sp, const std::vector<Identification
   const bool coarse =
       estimate || !(CurrentCost(sp, o) <= kFarStartCost * double(sp->measurements()));
   bool coarse_ok = false;
-  if (coarse) coarse_ok = CoarseFit(sp, logs, plans, smoothed, o, estimate, sigma, &active, res);
-  if (!coarse_ok) active.fill(false);
+  if (coarse) {
+    CoarseResult c = CoarseFit(*sp, sp->theta(), logs, plans, smoothed, o, estimate, *sigma, res);
+    // A second start (equations.md §13.3): from a given `initial`, the
+    // coarse fit from the equation-error start too; the lower cost goes on
+    // (the same weights and segments, so the costs compare).
+    if (alternative) {
+      CoarseResult a =
+          CoarseFit(*sp, *alternative, logs, plans, smoothed, o, estimate, *sigma, res);
+      if (a.ok && !(c.ok && c.cost <= a.cost)) {
+        res->warnings.push_back("the coarse fit from `initial` ended at cost " + Num(c.cost) +
+                                ", from the equation-error start at " + Num(a.cost) +
+                                "; continued from the equation-error start's");
+        c = std::move(a);
+      }
+    }
+    coarse_ok = c.ok;
+    if (coarse_ok) ApplyCoarse(c, plans, estimate, sp, sigma, &active, *res);
+  }
   const int fits = estimate && !coarse_ok ? 2 : 1;
   ceres::Solver::Summary cs;
   for (int f = 0; f < fits; ++f) {
@@ -1282,7 +1323,17 @@ HullIdentificationResult IdentifyHull(const std::vector<IdentificationLog>& logs
   res.initial = sp.theta();
   for (int i = 0; i < P; ++i)
     if (o.fixed[i]) res.initial[i] = *o.fixed[i];
-  const ceres::Solver::Summary cs = Fit(&sp, logs, plans, smoothed, o, &sigma, &res);
+  // With a given `initial`, the equation-error start is the second start of
+  // the coarse fit.
+  std::optional<HullParams> alternative;
+  if (std::any_of(o.initial.begin(), o.initial.end(),
+                  [](const auto& v) { return v.has_value(); })) {
+    alternative = ee.theta;
+    for (int i = 0; i < P; ++i)
+      if (o.fixed[i]) (*alternative)[i] = *o.fixed[i];
+  }
+  const ceres::Solver::Summary cs =
+      Fit(&sp, logs, plans, smoothed, o, alternative ? &*alternative : nullptr, &sigma, &res);
   TakeFit(cs, sp, o, sigma, &res);
   res.exact_fit = AtNoiseFloor(sp, res.noise_estimated, sigma);
   if (res.exact_fit)
