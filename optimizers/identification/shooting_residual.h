@@ -104,8 +104,11 @@ inline double FastestRate(const HullParams& p, const Eigen::Vector3d& max_speed)
 // resolve, and the shooting residual rejects it (ResolvableRate) instead of
 // integrating it at the cap. (At 256 such trials were integrated, one in the
 // first iterations from a poor start took 256 RK4 steps per sample and the
-// iteration seconds: benchmarks/RESULTS.md, issue 16 speed.)
-inline constexpr int kMaxStableSubsteps = 32;
+// iteration seconds; 20 rather than 8, which was faster still on the 900 s
+// poor start, so that the quarter-sample time constant of
+// tests/identification_foreign_log_test.cc, 18 substeps, is integrated:
+// benchmarks/RESULTS.md, issue 16 speed.)
+inline constexpr int kMaxStableSubsteps = 20;
 inline int StableSubsteps(const HullParams& p, const Eigen::Vector3d& max_speed, double dt,
                           int min_substeps) {
   const double need = std::ceil(dt * FastestRate(p, max_speed));
