@@ -37,22 +37,27 @@ option(USVTUNE_BUILD_PYTHON "Build the usvtune Python module (pybind11)" ${usvtu
 # build tree recompiles those alone.
 option(USVTUNE_WITH_MPI "Build the MPI scale-out (mpi/, usvtune under mpirun)" OFF)
 option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# Off by default: a native build's doubles differ from a generic one's in
-# the last bits (GCC 12 fuses some vectorized a*b - c*d even with
-# -ffp-contract=off), so the same config and seed would print other numbers
-# on another CPU, and it has not been measured faster (benchmarks/RESULTS.md,
-# "Speed (issue 12)").
-option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+# Compile for the build machine's CPU (issue 12 point 4), so that the batched
+# simulator's lanes (core/sim/lanes.h) are 4 doubles wide with AVX2 instead
+# of SSE2's 2. The flags below leave the compiler only IEEE add, sub, mul,
+# div and sqrt, which give the same bits at any vector width when the order
+# of operations is the same (GCC does not reorder floating-point sums
+# without -ffast-math), so a native build should compute a generic one's
+# doubles; tools/compare_native.sh checks that on the shipped configs. Still
+# off by default: that check and the whole suite have not yet run on a
+# native build of this tree (benchmarks/RESULTS.md, "h4-batch").
+option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
 
 if(USVTUNE_NATIVE)
   # Every target of this project (libraries, apps, tests, benchmarks): the
   # step loop is where the time goes (issue 12 point 4). Not PUBLIC on the
   # installed targets: a downstream build picks its own -march.
-  # -ffp-contract=off: GCC would otherwise fuse a*b+c into an FMA (C++ is
-  # not covered by its ISO-mode default). That is not enough for the same
-  # doubles everywhere: the vectorizer still forms vfmsubadd (in
-  # WaveTrain::Force, for one).
-  add_compile_options(-march=native -ffp-contract=off)
+  # -mno-fma -mno-fma4: a fused a*b+c rounds once where the generic build
+  # rounds twice. -ffp-contract=off alone is not enough: GCC 12's vectorizer
+  # still forms vfmsubadd (in WaveTrain::Force, for one) when FMA is there.
+  # -mno-avx512f: AVX-512F carries its own FMA instructions, and Eigen refuses
+  # AVX-512 without -mfma (ConfigureVectorization.h, its bug 1638).
+  add_compile_options(-march=native -mno-fma -mno-fma4 -mno-avx512f -ffp-contract=off)
   # With AVX, Eigen would align fixed-size types (Vector4d, Matrix3d, …) to
   # 32 bytes, while Debian's Ceres is built for generic x86-64 and its inline
   # Eigen templates assume 16. Both copies of an inline template are linked

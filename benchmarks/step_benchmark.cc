@@ -74,18 +74,21 @@ void BM_StepsWaves(benchmark::State& state, ObserverKind kind) {
 BENCHMARK_CAPTURE(BM_StepsWaves, HESO, ObserverKind::kHeso);
 BENCHMARK_CAPTURE(BM_StepsWaves, NHESO, ObserverKind::kNheso);
 
-// Issue 12 point 2: kDefaultLanes scenarios in the lanes of one
-// BatchSimulator (core/sim/batch_simulator.h), the setting of BM_Steps
-// (arg 0) or of BM_StepsWaves (arg 1) with a different seed and hull per
-// lane. The rate counts scenario-steps: K per batched period.
+// Issue 12 point 2: K scenarios in the lanes of one BatchSimulator
+// (core/sim/batch_simulator.h), the setting of BM_Steps (arg 0) or of
+// BM_StepsWaves (arg 1) with a different seed and hull per lane. The rate
+// counts scenario-steps: K per batched period. BM_BatchSteps runs this
+// build's kDefaultLanes; BM_BatchSteps2/4/8 the other widths, to choose it.
+template <int K>
 struct BatchChecksumSink {
   double sum = 0.0;
-  void operator()(const BatchSample<kDefaultLanes>& s) { sum += s.tau_b[0][0]; }
+  void operator()(const BatchSample<K>& s) { sum += s.tau_b[0][0]; }
 };
 
-void BM_BatchSteps(benchmark::State& state, ObserverKind kind) {
+template <int K>
+void BatchSteps(benchmark::State& state, ObserverKind kind) {
   std::vector<Scenario> set;
-  for (int l = 0; l < kDefaultLanes; ++l) {
+  for (int l = 0; l < K; ++l) {
     Scenario sc = PaperScenario(kind);
     sc.sim.T = 10.0;
     sc.sim.initial_state << 0.0, 10.0, Reference::kPaperHeading, 0.5, 0.0, 0.0;
@@ -105,8 +108,8 @@ void BM_BatchSteps(benchmark::State& state, ObserverKind kind) {
   long steps = 0;
   for (auto _ : state) {
     // Built per run, as the robust cost builds it per evaluation.
-    const BatchSimulator<kDefaultLanes> sim(ptrs);
-    BatchChecksumSink sink;
+    const BatchSimulator<K> sim(ptrs);
+    BatchChecksumSink<K> sink;
     const auto st = sim.Run(sink);
     benchmark::DoNotOptimize(sink.sum);
     for (const RunStatus& r : st) {
@@ -116,10 +119,19 @@ void BM_BatchSteps(benchmark::State& state, ObserverKind kind) {
   }
   state.counters["scenario_steps/s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
-  state.counters["lanes"] = kDefaultLanes;
+  state.counters["lanes"] = K;
 }
+void BM_BatchSteps(benchmark::State& state, ObserverKind kind) {
+  BatchSteps<kDefaultLanes>(state, kind);
+}
+void BM_BatchSteps2(benchmark::State& state, ObserverKind kind) { BatchSteps<2>(state, kind); }
+void BM_BatchSteps4(benchmark::State& state, ObserverKind kind) { BatchSteps<4>(state, kind); }
+void BM_BatchSteps8(benchmark::State& state, ObserverKind kind) { BatchSteps<8>(state, kind); }
 BENCHMARK_CAPTURE(BM_BatchSteps, HESO, ObserverKind::kHeso)->Arg(0)->Arg(1);
 BENCHMARK_CAPTURE(BM_BatchSteps, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_BatchSteps2, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_BatchSteps4, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_BatchSteps8, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
 
 // One whole configs/paper.json run with the summary metrics, design included.
 void BM_PaperRun(benchmark::State& state) {

@@ -142,7 +142,12 @@ void ExpectLaneMatches(const ScalarRun& want, const std::vector<Row>& got,
   EXPECT_EQ(got_cost.t_fail, want.cost.t_fail);
 }
 
-enum class Setting { kPaper, kLimits, kWavesNoise };
+// kWind: wind and waves on every lane (τ_w's products on the lanes), noise on
+// the even lanes only, a line reference on the odd ones (two references per
+// batch). kMixed: waves and noise on the even lanes, wind on the odd ones, so
+// the lanes' disturbances differ in structure and each lane is evaluated by
+// its own DisturbanceSum.
+enum class Setting { kPaper, kLimits, kWavesNoise, kWind, kMixed };
 
 const char* SettingName(Setting s) {
   switch (s) {
@@ -152,6 +157,10 @@ const char* SettingName(Setting s) {
       return "limits";
     case Setting::kWavesNoise:
       return "waves_noise";
+    case Setting::kWind:
+      return "wind";
+    case Setting::kMixed:
+      return "mixed";
   }
   return "?";
 }
@@ -182,6 +191,30 @@ Scenario LaneScenario(testing::VariantForm vf, Setting setting, int l) {
     s.noise.std = Eigen::Vector3d(0.01, 0.01 * (1 + l), 0.001);
     s.noise.seed = 7 + l;
   }
+  WindOptions wind;
+  wind.speed_m_s = 5.0 + l;
+  wind.direction_rad = 0.4 * l;
+  WaveOptions waves;
+  waves.hs_m = 0.1;
+  waves.seed = 3 + l;
+  waves.direction_rad = 0.3 * l;
+  const bool even = l % 2 == 0;
+  if (setting == Setting::kWind) {
+    s.disturbances.push_back(wind);
+    s.disturbances.push_back(waves);
+    if (!even) {
+      s.reference.type = ReferenceOptions::Type::kLine;
+      s.reference.y0 = 10.0;
+      s.reference.psi0 = Reference::kPaperHeading;
+    }
+  }
+  if (setting == Setting::kWind || setting == Setting::kMixed) {
+    if (even) {
+      s.noise.std = Eigen::Vector3d(0.01, 0.01, 0.001);
+      s.noise.seed = 7 + l;
+    }
+  }
+  if (setting == Setting::kMixed) s.disturbances.push_back(even ? DisturbanceTerm(waves) : wind);
   return s;
 }
 
@@ -213,7 +246,8 @@ TEST_P(BatchVsScalar, EveryLaneMatchesItsScalarRun) {
 std::vector<Case> AllCases() {
   std::vector<Case> out;
   for (const testing::VariantForm& vf : testing::AllVariantForms())
-    for (Setting s : {Setting::kPaper, Setting::kLimits, Setting::kWavesNoise})
+    for (Setting s :
+         {Setting::kPaper, Setting::kLimits, Setting::kWavesNoise, Setting::kWind, Setting::kMixed})
       out.push_back({vf, s});
   return out;
 }

@@ -108,6 +108,9 @@ class DisturbanceSum {
   }
   int wave_count() const { return static_cast<int>(waves_.size()); }
   const WaveTrain& wave(int j) const { return waves_[j]; }
+  // The wind terms, in the order Evaluate adds them (before the waves).
+  int wind_count() const { return static_cast<int>(winds_.size()); }
+  const WindOptions& wind(int j) const { return winds_[j]; }
 
   // Whether Phasors can hold every group.
   bool phasable() const { return sines_.size() <= kMaxPhasedGroups; }

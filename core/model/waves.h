@@ -40,12 +40,27 @@ class WaveTrain {
   // The force of elevation ζ at heading ψ: the only state-dependent factor,
   // so a tabulated ζ(t) (core/model/disturbance_table.h) gives the same force.
   Eigen::Vector3d ForceFromElevation(double zeta, double cos_psi, double sin_psi) const {
-    // β_r = β_wave − ψ
-    const double c_r = cos_dir_ * cos_psi + sin_dir_ * sin_psi;
-    const double s_r = sin_dir_ * cos_psi - cos_dir_ * sin_psi;
-    return {zeta * options_.gain[0] * c_r, zeta * options_.gain[1] * s_r,
-            zeta * options_.gain[2] * (2.0 * s_r * c_r)};
+    const double gain[3] = {options_.gain[0], options_.gain[1], options_.gain[2]};
+    double f[3];
+    ForceOfElevation(zeta, cos_psi, sin_psi, cos_dir_, sin_dir_, gain, f);
+    return {f[0], f[1], f[2]};
   }
+  // Its products on T = double or a batch's Lanes<K> (core/sim/lanes.h), with
+  // this train's cos β_wave, sin β_wave and gain K given: one formula for the
+  // scalar plant and the lanes, so that a lane gives the scalar bits.
+  template <typename T>
+  static void ForceOfElevation(const T& zeta, const T& cos_psi, const T& sin_psi, const T& cos_dir,
+                               const T& sin_dir, const T (&gain)[3], T force[3]) {
+    // β_r = β_wave − ψ
+    const T c_r = cos_dir * cos_psi + sin_dir * sin_psi;
+    const T s_r = sin_dir * cos_psi - cos_dir * sin_psi;
+    force[0] = zeta * gain[0] * c_r;
+    force[1] = zeta * gain[1] * s_r;
+    force[2] = zeta * gain[2] * (2.0 * s_r * c_r);
+  }
+  double cos_dir() const { return cos_dir_; }
+  double sin_dir() const { return sin_dir_; }
+  const WaveOptions& options() const { return options_; }
 
   const std::vector<double>& omegas() const { return omega_; }
   const std::vector<double>& amplitudes() const { return amplitude_; }

@@ -1,5 +1,7 @@
 #include "core/sim/batch_simulator.h"
 
+#include <bit>
+#include <cstdint>
 #include <sstream>
 
 #include "core/sim/disturbance_table_cache.h"
@@ -8,7 +10,29 @@
 namespace usvtune {
 namespace batch_detail {
 
-Lane MakeLane(const Scenario& s) {
+namespace {
+
+DiscreteEso<double> Design(const ObserverSpec& spec, double omega0, double Ts, ObserverForm form,
+                           DesignMemo* memo) {
+  if (!memo) return DesignDiscreteEso<double>(spec, omega0, Ts, form);
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  std::vector<std::uint64_t> key = {static_cast<std::uint64_t>(spec.kind),
+                                    static_cast<std::uint64_t>(spec.geso_order),
+                                    static_cast<std::uint64_t>(form),
+                                    bits(spec.b0),
+                                    bits(omega0),
+                                    bits(Ts),
+                                    spec.omegad.size()};
+  for (double w : spec.omegad) key.push_back(bits(w));
+  for (const auto& [k, design] : *memo)
+    if (k == key) return design;
+  memo->emplace_back(std::move(key), DesignDiscreteEso<double>(spec, omega0, Ts, form));
+  return memo->back().second;
+}
+
+}  // namespace
+
+Lane MakeLane(const Scenario& s, DesignMemo* memo) {
   std::string error;
   if (!s.IsValid(&error)) throw std::invalid_argument(error);
   if (s.controller.type != ControllerOptions::Type::kAdrc)
@@ -31,7 +55,7 @@ Lane MakeLane(const Scenario& s) {
   const AdrcOptions& o = s.controller.adrc;
   std::array<DiscreteEso<double>, 3> designs;
   for (int i = 0; i < 3; ++i)
-    designs[i] = DesignDiscreteEso<double>(o.ChannelSpec(i), o.omega0[i], s.sim.Ts, o.form);
+    designs[i] = Design(o.ChannelSpec(i), o.omega0[i], s.sim.Ts, o.form, memo);
   lane.params = AdrcRuntimeParams(s, designs);
   return lane;
 }
@@ -61,6 +85,16 @@ std::string Differ(const Lane& a, const Lane& b) {
       why << "channel " << c << ": saturation or rate limit on in one lane only";
   }
   return why.str();
+}
+
+bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b) {
+  // Bit for bit (−0 and +0 could give other sums), the table by identity.
+  const auto same = [](double x, double y) {
+    return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y);
+  };
+  return a.type == b.type && same(a.x0, b.x0) && same(a.y0, b.y0) && same(a.psi0, b.psi0) &&
+         same(a.radius, b.radius) && same(a.speed, b.speed) && a.clockwise == b.clockwise &&
+         a.table == b.table;
 }
 
 std::string Incompatible(const Scenario& a, const Scenario& b) {

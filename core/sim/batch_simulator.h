@@ -32,6 +32,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -46,8 +47,11 @@
 #include "core/model/reference.h"
 #include "core/model/vessel_model.h"
 #include "core/model/vessel_rk4.h"
+#include "core/model/waves.h"
+#include "core/model/wind.h"
 #include "core/sim/heading_rotation.h"
 #include "core/sim/lanes.h"
+#include "core/sim/noise_draws.h"
 #include "core/sim/scenario.h"
 #include "core/sim/simulator.h"
 #include "runtime/adrc_controller.h"
@@ -77,11 +81,17 @@ struct Lane {
   std::shared_ptr<const DisturbanceTable> table;  // null: τ_w independent of time
   runtime::AdrcParams<double> params;
 };
+// The discrete observers designed so far, by every bit of what a design
+// depends on (ObserverSpec, ω0, Ts, form): the lanes of a robust cost share
+// their gains, so a batch designs each distinct channel once.
+using DesignMemo = std::vector<std::pair<std::vector<std::uint64_t>, DiscreteEso<double>>>;
 // Validates (std::invalid_argument) and designs; refuses an unbatchable one.
-Lane MakeLane(const Scenario& s);
+Lane MakeLane(const Scenario& s, DesignMemo* memo = nullptr);
 // "" when the two lanes can run in one batch, else the first difference.
 std::string Differ(const Lane& a, const Lane& b);
 std::string Incompatible(const Scenario& a, const Scenario& b);
+// Whether two references give the same r(t) (every field equal, the same table).
+bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b);
 }  // namespace batch_detail
 
 template <int K>
@@ -117,8 +127,14 @@ class BatchSimulator {
   std::array<RunStatus, K> RunAdrc(Sink& sink) const;
 
   // PlantStepper's cos, sin of ψ0 + δ from those of ψ0, lane by lane with
-  // its branches as selects (its Taylor series, same operations).
-  static void RotateHeading(L c0, L s0, L delta, L psi, L* c, L* s);
+  // its branches as selects (its Taylor series, same operations). Inlined:
+  // it runs at every RK4 stage, and a call passes its lanes through memory.
+  __attribute__((always_inline)) static void RotateHeading(L c0, L s0, L delta, L psi, L* c, L* s);
+
+  // One wave train of every lane: cos β_wave, sin β_wave and K.
+  struct WaveLanes {
+    L cos_dir, sin_dir, gain[3];
+  };
 
   std::vector<Lane> lanes_;  // K entries; the spare ones copy lane 0
   int used_ = 0;
@@ -126,6 +142,16 @@ class BatchSimulator {
   runtime::AdrcParams<L> params_;
   VesselRates<L> rates_;  // every lane's hull, M⁻¹ as reciprocals
   L error_bound_[3], velocity_bound_;
+  // τ_w's state-dependent products on the lanes (wind w of every lane in
+  // wind_[w], wave train j in wave_[j]) when every lane has as many wind
+  // terms and wave trains; otherwise each lane's DisturbanceSum, one by one.
+  bool lane_force_ = false;
+  std::vector<WindCoefficients<L>> wind_;
+  std::vector<WaveLanes> wave_;
+  // The first lane with the same reference: each distinct one is evaluated
+  // once per period and copied (all lanes share lane 0's in a tune).
+  int ref_owner_[K];
+  bool one_reference_ = false;
 };
 
 // Lanes per batch of this build (kDefaultLanes), for the callers.
@@ -134,7 +160,8 @@ using DefaultBatchSimulator = BatchSimulator<kDefaultLanes>;
 // ---------------------------------------------------------------------------
 
 template <int K>
-void BatchSimulator<K>::RotateHeading(L c0, L s0, L delta, L psi, L* c, L* s) {
+__attribute__((always_inline)) inline void BatchSimulator<K>::RotateHeading(L c0, L s0, L delta,
+                                                                            L psi, L* c, L* s) {
   L cr, sr;
   RotateBySmallAngle(c0, s0, delta, &cr, &sr);
   const LaneMask<K> zero = delta == L(0.0);
@@ -157,8 +184,9 @@ BatchSimulator<K>::BatchSimulator(std::span<const Scenario* const> scenarios) {
   if (used_ < 1 || used_ > K)
     throw std::invalid_argument("BatchSimulator: needs 1 … " + std::to_string(K) + " scenarios");
   lanes_.reserve(K);
+  batch_detail::DesignMemo designs;
   for (int l = 0; l < used_; ++l) {
-    lanes_.push_back(batch_detail::MakeLane(*scenarios[l]));
+    lanes_.push_back(batch_detail::MakeLane(*scenarios[l], &designs));
     if (l == 0) continue;
     const std::string why = batch_detail::Differ(lanes_[0], lanes_[l]);
     if (!why.empty())
@@ -206,6 +234,48 @@ BatchSimulator<K>::BatchSimulator(std::span<const Scenario* const> scenarios) {
     velocity_bound_.set(l, s.sim.velocity_bound);
   }
   rates_ = VesselRates<L>(hull);
+
+  const DisturbanceSum& d0 = *lanes_[0].sum;
+  lane_force_ = true;
+  for (int l = 1; l < K; ++l)
+    lane_force_ &= lanes_[l].sum->wind_count() == d0.wind_count() &&
+                   lanes_[l].sum->wave_count() == d0.wave_count();
+  if (lane_force_) {
+    wind_.resize(d0.wind_count());
+    for (int w = 0; w < d0.wind_count(); ++w)
+      for (int l = 0; l < K; ++l) {
+        const WindCoefficients<double> c = MakeWindCoefficients(lanes_[l].sum->wind(w));
+        WindCoefficients<L>& o = wind_[w];
+        o.speed.set(l, c.speed);
+        o.rho_air.set(l, c.rho_air);
+        o.cx.set(l, c.cx);
+        o.cy.set(l, c.cy);
+        o.cn.set(l, c.cn);
+        o.length.set(l, c.length);
+        o.frontal_area.set(l, c.frontal_area);
+        o.lateral_area.set(l, c.lateral_area);
+        o.cos_dir.set(l, c.cos_dir);
+        o.sin_dir.set(l, c.sin_dir);
+      }
+    wave_.resize(d0.wave_count());
+    for (int j = 0; j < d0.wave_count(); ++j)
+      for (int l = 0; l < K; ++l) {
+        const WaveTrain& w = lanes_[l].sum->wave(j);
+        wave_[j].cos_dir.set(l, w.cos_dir());
+        wave_[j].sin_dir.set(l, w.sin_dir());
+        for (int d = 0; d < 3; ++d) wave_[j].gain[d].set(l, w.options().gain[d]);
+      }
+  }
+  one_reference_ = true;
+  for (int l = 0; l < K; ++l) {
+    ref_owner_[l] = l;
+    for (int m = 0; m < l; ++m)
+      if (batch_detail::SameReference(lanes_[m].s.reference, lanes_[l].s.reference)) {
+        ref_owner_[l] = m;
+        break;
+      }
+    one_reference_ &= ref_owner_[l] == 0;
+  }
 }
 
 template <int K>
@@ -230,16 +300,58 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
   const bool rotated = lanes_[0].s.controller.mapping == InputMapping::kRotated;
   constexpr int kRefresh = DisturbanceTable::kRefreshSteps;
 
-  // Per lane, set up once per run (not in the step).
+  // Per lane, set up once per run (not in the step). The references: one
+  // sequence per distinct one.
   std::vector<ReferenceSequence> reference;
   reference.reserve(K);
-  std::vector<Rng> rng;
-  rng.reserve(K);
-  bool noisy[K];
+  int ref_index[K] = {};
   for (int l = 0; l < K; ++l) {
+    if (ref_owner_[l] != l) {
+      ref_index[l] = ref_index[ref_owner_[l]];
+      continue;
+    }
+    ref_index[l] = static_cast<int>(reference.size());
     reference.emplace_back(lanes_[l].s.reference, Ts);
-    rng.emplace_back(lanes_[l].s.noise.seed);
-    noisy[l] = lanes_[l].s.noise.enabled();
+  }
+  // The noise: each lane's draws, shared by every run of its seed
+  // (core/sim/noise_draws.h); draw 3 k + i is the scalar run's i-th Normal()
+  // of period k. A noise-free lane reads zeros and keeps y = η.
+  static constexpr double kNoDraws[3] = {0.0, 0.0, 0.0};
+  std::shared_ptr<const std::vector<double>> draws[K];
+  const double* noise_base[K];
+  long noise_step[K];
+  LaneMask<K> noisy = LaneMask<K>::Of(false);
+  L sigma[3];
+  for (int l = 0; l < K; ++l) {
+    const NoiseOptions& n = lanes_[l].s.noise;
+    noise_base[l] = kNoDraws;
+    noise_step[l] = 0;
+    if (!n.enabled()) continue;
+    draws[l] = SharedNoiseDraws(n.seed, 3 * (steps + 1));
+    noise_base[l] = draws[l]->data();
+    noise_step[l] = 3;
+    noisy.m[l] = -1;
+    for (int i = 0; i < 3; ++i) sigma[i].set(l, n.std[i]);
+  }
+  const bool any_noisy = AnyTrue(noisy);
+  // τ_w's time-only part of stage s of substep j at force_base[l] + (3 j +
+  // s) force_step[l]: the lane's table (DisturbanceTable::Stage), or, for a
+  // disturbance that does not depend on time, its constant (step 0).
+  double constant_force[K][3];
+  const double* force_base[K];
+  long force_step[K];
+  for (int l = 0; l < K; ++l) {
+    const Lane& lane = lanes_[l];
+    if (lane.table) {
+      force_base[l] = lane.table->Stage(0, 0);
+      force_step[l] = DisturbanceTable::Stride(*lane.sum);
+    } else {
+      // d0 + t (d1 + t d2) with d1 = d2 = 0 is d0 at every t ≥ 0, bit for bit.
+      const Eigen::Vector3d f = lane.sum->TimeForce(0.0, nullptr);
+      for (int d = 0; d < 3; ++d) constant_force[l][d] = f[d];
+      force_base[l] = constant_force[l];
+      force_step[l] = 0;
+    }
   }
 
   runtime::AdrcController<L, N> controller(params_);
@@ -254,27 +366,38 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
   int age = kRefresh;
   double t_end = 0.0;
   L psi_end(0.0), cos_end(1.0), sin_end(0.0);
-  auto carried_at = [&](double t) {
-    return age < kRefresh && std::abs(t - t_end) <= 4e-16 * std::abs(t);
-  };
+  auto carried_at = [&](double t) { return DisturbanceTable::CarriesTo(age, t_end, t); };
 
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * Ts;
     smp.k = k;
     smp.t = t;
-    // 1. Measure: lane by lane, each from its own noise sequence.
+    // 1. Measure: y = η + σ n, Simulator::Measure's operations.
     for (int i = 0; i < 3; ++i) smp.y[i] = smp.x[i];
-    for (int l = 0; l < K; ++l) {
-      if (!noisy[l]) continue;
-      const Eigen::Vector3d& sd = lanes_[l].s.noise.std;
-      for (int i = 0; i < 3; ++i) smp.y[i].set(l, smp.y[i][l] + sd[i] * rng[l].Normal());
-    }
-    for (int l = 0; l < K; ++l) {
-      const ReferenceSample rs = reference[l].At(k);
+    if (any_noisy) {
       for (int i = 0; i < 3; ++i) {
-        smp.r[i].set(l, rs.r[i]);
-        smp.rd[i].set(l, rs.rd[i]);
-        smp.rdd[i].set(l, rs.rdd[i]);
+        L n;
+        for (int l = 0; l < K; ++l) n.set(l, noise_base[l][k * noise_step[l] + i]);
+        smp.y[i] = Select(noisy, smp.x[i] + sigma[i] * n, smp.x[i]);
+      }
+    }
+    if (one_reference_) {
+      const ReferenceSample rs = reference[0].At(k);
+      for (int i = 0; i < 3; ++i) {
+        smp.r[i] = L(rs.r[i]);
+        smp.rd[i] = L(rs.rd[i]);
+        smp.rdd[i] = L(rs.rdd[i]);
+      }
+    } else {
+      ReferenceSample rs[K];
+      for (std::size_t q = 0; q < reference.size(); ++q) rs[q] = reference[q].At(k);
+      for (int l = 0; l < K; ++l) {
+        const ReferenceSample& r = rs[ref_index[l]];
+        for (int i = 0; i < 3; ++i) {
+          smp.r[i].set(l, r.r[i]);
+          smp.rd[i].set(l, r.rd[i]);
+          smp.rdd[i].set(l, r.rdd[i]);
+        }
       }
     }
     // 2.–3. The heading's cos/sin carried from the plant where ψ_meas = ψ.
@@ -304,11 +427,10 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
     for (int i = 0; i < 3; ++i) ok = ok & (abs(smp.r[i] - smp.x[i]) <= error_bound_[i]);
     for (int i = 3; i < 6; ++i) ok = ok & (abs(smp.x[i]) <= velocity_bound_);
     ok = ok & IsFinite(smp.tau_b[0] + smp.tau_b[1] + smp.tau_b[2]);
-    bool any_active = false;
-    for (int l = 0; l < K; ++l) {
-      if (!smp.active[l]) continue;
-      ++status[l].samples;
-      if (!ok[l]) {
+    const LaneMask<K> failed = smp.active & !ok;
+    if (AnyTrue(failed)) {
+      for (int l = 0; l < K; ++l) {
+        if (!failed[l]) continue;
         // Simulator::Check's slow path: name the reason.
         bool finite = true;
         for (int i = 0; i < 6; ++i) finite &= std::isfinite(smp.x[i][l]);
@@ -323,11 +445,15 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
         status[l].stable = false;
         status[l].failure = f;
         status[l].t_fail = t;
+        status[l].samples = k + 1;
         smp.active.m[l] = 0;
       }
-      any_active |= smp.active[l];
     }
-    if (!any_active || k == steps) break;
+    if (k == steps || !AnyTrue(smp.active)) {
+      for (int l = 0; l < K; ++l)
+        if (smp.active[l]) status[l].samples = k + 1;
+      break;
+    }
 
     // 4. The plant over [t_k, t_k+1), PlantStepper::Step's tabulated path.
     const long first_substep = k * substeps;
@@ -347,20 +473,51 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
           s0.set(l, std::sin(psi0[l]));
         }
       }
-      const double stage_t[3] = {t0, t0 + 0.5 * h, t0 + h};
-      auto force = [&](int stage, const L* xs, L* cs, L* sn, L* tau) {
-        RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
-        for (int l = 0; l < K; ++l) {
-          const Lane& lane = lanes_[l];
-          const Eigen::Vector3d nu_l(xs[3][l], xs[4][l], xs[5][l]);
-          const Eigen::Vector3d tw_l =
-              lane.table ? lane.sum->EvaluateTabulated(lane.table->Stage(first_substep + i, stage),
-                                                       (*cs)[l], (*sn)[l], nu_l)
-                         : lane.sum->Evaluate(stage_t[stage], (*cs)[l], (*sn)[l], nu_l, nullptr);
-          for (int j = 0; j < 3; ++j) tau[j].set(l, tau_b[j][l] + tw_l[j]);
-        }
-      };
-      VesselRk4Step(rates_, L(h), out.data(), force);
+      const long j = first_substep + i;
+      if (lane_force_) {
+        // τ_w on the lanes: DisturbanceSum::EvaluateTabulated's sums in its
+        // order (time-only part, winds, waves), then τ + τ_w.
+        const double* stage[3][K];
+        for (int st = 0; st < 3; ++st)
+          for (int l = 0; l < K; ++l) stage[st][l] = force_base[l] + (3 * j + st) * force_step[l];
+        auto force = [&](int st, const L* xs, L* cs, L* sn, L* tau) __attribute__((always_inline)) {
+          RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
+          const double* const* p = stage[st];
+          L tw[3];
+          for (int d = 0; d < 3; ++d)
+            for (int l = 0; l < K; ++l) tw[d].set(l, p[l][d]);
+          for (const WindCoefficients<L>& w : wind_) {
+            L v2, f[3];
+            WindForceOf(w, *cs, *sn, xs[3], xs[4], &v2, f);
+            const LaneMask<K> calm = v2 == L(0.0);
+            for (int d = 0; d < 3; ++d) tw[d] += Select(calm, L(0.0), f[d]);
+          }
+          for (std::size_t w = 0; w < wave_.size(); ++w) {
+            L zeta, f[3];
+            for (int l = 0; l < K; ++l) zeta.set(l, p[l][3 + w]);
+            WaveTrain::ForceOfElevation(zeta, *cs, *sn, wave_[w].cos_dir, wave_[w].sin_dir,
+                                        wave_[w].gain, f);
+            for (int d = 0; d < 3; ++d) tw[d] += f[d];
+          }
+          for (int d = 0; d < 3; ++d) tau[d] = tau_b[d] + tw[d];
+        };
+        VesselRk4Step(rates_, L(h), out.data(), force);
+      } else {
+        const double stage_t[3] = {t0, t0 + 0.5 * h, t0 + h};
+        auto force = [&](int st, const L* xs, L* cs, L* sn, L* tau) {
+          RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
+          for (int l = 0; l < K; ++l) {
+            const Lane& lane = lanes_[l];
+            const Eigen::Vector3d nu_l(xs[3][l], xs[4][l], xs[5][l]);
+            const Eigen::Vector3d tw_l =
+                lane.table ? lane.sum->EvaluateTabulated(lane.table->Stage(j, st), (*cs)[l],
+                                                         (*sn)[l], nu_l)
+                           : lane.sum->Evaluate(stage_t[st], (*cs)[l], (*sn)[l], nu_l, nullptr);
+            for (int d = 0; d < 3; ++d) tau[d].set(l, tau_b[d][l] + tw_l[d]);
+          }
+        };
+        VesselRk4Step(rates_, L(h), out.data(), force);
+      }
       ++age;
       t_end = t0 + h;
       psi_end = out[2];

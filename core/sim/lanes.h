@@ -7,7 +7,7 @@
 //
 // kDefaultLanes: 4 where the compiler may use AVX (256-bit registers), else
 // 2 (SSE2, the x86-64 baseline). Comparisons give a LaneMask; Select,
-// AnyTrue (runtime/real_ops.h's names) and abs, min, max are found by
+// AnyTrue (runtime/real_ops.h's names) and abs, sqrt, min, max are found by
 // argument-dependent lookup, so the runtime's generic code and the vessel
 // model's templates run on Lanes unchanged. Eigen sees Lanes as a scalar
 // type through NumTraits (below), as it sees ceres::Jet.
@@ -17,6 +17,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace usvtune {
 
@@ -62,16 +66,23 @@ struct LaneMask {
   friend LaneMask operator&(LaneMask a, LaneMask b) { return {a.m & b.m}; }
   friend LaneMask operator!(LaneMask a) { return {~a.m}; }
   bool operator[](int i) const { return m[i] != 0; }
+  // One test of the whole register where the ISA has it (vptest, movmskpd),
+  // not K extractions and branches: the step asks this at every stage.
   friend bool AnyTrue(LaneMask a) {
+#if defined(__AVX__)
+    if constexpr (K == 4) {
+      const __m256i m = reinterpret_cast<__m256i>(a.m);
+      return !_mm256_testz_si256(m, m);
+    }
+#endif
+#if defined(__SSE2__)
+    if constexpr (K == 2) return _mm_movemask_pd(reinterpret_cast<__m128d>(a.m)) != 0;
+#endif
     for (int i = 0; i < K; ++i)
       if (a.m[i]) return true;
     return false;
   }
-  friend bool AllTrue(LaneMask a) {
-    for (int i = 0; i < K; ++i)
-      if (!a.m[i]) return false;
-    return true;
-  }
+  friend bool AllTrue(LaneMask a) { return !AnyTrue(!a); }
   static LaneMask Of(bool b) { return {V{} + (b ? std::int64_t{-1} : std::int64_t{0})}; }
 };
 
@@ -113,6 +124,11 @@ struct Lanes {
   friend Lanes abs(Lanes a) {
     using I = typename Mask::V;
     return Lanes(reinterpret_cast<V>(reinterpret_cast<I>(a.v) & (I{} + INT64_MAX)));
+  }
+  // IEEE sqrt per lane (correctly rounded, so the bits of std::sqrt).
+  friend Lanes sqrt(Lanes a) {
+    for (int i = 0; i < K; ++i) a.v[i] = std::sqrt(a.v[i]);
+    return a;
   }
   // std::min / std::max semantics: the first argument unless the second is
   // strictly smaller / larger.

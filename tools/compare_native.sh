@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Same numbers from a native and a generic build (issue 12 point 4,
+# CMakeLists.txt's USVTUNE_NATIVE): runs the shipped commands with the
+# usvtune of each build tree and compares every file they write, byte for
+# byte. Only the tune results' "wall_time_s" (a clock reading) is left out.
+#
+#   tools/compare_native.sh GENERIC_BUILD NATIVE_BUILD [WORK_DIR]
+#
+# e.g. cmake -S . -B build-generic -DUSVTUNE_NATIVE=OFF && cmake --build build-generic
+#      tools/compare_native.sh build-generic build
+# Exit 0 when every output is identical, 1 when one differs (named), 2 on bad usage.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [ $# -lt 2 ]; then
+  echo "usage: tools/compare_native.sh GENERIC_BUILD NATIVE_BUILD [WORK_DIR]" >&2
+  exit 2
+fi
+work=${3:-$(mktemp -d)}
+for b in "$1" "$2"; do
+  if [ ! -x "$b/apps/usvtune" ]; then
+    echo "compare_native: $b/apps/usvtune: not built" >&2
+    exit 2
+  fi
+done
+
+run() {  # run NAME BUILD: every command's outputs under $work/NAME
+  local out="$work/$1" cli="$2/apps/usvtune"
+  rm -rf "$out" && mkdir -p "$out"
+  "$cli" simulate --config configs/paper.json --out "$out/paper.csv" \
+    --summary "$out/paper_summary.json" --quiet
+  "$cli" tune --config configs/tune_paper.json --out "$out/tune_paper.json" --quiet
+  # The robust cost, in SIMD lanes: 2 per batch in a generic build, 4 with AVX2.
+  "$cli" tune --config configs/tune_robust.json --variants HESO,NHESO --out "$out/tune_robust.json" \
+    --quiet
+  "$cli" bench --config configs/bench_paper.json --out "$out/bench" --no-plots > /dev/null
+  "$cli" verify --config configs/verify_paper.json --out "$out/verify" --no-plots --quiet
+  # The one clock reading.
+  sed -i '/"wall_time_s"/d' "$out/tune_paper.json" "$out/tune_robust.json"
+}
+
+run generic "$1"
+run native "$2"
+if diff -r -q "$work/generic" "$work/native"; then
+  echo "compare_native: identical ($(find "$work/generic" -type f | wc -l) files, in $work)"
+else
+  echo "compare_native: the outputs above differ (in $work)" >&2
+  exit 1
+fi
