@@ -43,9 +43,11 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # div and sqrt, which give the same bits at any vector width when the order
 # of operations is the same (GCC does not reorder floating-point sums
 # without -ffast-math), so a native build should compute a generic one's
-# doubles; tools/compare_native.sh checks that on the shipped configs. Still
-# off by default: that check and the whole suite have not yet run on a
-# native build of this tree (benchmarks/RESULTS.md, "h4-batch").
+# doubles in the step; tools/compare_native.sh checks that on the shipped
+# configs. Still off by default: the NHESO runs of bench_paper.json differ
+# from the generic build's from k = 1 on (4e-16 relative), most likely from
+# Eigen's 4-wide reductions in the ESO design, and the whole suite has not
+# run natively (benchmarks/RESULTS.md, "batched lanes at K = 4").
 option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
 
 if(USVTUNE_NATIVE)
