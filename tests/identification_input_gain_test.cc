@@ -168,7 +168,9 @@ TEST(InputGain, SensitivityMatchesCentralDifferences) {
     double scale = 0.0;
     for (int i = 0; i < nr; ++i) scale = std::max(scale, std::abs(jg[i * 3 + j]));
     // τ_y = 0 (twin thrusters): g_y moves nothing, and both sides are 0.
-    if (j != 1) ASSERT_GT(scale, 0.0) << "g_" << j << " moves no residual";
+    if (j != 1) {
+      ASSERT_GT(scale, 0.0) << "g_" << j << " moves no residual";
+    }
     const double tol = 10 * (1e-12 * scale + 1e-13 * rmax / h);
     for (int i = 0; i < nr; ++i)
       ASSERT_NEAR(jg[i * 3 + j], (rp[i] - rm[i]) / (2 * h), tol) << "g_" << j << " residual " << i;
@@ -235,9 +237,10 @@ void ExpectWithinThreeStd(const HullIdentificationResult& r, const std::string& 
   ASSERT_EQ(r.failure, HullFitFailure::kNone) << what << ": " << r.failure_message;
   ASSERT_TRUE(r.summary.covariance_ok) << what;
   for (int i = 0; i < P; ++i)
-    if (!r.fixed[i] && !r.at_bound[i])
+    if (!r.fixed[i] && !r.at_bound[i]) {
       EXPECT_LE(std::abs(r.theta[i] - ForeignTruth()[i]), 3 * r.std_dev[i])
           << what << ": " << HullParams::kNames[i] << " = " << r.theta[i] << " ± " << r.std_dev[i];
+    }
   for (const GainEstimate& g : r.gain_estimates) {
     const double truth = g.name == "lever_arm" ? kLever : kK1;
     EXPECT_GT(g.std_dev, 0) << what << ": " << g.name;
