@@ -44,8 +44,8 @@ constexpr double kK1 = 2e-5;                    // the true k1 [N / rpm²]
 constexpr double kLever0 = 0.4, kK10 = 1.6e-5;  // the initial values, 20 % low
 
 // The twin layout with b₀, k₀ and the requested parameters identified.
-ActuatorMapping Mapping(bool lever, bool thrust) {
-  ActuatorMapping m = ActuatorMapping::Twin("n_l", "n_r", kLever0);
+ActuatorMapping Mapping(bool lever, bool thrust, double lever0 = kLever0) {
+  ActuatorMapping m = ActuatorMapping::Twin("n_l", "n_r", lever0);
   m.thrust_curve = ThrustCurve{kK10, 0.0};
   m.identify_lever_arm = lever;
   m.identify_thrust_gain = thrust;
@@ -252,23 +252,43 @@ void ExpectWithinThreeStd(const HullIdentificationResult& r, const std::string& 
 }
 
 TEST(InputGain, NoisyLogRecoversLeverArmAndThrustGainWithinThreeStd) {
-  // m11 fixed: k from surge, b from the Munk moment. The quadratic terms
-  // are held at 0 there (the hull has none): left free, they sit on their
-  // bound and the projected Levenberg–Marquardt stops in b's shallow valley
-  // wherever the start put it (benchmarks/RESULTS.md, h3-identgain). m33
-  // fixed: b k from yaw, k through the Munk moment, quadratic terms free.
+  // m11 fixed: k from surge, b from the Munk moment. m33 fixed: b k from
+  // yaw, k through the Munk moment. The quadratic terms are free (their
+  // optimum is their bound 0).
   for (const int fixed : {0, 2}) {
     const ActuatorMapping m = Mapping(true, true);
     const IdentificationLog log =
         ThrusterLog(MakeForeignLog(ForeignTruth(), 10.0, 300.0, 1.0, 7), m);
     HullIdentifierOptions o = Options(m);
     o.fixed[fixed] = ForeignTruth()[fixed];
-    if (fixed == 0)
-      for (int i = 6; i < P; ++i) o.fixed[i] = 0.0;
     const HullIdentificationResult r = IdentifyHull({log}, o);
     ExpectWithinThreeStd(r, std::string("fixed ") + std::string(HullParams::kNames[fixed]));
     EXPECT_FALSE(r.exact_fit);
   }
+}
+
+// b rests on the Munk moment in a shallow valley (11 % std) while the
+// quadratic terms sit on their bound 0: before the bounds were an active set
+// (equations.md §13.3) the fit stopped wherever the start put b (0.344 from
+// 0.4, 0.543 from 0.6; benchmarks/RESULTS.md, h3-identgain). From either
+// side of the truth it must now reach one optimum: along b the cost is
+// ½ (Δb/σ_b)² above its minimum, so Ceres' function tolerance (1e-10 of a
+// cost ≈ 7e3) leaves Δb ≈ 1e-3 σ_b; 0.05 σ_b is 40 times that.
+TEST(InputGain, LeverArmDoesNotDependOnTheStart) {
+  std::vector<double> b, std_b;
+  for (const double lever0 : {0.4, 0.6}) {
+    const ActuatorMapping m = Mapping(true, true, lever0);
+    const IdentificationLog log =
+        ThrusterLog(MakeForeignLog(ForeignTruth(), 10.0, 300.0, 1.0, 7), m);
+    HullIdentifierOptions o = Options(m);
+    o.fixed[0] = ForeignTruth().m11;
+    const HullIdentificationResult r = IdentifyHull({log}, o);
+    ASSERT_EQ(r.failure, HullFitFailure::kNone) << lever0 << ": " << r.failure_message;
+    b.push_back(Estimate(r, "lever_arm").value);
+    std_b.push_back(Estimate(r, "lever_arm").std_dev);
+  }
+  EXPECT_LE(std::abs(b[0] - b[1]), 0.05 * std_b[0]) << b[0] << " vs " << b[1] << " ± " << std_b[0];
+  EXPECT_LE(std::abs(b[0] - kLever), 3 * std_b[0]);
 }
 
 TEST(InputGain, LeverArmAloneIsDeterminedThroughTheCoupling) {
