@@ -70,8 +70,11 @@ struct HullIdentificationSummary {
   std::string termination;  // Ceres' termination type of the final fit
   std::string message;      // Ceres' message
   int iterations = 0;       // over all fits
-  int fits = 0;             // 1, or 2 with noise std re-estimation
-  double time_s = 0.0;      // wall time of the whole identification
+  // Fits run: up to two coarse ones (the second from the equation-error
+  // start when `initial` is given, equations.md §13.3), then the final one,
+  // or two when σ is estimated and no coarse fit succeeded.
+  int fits = 0;
+  double time_s = 0.0;  // wall time of the whole identification
   double solver_time_s = 0.0;
   double initial_cost = 0.0, final_cost = 0.0;  // of the final fit (½ Σ r²)
   int segments = 0;
