@@ -171,6 +171,7 @@ class ShootingProblem {
   double* theta_block() { return q_.data(); }
   double* bias() { return bias_.data(); }
   double* log_gain() { return log_gain_.data(); }
+  const double* log_gain() const { return log_gain_.data(); }
   // g = exp(log g) per DOF; 1 without a gain block.
   Eigen::Vector3d gain_vector() const {
     return Eigen::Vector3d(log_gain_[0], log_gain_[1], log_gain_[2]).array().exp();
@@ -919,12 +920,13 @@ struct CoarseResult {
   double cost = kNaN;
   HullParams theta;
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-  std::vector<Vec6d> states;  // per configured segment of sp, its start
+  std::array<double, 3> log_gain{};  // log g (0 without a gain block)
+  std::vector<Vec6d> states;         // per configured segment of sp, its start
   std::array<double, kIdentChannels> sigma{};
   std::array<bool, P> active{};  // held on a bound
 };
 
-// The coarse fit from `from` (and sp's b and σ): θ, b, each configured
+// The coarse fit from `from` (and sp's b, g and σ): θ, b, g, each configured
 // segment's initial state as the coarse free run predicts it, the
 // parameters held on a bound and, with `estimate`, σ̂ from its residuals.
 CoarseResult CoarseFit(const ShootingProblem& sp, const HullParams& from,
@@ -942,6 +944,7 @@ CoarseResult CoarseFit(const ShootingProblem& sp, const HullParams& from,
   for (std::size_t l = 0; l < logs.size(); ++l) coarse_plans[l].max_speed = plans[l].max_speed;
   ShootingProblem coarse(logs, coarse_plans, smoothed, from, oc);
   coarse.set_bias(sp.bias_vector());
+  std::copy_n(sp.log_gain(), 3, coarse.log_gain());
   coarse.SetNoiseStd(sigma, res->used);
   CoarseResult out;
   const ceres::Solver::Summary cs =
@@ -953,6 +956,7 @@ CoarseResult CoarseFit(const ShootingProblem& sp, const HullParams& from,
   out.cost = cs.final_cost;
   out.theta = coarse.theta();
   out.bias = coarse.bias_vector();
+  std::copy_n(coarse.log_gain(), 3, out.log_gain.begin());
   // Each configured segment's start, from the coarse segment holding it.
   const std::vector<SegmentRef>& cseg = coarse.segments();
   for (const SegmentRef& s : sp.segments()) {
@@ -962,7 +966,8 @@ CoarseResult CoarseFit(const ShootingProblem& sp, const HullParams& from,
       ++j;
     const Vec6d x0 = Eigen::Map<const Vec6d>(cseg[j].state);
     out.states.push_back(SimulateSamples(logs[s.log], cseg[j].first, s.first, out.theta, out.bias,
-                                         x0, o.substeps, plans[s.log].max_speed)
+                                         x0, o.substeps, plans[s.log].max_speed,
+                                         coarse.gain_vector())
                              .back());
   }
   out.sigma = sigma;
@@ -982,6 +987,7 @@ void ApplyCoarse(const CoarseResult& c, const std::vector<LogPlan>& plans, bool 
   }
   sp->set_theta(c.theta);
   sp->set_bias(c.bias);
+  std::copy(c.log_gain.begin(), c.log_gain.end(), sp->log_gain());
   *active = c.active;
   if (estimate) {
     *sigma = c.sigma;
