@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "optimizers/identification/equation_error.h"
 #include "optimizers/identification/solver/hull_identifier.h"
 #include "testing/foreign_log_maker.h"
 #include "testing/identification_log_maker.h"
@@ -131,13 +132,16 @@ BENCHMARK(BM_IntervalCoverage)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond
 // start 0 = equation error, 1 = poor (masses ×0.25, linear damping ×4,
 // quadratic damping 1: every time constant 16 times too short). Counters:
 // the worst relative error of the masses and linear damping, and the worst
-// |θ̂ − θ| / std over the parameters off their bounds.
+// |θ̂ − θ| / std over the parameters off their bounds. Last arg: the
+// smoother's window, 0 = automatic (the default), 3 = the fixed 3 s window
+// of before (equations.md §13.2).
 void BM_ForeignLog(benchmark::State& state) {
   const double rate = double(state.range(0)), noise = 0.01 * double(state.range(1));
   const double duration = double(state.range(3));
   const HullParams truth = testing::ForeignTruth();
   const IdentificationLog log = testing::MakeForeignLog(truth, rate, duration, noise, 7);
   HullIdentifierOptions o;
+  if (state.range(4) > 0) o.smoothing.window_s = double(state.range(4));
   if (state.range(2) == 1)
     for (int i = 0; i < HullParams::kSize; ++i)
       o.initial[i] = i < 3 ? 0.25 * truth[i] : i < 6 ? 4 * truth[i] : 1.0;
@@ -178,10 +182,49 @@ void BM_ForeignLog(benchmark::State& state) {
   state.counters["max_err_over_std"] = worst_z;
   state.counters["at_bound"] = at_bound;
 }
+// The equation-error start alone (equations.md §13.2) on the same logs:
+// Args as BM_ForeignLog's first two, then the smoother's window: 0 =
+// automatic (per channel from its noise), else a fixed window of that many
+// seconds (3: the default before the automatic one). Counters: each mass's
+// and linear damping's relative error |θ₀/θ − 1|, the worst of them, and
+// the chosen half windows of u, v, r [samples].
+void BM_ForeignLogStart(benchmark::State& state) {
+  const double rate = double(state.range(0)), noise = 0.01 * double(state.range(1));
+  const HullParams truth = testing::ForeignTruth();
+  const IdentificationLog log = testing::MakeForeignLog(truth, rate, 120.0, noise, 7);
+  SmoothingOptions so;
+  if (state.range(2) > 0) so.window_s = double(state.range(2));
+  const std::size_t end = EstimationEnd(log.size(), HullIdentifierOptions{}.holdout_fraction);
+  EquationErrorResult ee;
+  SmoothedLog smoothed;
+  for (auto _ : state) {
+    smoothed = SmoothLog(log, so);
+    ee = EquationErrorEstimate({log}, {smoothed}, {end}, {}, false);
+    benchmark::DoNotOptimize(ee);
+  }
+  double worst = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    const double e = std::abs(ee.theta[i] / truth[i] - 1.0);
+    state.counters[std::string("e_") + std::string(HullParams::kNames[i])] = e;
+    worst = std::max(worst, e);
+  }
+  state.counters["max_rel_err"] = worst;
+  state.counters["m_u"] = smoothed.half_window[3];
+  state.counters["m_v"] = smoothed.half_window[4];
+  state.counters["m_r"] = smoothed.half_window[5];
+}
+BENCHMARK(BM_ForeignLogStart)
+    ->ArgsProduct({{5, 10, 20, 100}, {0, 25, 100}, {0, 3}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 BENCHMARK(BM_ForeignLog)
-    ->ArgsProduct({{5, 10, 20, 100}, {0, 25, 100}, {0, 1}, {120}})
-    ->Args({10, 100, 0, 900})
-    ->Args({10, 100, 1, 900})
+    ->ArgsProduct({{5, 10, 20, 100}, {0, 25, 100}, {0, 1}, {120}, {0, 3}})
+    ->Args({10, 100, 0, 900, 0})
+    ->Args({10, 100, 1, 900, 0})
+    ->Args({10, 100, 0, 900, 3})
+    ->Args({10, 100, 1, 900, 3})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -41,6 +41,7 @@ constexpr std::array<std::string_view, 3> kLossTypes = {"none", "huber", "cauchy
 constexpr std::array<std::string_view, 5> kSolverKeys = {
     "max_iterations", "threads", "function_tolerance", "parameter_tolerance", "gradient_tolerance"};
 constexpr std::array<std::string_view, 2> kSmoothingKeys = {"window", "order"};
+constexpr std::array<std::string_view, 1> kAutoWindow = {"auto"};
 constexpr std::array<std::string_view, 2> kWarningKeys = {"relative_std", "correlation"};
 
 ordered_json Optional(const std::optional<double>& v) {
@@ -215,9 +216,17 @@ class IdentReader {
     r_.ExpectObject(sm);
     r_.CheckKeys(sm, kSmoothingKeys);
     SmoothingOptions& s = o().smoothing;
-    s.window_s = r_.Number(r_.Child(sm, "window"), s.window_s);
+    // "auto" (the default) or a fixed window in seconds (> 0, checked by IsValid).
+    const JsonNode window = r_.Child(sm, "window");
+    if (window.present() && window.value->is_string()) {
+      r_.Choice(window, kAutoWindow, 0);
+      s.window_s.reset();
+    } else if (window.present()) {
+      s.window_s = r_.Number(window, 0.0);
+    }
     s.order = static_cast<int>(r_.Integer(r_.Child(sm, "order"), s.order, 2, kMaxSmoothingOrder));
-    res()["smoothing"] = {{"window", s.window_s}, {"order", s.order}};
+    res()["smoothing"] = {{"window", s.window_s ? ordered_json(*s.window_s) : ordered_json("auto")},
+                          {"order", s.order}};
   }
 
   // A log-reader option, not the identifier's: its range is checked here.

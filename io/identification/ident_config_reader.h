@@ -16,7 +16,7 @@
 //     "loss": {"type": "none" | "huber" | "cauchy", "scale": 3},
 //     "solver": {"max_iterations", "threads", "function_tolerance",
 //                "parameter_tolerance", "gradient_tolerance"},
-//     "smoothing": {"window": 3, "order": 3},   equation-error initializer
+//     "smoothing": {"window": "auto", "order": 3},   equation-error initializer
 //     "sampling_tolerance": 0.01,   max relative deviation of Δt
 //     "warnings": {"relative_std": 0.5, "correlation": 0.95},
 //     "actuators": {                logged actuator columns instead of tau_*

@@ -9,13 +9,28 @@
 
 namespace usvtune {
 
+namespace {
+
+// The half window of a fixed window_s: round(window / 2 Ts), at least 2,
+// at most what the log holds.
+int FixedHalfWindow(double window_s, double dt, std::size_t n) {
+  const int m = std::max(2, static_cast<int>(std::lround(0.5 * window_s / dt)));
+  return std::min<int>(m, static_cast<int>((n - 1) / 2));
+}
+
+}  // namespace
+
 SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& options) {
   const std::size_t n = log.size();
   if (n < 2) throw std::invalid_argument(log.name + ": fewer than 2 samples");
   const double dt = (log.t.back() - log.t.front()) / double(n - 1);
-  int m = std::max(2, static_cast<int>(std::lround(0.5 * options.window_s / dt)));
-  m = std::min<int>(m, static_cast<int>((n - 1) / 2));
-  const int order = std::min(options.order, 2 * m);
+  const int m_state = FixedHalfWindow(options.window_s.value_or(kStateWindow_s), dt, n);
+  // The automatic window's bounds (equations.md §13.2): a few samples, a
+  // tenth of the log; a log too short for them keeps the fixed rule.
+  const int m_min = std::max(kMinAutoHalfWindow, (options.order + 1) / 2);
+  const int m_max = std::min(static_cast<int>((n - 1) / 2),
+                             static_cast<int>(std::floor((kMaxAutoWindowFraction * n - 1) / 2)));
+  const bool automatic = !options.window_s && m_min <= m_max;
   SmoothedLog out;
   out.x.assign(n, Vec6d::Zero());
   out.x_dot.assign(n, Vec6d::Zero());
@@ -23,8 +38,27 @@ SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& opti
   for (int c = 0; c < kIdentChannels; ++c) {
     if (!log.measured[c]) continue;
     for (std::size_t k = 0; k < n; ++k) y[k] = log.z[k][c];
-    const std::vector<double> s = SavitzkyGolay(y, dt, m, order, 0);
-    const std::vector<double> d = SavitzkyGolay(y, dt, m, order, 1);
+    out.noise_std[c] = DifferenceNoiseStd(y);
+    const int order = std::min(options.order, 2 * m_state);
+    const std::vector<double> s = SavitzkyGolay(y, dt, m_state, order, 0);
+    std::vector<double> d = SavitzkyGolay(y, dt, m_state, order, 1);
+    out.half_window[c] = m_state;
+    // A measured velocity's derivative, the regressor of ν̇ in (13.1), gets
+    // the window its noise asks for, and its DOF the filtered regression.
+    if (automatic && c >= 3) {
+      const int m =
+          ChooseSavitzkyGolayWindow(y, dt, options.order, 1, m_min, m_max, kMaxDerivativeNoiseRatio)
+              .half_window;
+      d = SavitzkyGolay(y, dt, m, options.order, 1);
+      out.half_window[c] = m;
+      out.filtered[c - 3] = true;
+      // G_j = −Σ_{i ≤ j} c_i: then Σ_j c_j ν_{k+j} = Σ_j G_j Δν_{k+j}.
+      const std::vector<double> w = SavitzkyGolayCentreWeights(m, options.order, 1);
+      std::vector<double>& g = out.kernel[c - 3];
+      g.assign(2 * m, 0.0);
+      double acc = 0.0;
+      for (int j = 0; j < 2 * m; ++j) g[j] = acc -= w[j];
+    }
     for (std::size_t k = 0; k < n; ++k) {
       out.x[k][c] = s[k];
       out.x_dot[k][c] = d[k];
@@ -49,13 +83,26 @@ SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& opti
   for (int c = 3; c < 6; ++c) {
     if (log.measured[c]) continue;
     for (std::size_t k = 0; k < n; ++k) y[k] = out.x[k][c];
-    const std::vector<double> d = SavitzkyGolay(y, dt, m, order, 1);
+    const std::vector<double> d =
+        SavitzkyGolay(y, dt, m_state, std::min(options.order, 2 * m_state), 1);
     for (std::size_t k = 0; k < n; ++k) out.x_dot[k][c] = d[k];
+    out.half_window[c] = m_state;
   }
   return out;
 }
 
 namespace {
+
+// The rows of (13.1) at ν = (u, v, r) without the ν̇ terms (the masses'
+// own columns are left 0): θ = [m11, m22, m33, Xu, Yv, Nr, Xuu, Yvv, Nrr].
+void Regressors(double u, double v, double r, double (&regs)[3][HullParams::kSize]) {
+  const double rx[HullParams::kSize] = {0, -v * r, 0, u, 0, 0, std::abs(u) * u, 0, 0};
+  const double ry[HullParams::kSize] = {u * r, 0, 0, 0, v, 0, 0, std::abs(v) * v, 0};
+  const double rn[HullParams::kSize] = {-u * v, u * v, 0, 0, 0, r, 0, 0, std::abs(r) * r};
+  std::copy_n(rx, HullParams::kSize, regs[0]);
+  std::copy_n(ry, HullParams::kSize, regs[1]);
+  std::copy_n(rn, HullParams::kSize, regs[2]);
+}
 
 // Each DOF's time constant m_i / (D_i + 2 D_ii s_i) at the largest smoothed
 // speed s_i is kept ≥ kMinTimeConstantSamples · Ts: the mass is raised, or,
@@ -113,21 +160,56 @@ EquationErrorResult EquationErrorEstimate(
     w[i] = rms > 0 ? 1.0 / rms : 1.0;
   }
   std::size_t row = 0;
+  std::vector<Eigen::Vector3d> nu;
   for (std::size_t l = 0; l < logs.size(); ++l) {
+    const IdentificationLog& log = logs[l];
+    const SmoothedLog& sm = smoothed[l];
+    // The filtered rows take the measured ν itself: G averages its noise,
+    // and a product of independent noises has mean 0 (equations.md §13.2).
+    nu.resize(log.size());
+    for (std::size_t k = 0; k < log.size(); ++k)
+      for (int i = 0; i < 3; ++i) nu[k][i] = log.measured[3 + i] ? log.z[k][3 + i] : sm.x[k][3 + i];
     for (std::size_t k = 0; k < end[l]; ++k) {
-      const Vec6d& x = smoothed[l].x[k];
-      const Vec6d& xd = smoothed[l].x_dot[k];
-      const double u = x[3], v = x[4], r = x[5];
-      const Eigen::Vector3d& tau = logs[l].tau_b[k];
-      // θ = [m11, m22, m33, Xu, Yv, Nr, Xuu, Yvv, Nrr].
-      double rx[P] = {xd[3], -v * r, 0, u, 0, 0, std::abs(u) * u, 0, 0};
-      double ry[P] = {u * r, xd[4], 0, 0, v, 0, 0, std::abs(v) * v, 0};
-      double rn[P] = {-u * v, u * v, xd[5], 0, 0, r, 0, 0, std::abs(r) * r};
-      const double* regs[3] = {rx, ry, rn};
+      const Vec6d& x = sm.x[k];
+      const Vec6d& xd = sm.x_dot[k];
+      const Eigen::Vector3d& tau = log.tau_b[k];
+      double regs[3][P];
+      Regressors(x[3], x[4], x[5], regs);
       for (int i = 0; i < 3; ++i, ++row) {
-        for (int p = 0; p < P; ++p) A(row, p) = w[i] * regs[i][p];
+        double* reg = regs[i];
+        double rhs = tau[i];
+        if (sm.filtered[i]) {
+          // Σ_j G_j over the intervals [k + j, k + j + 1], j = −m … m − 1:
+          // τ held over each, the other terms by the trapezoid. A sample
+          // whose window leaves the estimation part gives no row.
+          const std::vector<double>& g = sm.kernel[i];
+          const std::size_t m = g.size() / 2;
+          std::fill_n(reg, P, 0.0);
+          rhs = 0.0;
+          if (k < m || k + m >= end[l]) {
+            A.row(row).setZero();
+            b[row] = 0.0;
+            continue;
+          }
+          for (std::size_t j = 0; j < 2 * m; ++j) {
+            const std::size_t a = k + j - m;
+            double ra[3][P], rb[3][P];
+            Regressors(nu[a][0], nu[a][1], nu[a][2], ra);
+            Regressors(nu[a + 1][0], nu[a + 1][1], nu[a + 1][2], rb);
+            // |ν|ν of a noisy ν has the mean ≈ 2σ√(2/π) ν where |ν| ≲ σ
+            // (it would alias the linear term): from the smoothed state.
+            const Vec6d& xa = sm.x[a];
+            const Vec6d& xb = sm.x[a + 1];
+            ra[i][6 + i] = std::abs(xa[3 + i]) * xa[3 + i];
+            rb[i][6 + i] = std::abs(xb[3 + i]) * xb[3 + i];
+            for (int p = 0; p < P; ++p) reg[p] += 0.5 * g[j] * (ra[i][p] + rb[i][p]);
+            rhs += g[j] * log.tau_b[a][i];
+          }
+        }
+        reg[i] = xd[3 + i];  // the mass's regressor ν̇ (zero in Regressors)
+        for (int p = 0; p < P; ++p) A(row, p) = w[i] * reg[p];
         if (nb) A(row, P + i) = -w[i];
-        b[row] = w[i] * tau[i];
+        b[row] = w[i] * rhs;
       }
     }
   }

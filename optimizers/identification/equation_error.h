@@ -21,13 +21,29 @@
 namespace usvtune {
 
 struct SmoothingOptions {
-  // Savitzky–Golay window length [s]. Long enough that the second
-  // derivative of a noisy pose (positions-only logs) is usable: at 1 s the
-  // shipped 20 Hz experiment starts in the wrong basin, from 2 s on it
-  // converges to the same optimum.
-  double window_s = 3.0;
+  // Savitzky–Golay window length [s], one for every channel and for the
+  // derivatives, with the regression (13.1) on the unfiltered τ. Without a
+  // value (the default) the states keep a kStateWindow_s window, and each
+  // measured velocity's derivative gets the window its noise asks for
+  // (ChooseSavitzkyGolayWindow) with its DOF's rows of (13.1) filtered
+  // consistently (equations.md §13.2).
+  std::optional<double> window_s;
   int order = 3;  // polynomial degree
 };
+
+// The states' window without a window_s [s]: long enough that the second
+// derivative of a noisy pose (positions-only logs) is usable: at 1 s the
+// shipped 20 Hz experiment starts in the wrong basin, from 2 s on it
+// converges. The states start the shooting segments (§13.3).
+inline constexpr double kStateWindow_s = 3.0;
+// The shortest automatic half window [samples]: 5 samples, the fewest a
+// cubic fits with a residual (order < 2m + 1); raised to fit a higher order.
+inline constexpr int kMinAutoHalfWindow = 2;
+// The longest automatic window, as a fraction of the log's samples.
+inline constexpr double kMaxAutoWindowFraction = 0.1;
+// ρ of ChooseSavitzkyGolayWindow: the derivative's noise variance at most
+// 5 % of its signal's, so errors in the regressors bias a mass low by ≲ 5 %.
+inline constexpr double kMaxDerivativeNoiseRatio = 0.05;
 
 // Smoothed state estimates of a log and their time derivative, per sample:
 // measured channels smoothed; ν derived from the smoothed η̇ (ν = J(ψ)ᵀ η̇)
@@ -36,6 +52,20 @@ struct SmoothingOptions {
 struct SmoothedLog {
   std::vector<Vec6d> x;      // [η; ν]
   std::vector<Vec6d> x_dot;  // [η̇; ν̇]
+  // Per channel: the half window m of its derivative [samples] (0 when
+  // the channel is neither measured nor derived), and the white-noise
+  // std of a measured channel estimated from its third differences
+  // (DifferenceNoiseStd; 0 when unmeasured).
+  std::array<int, kIdentChannels> half_window{};
+  std::array<double, kIdentChannels> noise_std{};
+  // Per DOF (surge, sway, yaw): its velocity measured and its derivative
+  // from the automatic window, so that its rows of (13.1) are filtered
+  // with the same window (EquationErrorEstimate).
+  std::array<bool, 3> filtered{};
+  // The kernel G_j, j = −m … m − 1, of a filtered DOF: its ν̇ is
+  // Σ_j G_j (ν_{k+j+1} − ν_{k+j}) / Ts (the derivative weights summed by
+  // parts, Σ_j G_j = 1), and the rest of its row is filtered with G.
+  std::array<std::vector<double>, 3> kernel;
 };
 SmoothedLog SmoothLog(const IdentificationLog& log, const SmoothingOptions& options);
 

@@ -94,8 +94,8 @@ bool HullIdentifierOptions::IsValid(std::string* error) const {
                                   std::pair{"gradient_tolerance", gradient_tolerance}})
     if (!(tol > 0) || !std::isfinite(tol))
       return fail(std::string(name) + ": " + Num(tol) + " must be > 0");
-  if (!(smoothing.window_s > 0) || !std::isfinite(smoothing.window_s))
-    return fail("smoothing.window_s: " + Num(smoothing.window_s) + " must be > 0");
+  if (smoothing.window_s && (!(*smoothing.window_s > 0) || !std::isfinite(*smoothing.window_s)))
+    return fail("smoothing.window_s: " + Num(*smoothing.window_s) + " must be > 0");
   if (smoothing.order < 2)
     return fail("smoothing.order: " + std::to_string(smoothing.order) + " must be >= 2");
   if (!(warn_relative_std > 0) || !std::isfinite(warn_relative_std))
