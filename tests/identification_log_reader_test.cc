@@ -193,5 +193,29 @@ TEST(IdentConfigReader, RangeErrorsAreIsValidsUnderTheConfigKey) {
     EXPECT_NO_THROW(LoadIdentConfigText("{}", "i.json", std::vector<std::string>{set})) << set;
 }
 
+// smoothing.window: "auto" (the default: no window_s, each derivative's
+// window chosen from its noise) or a number of seconds; any other string
+// names the one choice.
+TEST(IdentConfigReader, SmoothingWindowIsAutoOrSeconds) {
+  const IdentConfig def = LoadIdentConfigText("{}", "i.json", {});
+  EXPECT_FALSE(def.identifier.smoothing.window_s.has_value());
+  EXPECT_EQ(def.resolved["smoothing"]["window"], "auto");
+  const IdentConfig fixed = LoadIdentConfigText(R"({"smoothing": {"window": 2.5}})", "i.json", {});
+  ASSERT_TRUE(fixed.identifier.smoothing.window_s.has_value());
+  EXPECT_EQ(*fixed.identifier.smoothing.window_s, 2.5);
+  EXPECT_EQ(fixed.resolved["smoothing"]["window"], 2.5);
+  const IdentConfig automatic =
+      LoadIdentConfigText(R"({"smoothing": {"window": "auto"}})", "i.json", {});
+  EXPECT_FALSE(automatic.identifier.smoothing.window_s.has_value());
+  std::string got;
+  try {
+    LoadIdentConfigText(R"({"smoothing": {"window": "automatic"}})", "i.json", {});
+  } catch (const ConfigError& e) {
+    got = e.what();
+  }
+  EXPECT_NE(got.find("smoothing.window"), std::string::npos) << got;
+  EXPECT_NE(got.find("\"auto\""), std::string::npos) << got;
+}
+
 }  // namespace
 }  // namespace usvtune

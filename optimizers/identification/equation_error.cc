@@ -160,15 +160,37 @@ EquationErrorResult EquationErrorEstimate(
     w[i] = rms > 0 ? 1.0 / rms : 1.0;
   }
   std::size_t row = 0;
-  std::vector<Eigen::Vector3d> nu;
+  // The columns of each DOF's row other than its mass (Regressors).
+  constexpr std::array<std::array<int, 4>, 3> kCols = {
+      {{1, 3, 6, -1}, {0, 4, 7, -1}, {0, 1, 5, 8}}};
   for (std::size_t l = 0; l < logs.size(); ++l) {
     const IdentificationLog& log = logs[l];
     const SmoothedLog& sm = smoothed[l];
-    // The filtered rows take the measured ν itself: G averages its noise,
-    // and a product of independent noises has mean 0 (equations.md §13.2).
-    nu.resize(log.size());
-    for (std::size_t k = 0; k < log.size(); ++k)
-      for (int i = 0; i < 3; ++i) nu[k][i] = log.measured[3 + i] ? log.z[k][3 + i] : sm.x[k][3 + i];
+    // A filtered DOF's terms over each interval [a, a + 1]: the trapezoid
+    // mean of the row at the measured ν itself (G averages its noise, and
+    // a product of independent noises has mean 0), except |ν_i|ν_i, whose
+    // mean under noise is ≈ 2σ√(2/π) ν_i where |ν_i| ≲ σ (it would alias
+    // the linear term): that one from the smoothed state (equations.md §13.2).
+    std::array<std::vector<std::array<double, 4>>, 3> mean;
+    for (int i = 0; i < 3; ++i) {
+      if (!sm.filtered[i]) continue;
+      mean[i].assign(log.size() - 1, {});
+      double prev[4] = {};
+      for (std::size_t a = 0; a < log.size(); ++a) {
+        double nu[3];
+        for (int c = 0; c < 3; ++c) nu[c] = log.measured[3 + c] ? log.z[a][3 + c] : sm.x[a][3 + c];
+        double regs[3][P];
+        Regressors(nu[0], nu[1], nu[2], regs);
+        const double s = sm.x[a][3 + i];
+        regs[i][6 + i] = std::abs(s) * s;
+        double cur[4] = {};
+        for (int q = 0; q < 4; ++q)
+          if (kCols[i][q] >= 0) cur[q] = regs[i][kCols[i][q]];
+        if (a > 0)
+          for (int q = 0; q < 4; ++q) mean[i][a - 1][q] = 0.5 * (prev[q] + cur[q]);
+        std::copy_n(cur, 4, prev);
+      }
+    }
     for (std::size_t k = 0; k < end[l]; ++k) {
       const Vec6d& x = sm.x[k];
       const Vec6d& xd = sm.x_dot[k];
@@ -179,32 +201,25 @@ EquationErrorResult EquationErrorEstimate(
         double* reg = regs[i];
         double rhs = tau[i];
         if (sm.filtered[i]) {
-          // Σ_j G_j over the intervals [k + j, k + j + 1], j = −m … m − 1:
-          // τ held over each, the other terms by the trapezoid. A sample
-          // whose window leaves the estimation part gives no row.
+          // (13.0b): Σ_j G_j over the intervals [k + j, k + j + 1], j = −m
+          // … m − 1, τ held over each. A sample whose window leaves the
+          // estimation part gives no row.
           const std::vector<double>& g = sm.kernel[i];
           const std::size_t m = g.size() / 2;
-          std::fill_n(reg, P, 0.0);
-          rhs = 0.0;
           if (k < m || k + m >= end[l]) {
             A.row(row).setZero();
             b[row] = 0.0;
             continue;
           }
+          double acc[4] = {};
+          rhs = 0.0;
           for (std::size_t j = 0; j < 2 * m; ++j) {
-            const std::size_t a = k + j - m;
-            double ra[3][P], rb[3][P];
-            Regressors(nu[a][0], nu[a][1], nu[a][2], ra);
-            Regressors(nu[a + 1][0], nu[a + 1][1], nu[a + 1][2], rb);
-            // |ν|ν of a noisy ν has the mean ≈ 2σ√(2/π) ν where |ν| ≲ σ
-            // (it would alias the linear term): from the smoothed state.
-            const Vec6d& xa = sm.x[a];
-            const Vec6d& xb = sm.x[a + 1];
-            ra[i][6 + i] = std::abs(xa[3 + i]) * xa[3 + i];
-            rb[i][6 + i] = std::abs(xb[3 + i]) * xb[3 + i];
-            for (int p = 0; p < P; ++p) reg[p] += 0.5 * g[j] * (ra[i][p] + rb[i][p]);
-            rhs += g[j] * log.tau_b[a][i];
+            const std::array<double, 4>& f = mean[i][k + j - m];
+            for (int q = 0; q < 4; ++q) acc[q] += g[j] * f[q];
+            rhs += g[j] * log.tau_b[k + j - m][i];
           }
+          for (int q = 0; q < 4; ++q)
+            if (kCols[i][q] >= 0) reg[kCols[i][q]] = acc[q];
         }
         reg[i] = xd[3 + i];  // the mass's regressor ν̇ (zero in Regressors)
         for (int p = 0; p < P; ++p) A(row, p) = w[i] * reg[p];
@@ -251,6 +266,13 @@ EquationErrorResult EquationErrorEstimate(
   // non-finite value (an unexcited parameter, or one swamped by the
   // regressor noise) starts instead at a small fraction of its DOF's mass:
   // damping of 1 % of the mass per second, a mass of 1 % of the largest.
+  // With the filtered rows (13.0b) the estimate has no smoothing bias, and
+  // a damping term it puts at or below 0 starts on its bound 0 (a hull
+  // without that term): 1 % of the mass there was a detour of 10 more
+  // iterations on a noise-free 100 Hz log.
+  std::array<bool, 3> consistent{};
+  for (const SmoothedLog& sm : smoothed)
+    for (int i = 0; i < 3; ++i) consistent[i] = consistent[i] || sm.filtered[i];
   const double mmax = std::max({out.raw[0], out.raw[1], out.raw[2], 1e-3});
   for (int p = 0; p < P; ++p) {
     double v = out.raw[p];
@@ -258,6 +280,7 @@ EquationErrorResult EquationErrorEstimate(
       const double mass = p < 3 ? mmax : std::max(out.raw[p % 3], 0.01 * mmax);
       v = 0.01 * mass;
       if (p < 3) v = std::max(v, 1e-3);
+      if (p >= 3 && consistent[p % 3] && std::isfinite(out.raw[p])) v = 0.0;
     }
     out.theta[p] = v;
   }
