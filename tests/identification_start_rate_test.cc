@@ -1,8 +1,9 @@
 // The equation-error start (equations.md §13.2) at the sample rates of
 // issue 16 (5, 10, 20, 100 Hz) with its sensor noise, on logs from the
 // independent integration of testing/foreign_log_maker.h (τ_y = 0, no
-// quadratic damping): the Savitzky–Golay window is a fixed time span, so
-// its sample count follows the rate. Asserted: the start is plausible at
+// quadratic damping), with the default (automatic) derivative window,
+// chosen per channel from its noise and the rate (§13.2; its own properties
+// are in identification_start_window_test.cc). Asserted: the start is plausible at
 // every rate — each DOF's time constant m/D at least
 // kMinTimeConstantSamples sample intervals (integrable at the log's step)
 // and within a factor of the truth, and the masses and linear damping

@@ -267,9 +267,11 @@ EquationErrorResult EquationErrorEstimate(
   // regressor noise) starts instead at a small fraction of its DOF's mass:
   // damping of 1 % of the mass per second, a mass of 1 % of the largest.
   // With the filtered rows (13.0b) the estimate has no smoothing bias, and
-  // a damping term it puts at or below 0 starts on its bound 0 (a hull
-  // without that term): 1 % of the mass there was a detour of 10 more
-  // iterations on a noise-free 100 Hz log.
+  // a damping term it puts below 0 starts on its bound 0 (a hull without
+  // that term): 1 % of the mass there was a detour of 10 more iterations on
+  // a noise-free 100 Hz log. An exact 0 is an unexcited column (minimum
+  // norm): it keeps the 1 % start, off the bound, so that the covariance
+  // names it undetermined rather than at bound.
   std::array<bool, 3> consistent{};
   for (const SmoothedLog& sm : smoothed)
     for (int i = 0; i < 3; ++i) consistent[i] = consistent[i] || sm.filtered[i];
@@ -280,7 +282,7 @@ EquationErrorResult EquationErrorEstimate(
       const double mass = p < 3 ? mmax : std::max(out.raw[p % 3], 0.01 * mmax);
       v = 0.01 * mass;
       if (p < 3) v = std::max(v, 1e-3);
-      if (p >= 3 && consistent[p % 3] && std::isfinite(out.raw[p])) v = 0.0;
+      if (p >= 3 && consistent[p % 3] && out.raw[p] < 0) v = 0.0;
     }
     out.theta[p] = v;
   }

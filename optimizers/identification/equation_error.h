@@ -6,6 +6,9 @@
 //   Y: m22 v̇ + m11 u r + Yv v + Yvv |v|v       = τy + by
 //   N: m33 ṙ + (m22 − m11) u v + Nr r + Nrr |r|r = τn + bn
 //
+// With the automatic window (the default) each DOF whose velocity is
+// measured has its rows filtered with its derivative's own kernel, so that
+// τ and ν̇ are smoothed alike ((13.0b) of equations.md §13.2).
 // Differentiating noisy data biases this estimate (errors in the
 // regressors), so it is only the starting point of the output-error fit.
 #pragma once
