@@ -465,18 +465,32 @@ std::string BenchLogHeader() {
 }
 
 void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out) {
-  out << BenchLogHeader() << '\n';
-  std::string line;
+  // The rows are formatted straight into one block of kLogBlockRows rows
+  // (no std::string per row, no operator<<) and the block goes to the
+  // stream in one write, which a file stream hands to the kernel as one
+  // write(2) instead of copying it through its 8 KiB buffer: the log's
+  // cost is then the shortest-decimal conversion itself (issue 12 point 5).
+  constexpr std::size_t kRowChars = kBenchLogColumns * (kShortestNumberChars + 1) + 1;
+  constexpr std::size_t kLogBlockRows = 512;
+  const std::string header = BenchLogHeader();
+  std::vector<char> block(std::max(kLogBlockRows * kRowChars, header.size() + 1));
+  char* p = std::copy(header.begin(), header.end(), block.data());
+  *p++ = '\n';
+  const char* const last_start = block.data() + block.size() - kRowChars;
   for (const StepSample& s : samples) {
-    line.clear();
-    const BenchLogRow row = ToBenchLogRow(s);
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      if (c) line += ',';
-      AppendNumber(row[c], &line);
+    if (p > last_start) {
+      out.write(block.data(), p - block.data());
+      p = block.data();
     }
-    line += '\n';
-    out << line;
+    const BenchLogRow row = ToBenchLogRow(s);
+    p = WriteShortestNumber(p, row[0]);
+    for (int c = 1; c < kBenchLogColumns; ++c) {
+      *p++ = ',';
+      p = WriteShortestNumber(p, row[c]);
+    }
+    *p++ = '\n';
   }
+  out.write(block.data(), p - block.data());
 }
 
 void WriteBenchFigureData(std::span<const StepSample> samples, std::ostream& out) {
