@@ -187,6 +187,13 @@ int RunBench(const BenchFlags& flags) {
     std::cerr << error << "\n";
     return kExitFailure;
   }
+  // The plot script starts now and imports matplotlib while the runs are
+  // simulated; it draws once the directory is complete (Finish below) and
+  // is stopped, drawing nothing, on any early return.
+  std::optional<EarlyPlotScript> plot_script;
+  if (plots && root)
+    plot_script.emplace("usvtune bench", PlotScriptPath("USVTUNE_PLOT_SCRIPT", "plot_bench.py"),
+                        staging->path());
 
   // Under MPI each rank runs its contiguous block of c.runs (docs/scale_out.md).
   // Rank 0 writes its logs as they come, from the worker that ran them;
@@ -266,10 +273,7 @@ int RunBench(const BenchFlags& flags) {
     return kExitFailure;
   }
   if (StopSignals::stop_requested()) return Stopped(flags.out);
-  const int plotted =
-      plots ? RunPlotScript("usvtune bench", PlotScriptPath("USVTUNE_PLOT_SCRIPT", "plot_bench.py"),
-                            staging->path())
-            : kExitOk;
+  const int plotted = plots ? plot_script->Finish() : kExitOk;
   if (StopSignals::stop_requested()) return Stopped(flags.out);
   if (plots) {
     // The plot script's arrays are not part of the output.

@@ -1,6 +1,7 @@
 #include "apps/plot_script.h"
 
 #include <fcntl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <system_error>
@@ -24,6 +26,35 @@
 namespace usvtune::cli {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The exit status of the child `pid`, or -1 when it did not exit normally
+// or a stop request (StopSignals) terminated it.
+int WaitForChild(pid_t pid) {
+  int status = 0;
+  // Polled rather than blocking: a signal that lands just before a
+  // blocking waitpid would not interrupt it.
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) return -1;
+    if (StopSignals::stop_requested()) {
+      ::kill(pid, SIGTERM);
+      for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (::waitpid(pid, &status, WNOHANG) == 0) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+      }
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
 
 int RunProcess(const std::vector<std::string>& argv, bool silent) {
   if (StopSignals::stop_requested()) return -1;
@@ -46,26 +77,7 @@ int RunProcess(const std::vector<std::string>& argv, bool silent) {
     ::execvp(c[0], c.data());
     ::_exit(127);
   }
-  int status = 0;
-  // Polled rather than blocking: a signal that lands just before a
-  // blocking waitpid would not interrupt it.
-  for (;;) {
-    const pid_t done = ::waitpid(pid, &status, WNOHANG);
-    if (done == pid) break;
-    if (done < 0 && errno != EINTR) return -1;
-    if (StopSignals::stop_requested()) {
-      ::kill(pid, SIGTERM);
-      for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      if (::waitpid(pid, &status, WNOHANG) == 0) {
-        ::kill(pid, SIGKILL);
-        ::waitpid(pid, &status, 0);
-      }
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return WaitForChild(pid);
 }
 
 std::string PlotScriptPath(const char* env_var, const char* file_name) {
@@ -108,6 +120,77 @@ int RunPlotScript(const char* command, const std::string& script, const fs::path
   if (StopSignals::stop_requested()) return kExitFailure;
   if (status != 0) {
     std::cerr << command << ": error: the plot script " << script << " failed (exit status "
+              << status << "); figures may be missing\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+namespace {
+
+bool DeclaresWaitForGo(const std::string& script) {
+  std::ifstream in(script, std::ios::binary);
+  std::string head(8192, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find(kPlotScriptWaitMarker) != std::string::npos;
+}
+
+}  // namespace
+
+EarlyPlotScript::EarlyPlotScript(const char* command, std::string script, fs::path dir)
+    : command_(command), script_(std::move(script)), dir_(std::move(dir)) {
+  const char* python = "/usr/bin/python3";
+  std::error_code ec;
+  if (StopSignals::stop_requested() || !fs::is_regular_file(script_, ec) ||
+      ::access(python, X_OK) != 0 || !DeclaresWaitForGo(script_))
+    return;
+  int sockets[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sockets) != 0) return;
+  std::cout.flush();
+  std::fflush(nullptr);
+  const std::string dir_arg = dir_.string();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(sockets[1], STDIN_FILENO);  // dup2 clears close-on-exec
+    const char* argv[] = {python,    script_.c_str(), "--wait-for-go",
+                          "--quiet", dir_arg.c_str(), nullptr};
+    ::execv(python, const_cast<char* const*>(argv));
+    ::_exit(127);
+  }
+  ::close(sockets[1]);
+  if (pid < 0) {
+    ::close(sockets[0]);
+    return;
+  }
+  pid_ = pid;
+  socket_ = sockets[0];
+}
+
+EarlyPlotScript::~EarlyPlotScript() {
+  if (pid_ < 0) return;
+  ::close(socket_);  // end of file: the script exits without drawing
+  ::kill(pid_, SIGTERM);
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+int EarlyPlotScript::Finish() {
+  if (pid_ < 0) return RunPlotScript(command_, script_, dir_);
+  const pid_t pid = pid_;
+  pid_ = -1;
+  // MSG_NOSIGNAL: a script that has already exited (no matplotlib) must
+  // not raise SIGPIPE here; its status says what happened.
+  ::send(socket_, "go\n", 3, MSG_NOSIGNAL);
+  ::close(socket_);
+  const int status = WaitForChild(pid);
+  if (StopSignals::stop_requested()) return kExitFailure;
+  // No matplotlib in /usr/bin/python3, or no Python: the probing path.
+  if (status == kPlotScriptNoMatplotlib || status == 127)
+    return RunPlotScript(command_, script_, dir_);
+  if (status != 0) {
+    std::cerr << command_ << ": error: the plot script " << script_ << " failed (exit status "
               << status << "); figures may be missing\n";
     return kExitFailure;
   }

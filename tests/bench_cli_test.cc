@@ -4,6 +4,7 @@
 // path, and config errors that exit 2 writing nothing. Every run is short
 // (T = 4 s), so the whole file takes about a second.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -268,6 +269,31 @@ open(os.path.join(d, "figures", "found.txt"), "w").write(str(found))
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(Slurp(Work("out/figures/found.txt")), "4");  // 2 variants × 2 scenarios
   EXPECT_FALSE(fs::exists(Work("out/.figure_data")));
+}
+
+// A plot script that declares --wait-for-go (apps/plot_script.h) is started
+// before the runs, so that its imports overlap them, and told "go" on its
+// standard input once the directory is complete. (Whether it started before
+// results.csv appeared is a race with these 4-s runs, so it is not asserted.)
+// The stand-in notes its flag, the line it read and what DIR held then:
+// results.csv and every log.
+TEST_F(CliBench, AWaitingPlotScriptIsToldGoOnceTheDirectoryIsComplete) {
+  if (::access("/usr/bin/python3", X_OK) != 0) GTEST_SKIP() << "no /usr/bin/python3";
+  WriteWork("waiting_plot.py", R"(# usvtune-plot-protocol: --wait-for-go
+import glob, os, sys
+d = sys.argv[-1]
+flag = "--wait-for-go" in sys.argv
+line = sys.stdin.readline().strip()
+logs = len(glob.glob(os.path.join(d, "logs", "*", "*.csv")))
+complete = os.path.exists(os.path.join(d, "results.csv"))
+os.makedirs(os.path.join(d, "figures"))
+open(os.path.join(d, "figures", "seen.txt"), "w").write(f"{flag} {line} {complete} {logs}")
+)");
+  ::setenv("USVTUNE_PLOT_SCRIPT", Work("waiting_plot.py").c_str(), 1);
+  const Result r = RunLine("bench --config bench.json --out out --quiet");
+  ::unsetenv("USVTUNE_PLOT_SCRIPT");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(Slurp(Work("out/figures/seen.txt")), "True go True 4");  // 2 variants × 2 scenarios
 }
 
 // "logs": "none" writes no log and, as the figures draw the logs, does not

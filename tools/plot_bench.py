@@ -33,6 +33,13 @@ was expected).
 
 Only the standard library, numpy and matplotlib (Debian's
 python3-matplotlib), with the Agg backend: no display is needed.
+
+With --wait-for-go (how `usvtune bench` starts it, while it still
+simulates: apps/plot_script.h) the script imports numpy and matplotlib,
+then reads one line from its standard input and draws DIR only if that
+line is "go"; end of file exits 0 without drawing. Without matplotlib it
+then exits 3 at once, silently (bench looks for another Python).
+usvtune-plot-protocol: --wait-for-go
 """
 
 import argparse
@@ -46,6 +53,9 @@ import tempfile
 import warnings
 
 PROG = "plot_bench.py"
+# The exit status of --wait-for-go without matplotlib (apps/plot_script.h,
+# kPlotScriptNoMatplotlib).
+NO_MATPLOTLIB = 3
 CHANNELS = ("x", "y", "psi")
 # Row labels, position units, force units and disturbance units per channel
 # (docs/cli_reference.md, "Run log CSV").
@@ -1274,30 +1284,41 @@ def _draw_job(k):
 
 
 def write_png(fig, path):
-    """What fig.savefig(path, dpi=DPI) writes, at less than half the CPU:
+    """What fig.savefig(path, dpi=DPI) writes, at a fraction of the CPU:
     the same decoded pixels, PNG written here with zlib. Every figure is
     opaque, so its pixels go out as RGB, not RGBA (a quarter fewer bytes;
-    a figure with any transparent pixel keeps RGBA). Each row is stored
-    with PNG's "Up" filter (its difference from the row above, one numpy
-    subtraction): a plot's rows mostly repeat the row above, so they
-    compress to runs of zeros at zlib level 1, where PIL's per-row
-    adaptive filter choice costs about as much as the compression (the
-    files come out slightly smaller). The pHYs (DPI) and Software chunks
-    are savefig's."""
+    a figure with any transparent pixel keeps RGBA); PIL drops the alpha
+    bytes in C, where a strided numpy copy of the RGB channels cost eight
+    times as much (issue 12 point 5). Each row is stored with PNG's "Up"
+    filter (its difference from the row above, one numpy subtraction): a
+    plot's rows mostly repeat the row above, so they become runs of zeros,
+    which zlib's run-length strategy (Z_RLE, level 1) compresses faster
+    and slightly smaller than its default matching; PIL's per-row adaptive
+    filter choice costs about as much as the compression. The pHYs (DPI)
+    and Software chunks are savefig's."""
     import zlib
     import struct
     import matplotlib
     import numpy as np
+    from PIL import Image
     fig.canvas.draw()
     rgba = np.asarray(fig.canvas.buffer_rgba())
-    opaque = bool((rgba[..., 3] == 255).all())
-    pixels = rgba[..., :3] if opaque else rgba
-    h, w, channels = pixels.shape
+    h, w, _ = rgba.shape
+    # Alpha is the top byte of each little-endian 32-bit RGBA pixel.
+    opaque = bool((rgba.view("<u4") >= 0xFF000000).all())
+    if opaque:
+        pixels = np.asarray(Image.frombuffer("RGBA", (w, h), rgba, "raw", "RGBA", 0, 1)
+                            .convert("RGB"))
+    else:
+        pixels = rgba
+    channels = pixels.shape[2]
+    flat = pixels.reshape(h, w * channels)
     rows = np.empty((h, w * channels + 1), dtype=np.uint8)
     rows[:, 0] = 2  # filter type Up; the row above the first is zero
-    body = rows[:, 1:].reshape(h, w, channels)
-    body[0] = pixels[0]
-    np.subtract(pixels[1:], pixels[:-1], out=body[1:])  # modulo 256, as PNG's filter
+    rows[0, 1:] = flat[0]
+    np.subtract(flat[1:], flat[:-1], out=rows[1:, 1:])  # modulo 256, as PNG's filter
+    deflate = zlib.compressobj(1, zlib.DEFLATED, zlib.MAX_WBITS, 8, zlib.Z_RLE)
+    data = deflate.compress(rows) + deflate.flush()
 
     def chunk(kind, data):
         return (struct.pack(">I", len(data)) + kind + data +
@@ -1310,7 +1331,7 @@ def write_png(fig, path):
         f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2 if opaque else 6, 0, 0, 0)))
         f.write(chunk(b"tEXt", b"Software\0" + software.encode("latin-1")))
         f.write(chunk(b"pHYs", struct.pack(">IIB", ppm, ppm, 1)))
-        f.write(chunk(b"IDAT", zlib.compress(rows, 1)))
+        f.write(chunk(b"IDAT", data))
         f.write(chunk(b"IEND", b""))
 
 
@@ -1338,6 +1359,9 @@ def main(argv):
     # caches (about 20 % more CPU in all), the wall time falls with the cores.
     parser.add_argument("-j", "--jobs", type=int, default=None, metavar="N",
                         help="draw with N processes (default: one per usable CPU)")
+    parser.add_argument("--wait-for-go", action="store_true",
+                        help='import, then wait for a line "go" on stdin before reading DIR '
+                             "(end of file: exit 0 without drawing)")
     args = parser.parse_args(argv)
     if args.jobs is None:
         args.jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
@@ -1347,11 +1371,19 @@ def main(argv):
     try:
         import matplotlib  # noqa: F401  (checked here, used in draw_all)
         import numpy  # noqa: F401
+        if args.wait_for_go:
+            # The imports draw_all needs, done while usvtune bench simulates.
+            matplotlib.use("Agg")
+            import matplotlib.pyplot  # noqa: F401
     except ImportError as e:
+        if args.wait_for_go:
+            return NO_MATPLOTLIB
         print(f"{PROG}: error: {sys.executable} cannot import {e.name}: the figures need "
               "numpy and matplotlib (Debian: apt-get install python3-matplotlib; "
               "then run /usr/bin/python3)", file=sys.stderr)
         return 1
+    if args.wait_for_go and sys.stdin.readline().strip() != "go":
+        return 0
     d = args.dir
     try:
         if not os.path.isdir(d):
