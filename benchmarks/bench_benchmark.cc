@@ -1,24 +1,34 @@
-// Wall time of `usvtune bench` on configs/bench_paper.json without the
-// files: the main matrix (6 variants × 5 scenarios plus the harmonic
-// study's HESO[1+2] on two of them, samples recorded and reduced to the
-// bench metrics) on 1 and 2 threads, the same with every log formatted as
-// CSV in memory, and the studies (ω0 sweep, discretization). Target: the
-// whole matrix under 3 s on two cores, so that a bench is interactive.
+// Wall time of `usvtune bench` on configs/bench_paper.json: the main
+// matrix (7 variants × 5 scenarios plus the harmonic study's HESO[1+2] on
+// two of them, samples recorded and reduced to the bench metrics) on 1 and
+// 2 threads, without logs (logs:0), with every log formatted as CSV into a
+// stream that discards it (logs:1: the formatting alone), and with every
+// log written to a file as `bench` writes it (logs:2: AtomicFile without
+// sync in a temporary directory, the kernel's copy included: what
+// bench.json's matrix_s measures). Then the studies (ω0 sweep,
+// discretization). Target (issue 12): the matrix with its logs ≤ 0.25 s.
 // BM_MonteCarlo: a verify-like campaign on one thread, the draws one by one
 // through the scalar Simulator (0) against RunMonteCarlo, which runs
 // kDefaultLanes draws per BatchSimulator (1): the ratio of the two is what
 // the batched lanes buy a campaign (issue 12 point 2).
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
-#include <sstream>
+#include <atomic>
+#include <filesystem>
+#include <ostream>
+#include <streambuf>
 #include <string>
 
 #include "analysis/monte_carlo.h"
 #include "analysis/observer_bench.h"
 #include "analysis/uncertainty.h"
 #include "core/sim/paper_scenario.h"
+#include "io/atomic_file.h"
 #include "io/bench/bench_config_reader.h"
 #include "io/bench/bench_report_writer.h"
+#include "io/run_log_writer.h"
+#include "io/shortest_number.h"
 
 namespace usvtune {
 namespace {
@@ -33,28 +43,115 @@ std::size_t MainRuns(const BenchConfig& c) {
   return c.scenarios.back().first_run + c.scenarios.back().variants.size();
 }
 
+// A stream buffer that counts what it is given and keeps nothing.
+class CountingBuffer : public std::streambuf {
+ public:
+  std::streamsize count() const { return count_; }
+
+ protected:
+  std::streamsize xsputn(const char*, std::streamsize n) override {
+    count_ += n;
+    return n;
+  }
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof())) ++count_;
+    return traits_type::not_eof(c);
+  }
+
+ private:
+  std::streamsize count_ = 0;
+};
+
 void BM_MainMatrix(benchmark::State& state) {
   const BenchConfig& c = Config();
   const std::span<const BenchRun> runs = std::span<const BenchRun>(c.runs).first(MainRuns(c));
   BenchOptions o;
   o.threads = static_cast<int>(state.range(0));
-  const bool logs = state.range(1) != 0;
-  const BenchLogCallback format = [](std::size_t, std::span<const StepSample> samples) {
-    std::ostringstream out;
+  const int logs = static_cast<int>(state.range(1));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("usvtune_bench_benchmark_" + std::to_string(::getpid()));
+  if (logs == 2) std::filesystem::create_directories(dir);
+  std::atomic<long long> bytes{0};
+  const BenchLogCallback format = [&](std::size_t, std::span<const StepSample> samples) {
+    CountingBuffer counted;
+    std::ostream out(&counted);
     WriteBenchLogCsv(samples, out);
-    benchmark::DoNotOptimize(out.tellp());
+    bytes += counted.count();
+  };
+  const BenchLogCallback write = [&](std::size_t k, std::span<const StepSample> samples) {
+    AtomicFile f((dir / (std::to_string(k) + ".csv")).string(), AtomicFile::Durability::kNoSync);
+    WriteBenchLogCsv(samples, f.stream());
+    f.Commit();
   };
   for (auto _ : state) {
-    const std::vector<BenchResult> r = RunObserverBench(runs, o, logs ? format : nullptr);
+    const std::vector<BenchResult> r = RunObserverBench(runs, o,
+                                                        logs == 0   ? nullptr
+                                                        : logs == 1 ? format
+                                                                    : write);
     benchmark::DoNotOptimize(r.data());
   }
+  if (logs == 2) std::filesystem::remove_all(dir);
   state.counters["runs"] = static_cast<double>(runs.size());
+  if (logs == 1)
+    state.counters["log_MB"] =
+        static_cast<double>(bytes.load()) / 1e6 / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_MainMatrix)
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->ArgNames({"threads", "logs"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// One log (paper_noise, NHESO: 10,001 rows of 31 numbers, 5.8 MB) written
+// to a file as `bench` writes it (AtomicFile without sync), by the writer
+// before 2026-12-23 (per row a std::string handed to operator<<, through the
+// file stream's 8 KiB buffer; kept here as the reference: same bytes) (0)
+// against WriteBenchLogCsv (1): the ratio in one binary.
+void WriteBenchLogCsvPerRow(std::span<const StepSample> samples, std::ostream& out) {
+  out << BenchLogHeader() << '\n';
+  std::string line;
+  char buf[kShortestNumberChars];
+  for (const StepSample& s : samples) {
+    line.clear();
+    const RunLogRow row = ToRunLogRow(s);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) line += ',';
+      line.append(buf, WriteShortestNumber(buf, row[c]));
+    }
+    for (const Eigen::Vector3d* v : {&s.f, &s.p_hat, &s.v_hat})
+      for (int i = 0; i < 3; ++i) {
+        line += ',';
+        line.append(buf, WriteShortestNumber(buf, (*v)[i]));
+      }
+    line += '\n';
+    out << line;
+  }
+}
+
+void BM_BenchLogCsv(benchmark::State& state) {
+  const BenchConfig& c = Config();
+  std::size_t run = 0;
+  while (c.runs[run].scenario != "paper_noise" || c.runs[run].variant != "NHESO") ++run;
+  std::vector<StepSample> samples;
+  RunBenchCase(c.runs[run], &samples);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("usvtune_bench_log_" + std::to_string(::getpid()) + ".csv"))
+                               .string();
+  const bool block = state.range(0) != 0;
+  for (auto _ : state) {
+    AtomicFile f(path, AtomicFile::Durability::kNoSync);
+    if (block)
+      WriteBenchLogCsv(samples, f.stream());
+    else
+      WriteBenchLogCsvPerRow(samples, f.stream());
+    f.Commit();
+  }
+  state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
+  std::filesystem::remove(path);
+  state.counters["numbers_per_s"] = benchmark::Counter(
+      static_cast<double>(samples.size()) * 31, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BenchLogCsv)->Arg(0)->Arg(1)->ArgName("block")->Unit(benchmark::kMillisecond);
 
 void BM_Studies(benchmark::State& state) {
   const BenchConfig& c = Config();
