@@ -322,6 +322,31 @@ class PlotBenchTest(unittest.TestCase):
         self.assertIn(arrays[0], run.stderr)
         self.assertIn("shape", run.stderr)
 
+    def test_wait_for_go_draws_only_when_told(self):
+        # How usvtune bench starts the script (apps/plot_script.h): it
+        # imports, then reads one line; end of file or any other line than
+        # "go" leaves DIR untouched (exit 0), "go" draws the same figures.
+        import matplotlib.image as mpimg
+        self.assertEqual(self.good_run.returncode, 0, self.good_run.stderr)
+        d = os.path.join(self.root, "waiting")
+        shutil.copytree(self.good, d, ignore=shutil.ignore_patterns("figures"))
+        for line in ("", "stop\n"):
+            run = subprocess.run([PYTHON, SCRIPT, "--wait-for-go", "--quiet", d], input=line,
+                                 capture_output=True, text=True, timeout=120)
+            self.assertEqual((run.returncode, run.stdout, run.stderr), (0, "", ""), repr(line))
+            self.assertEqual(sorted(os.listdir(d)),
+                             sorted(n for n in os.listdir(self.good) if n != "figures"))
+        run = subprocess.run([PYTHON, SCRIPT, "--wait-for-go", "--quiet", d], input="go\n",
+                             capture_output=True, text=True, timeout=120)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        for name in self.expected():
+            np.testing.assert_array_equal(mpimg.imread(os.path.join(d, "figures", name)),
+                                          mpimg.imread(os.path.join(self.good, "figures", name)),
+                                          err_msg=name)
+        # The marker by which usvtune bench knows the script takes the flag.
+        with open(SCRIPT) as f:
+            self.assertIn("usvtune-plot-protocol: --wait-for-go", f.read(8192))
+
     def test_stdout_lists_each_written_figure(self):
         lines = self.good_run.stdout.split()
         self.assertEqual(sorted(os.path.basename(p) for p in lines), sorted(self.expected()))
