@@ -100,27 +100,6 @@ long WorstRun(std::span<const MonteCarloRun> runs) {
   return worst;
 }
 
-// A BatchSample's lane as the StepSample the scalar simulator hands its
-// sink: the fields CampaignSink and MetricsAccumulator read (τ_w and f
-// are not asked for, as in the scalar run).
-template <int K>
-void LaneSample(const BatchSample<K>& b, int l, StepSample* s) {
-  s->k = b.k;
-  s->t = b.t;
-  for (int i = 0; i < 6; ++i) s->x[i] = b.x[i][l];
-  for (int i = 0; i < 3; ++i) {
-    s->ref.r[i] = b.r[i][l];
-    s->ref.rd[i] = b.rd[i][l];
-    s->ref.rdd[i] = b.rdd[i][l];
-    s->y[i] = b.y[i][l];
-    s->tau_b[i] = b.tau_b[i][l];
-    s->u_applied[i] = b.u_applied[i][l];
-    s->p_hat[i] = b.p_hat[i][l];
-    s->v_hat[i] = b.v_hat[i][l];
-    s->f_hat[i] = b.f_hat[i][l];
-  }
-}
-
 // Runs [begin, end) (at most kDefaultLanes) of `scenarios` into runs[begin …]:
 // together in one BatchSimulator when they can share it (issue 12 point 2;
 // each lane gives its scalar run's numbers, core/sim/batch_simulator.h), else

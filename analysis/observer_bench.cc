@@ -5,9 +5,13 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "analysis/observer_metrics.h"
+#include "core/sim/batch_simulator.h"
+#include "core/sim/lanes.h"
 
 namespace usvtune {
 namespace {
@@ -20,6 +24,60 @@ struct RecordingSink {
   std::vector<StepSample>* samples;
   void operator()(const StepSample& s) const { samples->push_back(s); }
 };
+
+// RecordingSink for the lanes of a batch: each active lane's sample, as the
+// scalar run's StepSample, into that lane's record.
+template <int K>
+struct BatchRecordingSink {
+  static constexpr bool kWantsDisturbance = true;
+  static constexpr bool kWantsTrueDisturbance = true;
+  std::vector<std::vector<StepSample>>* samples;  // one per used lane
+  void operator()(const BatchSample<K>& b) const {
+    for (std::size_t l = 0; l < samples->size(); ++l) {
+      if (!b.active[static_cast<int>(l)]) continue;
+      LaneSample(b, static_cast<int>(l), &(*samples)[l].emplace_back());
+    }
+  }
+};
+
+// The runs `batch` of `runs` into their slots of `results`: on one
+// BatchSimulator when there are several, else (or should the simulator
+// refuse them) one by one on the scalar path. `samples` is the worker's
+// storage, one record per lane, reused from batch to batch.
+void RunBatch(std::span<const BenchRun> runs, std::span<const std::size_t> batch,
+              std::vector<std::vector<StepSample>>* samples, std::vector<BenchResult>* results,
+              const BenchLogCallback& on_log) {
+  constexpr int K = kDefaultLanes;
+  std::optional<BatchSimulator<K>> sim;
+  if (batch.size() > 1) {
+    std::vector<const Scenario*> group;
+    for (std::size_t i : batch) group.push_back(&runs[i].config);
+    try {
+      sim.emplace(group);
+    } catch (const std::invalid_argument&) {
+      // BenchBatches checked them compatible; the scalar path names any error.
+    }
+  }
+  if (!sim) {
+    samples->resize(std::max<std::size_t>(samples->size(), 1));
+    for (std::size_t i : batch) {
+      (*results)[i] = RunBenchCase(runs[i], &samples->front());
+      if (runs[i].log && on_log) on_log(i, samples->front());
+    }
+    return;
+  }
+  samples->resize(batch.size());
+  for (std::size_t l = 0; l < batch.size(); ++l) {
+    (*samples)[l].clear();
+    (*samples)[l].reserve(static_cast<std::size_t>(runs[batch[l]].config.sim.steps()) + 1);
+  }
+  const std::array<RunStatus, K> status = sim->Run(BatchRecordingSink<K>{samples});
+  for (std::size_t l = 0; l < batch.size(); ++l) {
+    const std::size_t i = batch[l];
+    (*results)[i] = EvaluateBenchSamples(runs[i], status[l], (*samples)[l]);
+    if (runs[i].log && on_log) on_log(i, (*samples)[l]);
+  }
+}
 
 }  // namespace
 
@@ -77,25 +135,64 @@ BenchResult RunBenchCase(const BenchRun& run, std::vector<StepSample>* samples) 
   return EvaluateBenchSamples(run, status, *samples);
 }
 
+std::vector<std::vector<std::size_t>> BenchBatches(std::span<const BenchRun> runs) {
+  constexpr std::size_t K = kDefaultLanes;
+  struct Open {
+    batch_detail::Lane first;  // the batch's lane 0, which every run must match
+    std::vector<std::size_t> runs;
+  };
+  std::vector<Open> open;
+  std::vector<std::vector<std::size_t>> batches;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    batch_detail::Lane lane;
+    try {
+      lane = batch_detail::MakeLane(runs[i].config);
+    } catch (const std::invalid_argument&) {
+      // Not batchable (PID, open loop, an untabulated time-dependent
+      // disturbance) or invalid: alone, on the scalar path.
+      batches.push_back({i});
+      continue;
+    }
+    bool placed = false;
+    for (Open& o : open) {
+      if (o.runs.size() >= K || !batch_detail::Differ(o.first, lane).empty()) continue;
+      o.runs.push_back(i);
+      placed = true;
+      break;
+    }
+    if (!placed) open.push_back({std::move(lane), {i}});
+  }
+  for (Open& o : open) batches.push_back(std::move(o.runs));
+  // In run order of their first runs, so that the early runs start first.
+  std::sort(batches.begin(), batches.end(),
+            [](const auto& a, const auto& b) { return a.front() < b.front(); });
+  return batches;
+}
+
 std::vector<BenchResult> RunObserverBench(std::span<const BenchRun> runs,
                                           const BenchOptions& options,
                                           const BenchLogCallback& on_log) {
   std::vector<BenchResult> results(runs.size());
+  std::vector<std::vector<std::size_t>> batches;
+  if (options.batched) {
+    batches = BenchBatches(runs);
+  } else {
+    for (std::size_t i = 0; i < runs.size(); ++i) batches.push_back({i});
+  }
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max<int>(1, static_cast<int>(runs.size())));
+  threads = std::clamp(threads, 1, std::max<int>(1, static_cast<int>(batches.size())));
 
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr first_error;
   std::mutex error_mutex;
   const auto worker = [&] {
-    std::vector<StepSample> samples;
+    std::vector<std::vector<StepSample>> samples;
     const auto stopped = [&] { return options.stop && options.stop->load(); };
-    for (std::size_t i; !failed.load() && !stopped() && (i = next.fetch_add(1)) < runs.size();) {
+    for (std::size_t b; !failed.load() && !stopped() && (b = next.fetch_add(1)) < batches.size();) {
       try {
-        results[i] = RunBenchCase(runs[i], &samples);
-        if (runs[i].log && on_log) on_log(i, samples);
+        RunBatch(runs, batches[b], &samples, &results, on_log);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!first_error) first_error = std::current_exception();

@@ -11,9 +11,20 @@
 // (StepSample::f, equations.md §6–§8); the noise gain uses the position estimate p̂
 // against the true position and the scenario's noise σ.
 //
+// Runs that can share a BatchSimulator (core/sim/batch_simulator.h: ADRC,
+// the same time grid, observer structure, mapping and limit flags; the
+// matrix's variant on the scenarios of one limit setting, the ω0 sweep, one
+// Ts of the discretization study) are stepped together, one lane per run,
+// up to kDefaultLanes per batch (issue 12 point 2); the others (PID, open
+// loop, a lone run) run on the scalar Simulator. A lane performs its scalar
+// run's IEEE operations in the same order, τ_w and f included, so its
+// samples, metrics and logs are the scalar run's bits: the grouping changes
+// no result.
+//
 // Results come back in the order of the runs whatever the thread count:
-// every run is independent (its own Simulator, its own seeded noise), and
-// worker w only writes slot i of the result vector for the runs i it took.
+// every run is independent (its own lane or Simulator, its own seeded
+// noise), the threads take whole batches, and a worker only writes slot i
+// of the result vector for the runs i of the batches it took.
 // No JSON, no files: a caller that wants the per-run logs passes a callback.
 #pragma once
 
@@ -82,6 +93,10 @@ using BenchLogCallback = std::function<void(std::size_t run, std::span<const Ste
 
 struct BenchOptions {
   int threads = 0;  // worker threads; 0: std::thread::hardware_concurrency()
+  // Compatible runs in the lanes of a BatchSimulator (same bits as the
+  // scalar runs). False: one scalar Simulator per run, the reference path
+  // (tests, timing). Not a config field.
+  bool batched = true;
   // Polled between runs: once set, no further run starts and the call
   // returns when the running ones end, with the results of the runs not
   // started left default (the caller discards them).
@@ -95,6 +110,13 @@ BenchResult EvaluateBenchSamples(const BenchRun& run, const RunStatus& status,
 
 // Simulates one run, recording its samples into `samples` (cleared first).
 BenchResult RunBenchCase(const BenchRun& run, std::vector<StepSample>* samples);
+
+// The batches RunObserverBench steps: each a list of indices into `runs`,
+// in run order, at most kDefaultLanes long, every run in exactly one. The
+// runs of a batch can share a BatchSimulator (first fit: a run joins the
+// first unfilled batch whose first run it is compatible with); a batch of
+// one runs on the scalar Simulator, as does every run that cannot batch.
+std::vector<std::vector<std::size_t>> BenchBatches(std::span<const BenchRun> runs);
 
 std::vector<BenchResult> RunObserverBench(std::span<const BenchRun> runs,
                                           const BenchOptions& options = {},

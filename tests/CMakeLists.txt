@@ -48,6 +48,8 @@ usvtune_test(runtime_test LINKS usvtune_sim usvtune_testing)
 usvtune_test(batch_simulator_test LINKS usvtune_analysis usvtune_testing)
 # analysis, optimizers
 usvtune_test(bench_metrics_test LINKS usvtune_analysis)
+# Issue 12 point 2: the bench's runs in lanes against the scalar runs.
+usvtune_test(observer_bench_batch_test LINKS usvtune_analysis usvtune_testing)
 usvtune_test(cost_penalty_test LINKS usvtune_analysis)
 usvtune_test(hull_draws_test LINKS usvtune_analysis)
 usvtune_test(loop_analysis_test LINKS usvtune_analysis)

@@ -33,8 +33,10 @@ namespace {
 constexpr int K = kDefaultLanes;
 using L = Lanes<K>;
 
-// The logged quantities of one period of one run.
-constexpr int kQuantities = 6 + 3 * 5;  // x, τ, U_applied, p̂, v̂, f̂
+// The logged quantities of one period of one run, with τ_w and the true
+// total disturbance f that the bench logs (computed by both simulators only
+// for sinks that ask: the recording sinks below do).
+constexpr int kQuantities = 6 + 3 * 7;  // x, τ, U_applied, p̂, v̂, f̂, τ_w, f
 using Row = std::array<double, kQuantities>;
 
 Row FromScalar(const StepSample& s) {
@@ -46,6 +48,8 @@ Row FromScalar(const StepSample& s) {
     r[12 + i] = s.p_hat[i];
     r[15 + i] = s.v_hat[i];
     r[18 + i] = s.f_hat[i];
+    r[21 + i] = s.tau_w[i];
+    r[24 + i] = s.f[i];
   }
   return r;
 }
@@ -59,9 +63,19 @@ Row FromLane(const BatchSample<K>& s, int l) {
     r[12 + i] = s.p_hat[i][l];
     r[15 + i] = s.v_hat[i][l];
     r[18 + i] = s.f_hat[i][l];
+    r[21 + i] = s.tau_w[i][l];
+    r[24 + i] = s.f[i][l];
   }
   return r;
 }
+
+// The rows of a scalar run, asking for τ_w and f as the bench does.
+struct ScalarRecorder {
+  static constexpr bool kWantsDisturbance = true;
+  static constexpr bool kWantsTrueDisturbance = true;
+  std::vector<Row>* rows;
+  void operator()(const StepSample& s) const { rows->push_back(FromScalar(s)); }
+};
 
 struct ScalarRun {
   std::vector<Row> rows;
@@ -72,7 +86,7 @@ struct ScalarRun {
 ScalarRun RunScalar(const Scenario& s, const CostOptions& cost) {
   ScalarRun out;
   const Simulator sim(s);
-  out.status = sim.Run([&](const StepSample& smp) { out.rows.push_back(FromScalar(smp)); });
+  out.status = sim.Run(ScalarRecorder{&out.rows});
   out.cost = EvaluateCost(s, cost);
   return out;
 }
@@ -81,6 +95,20 @@ struct BatchRun {
   std::vector<std::vector<Row>> rows;  // per lane
   std::array<RunStatus, K> status;
   std::vector<CostBreakdown> cost;
+};
+
+// The cost's accumulator and every lane's rows, asking for τ_w and f.
+struct BatchRecorder {
+  static constexpr bool kWantsDisturbance = true;
+  static constexpr bool kWantsTrueDisturbance = true;
+  BatchCostAccumulator<K>* acc;
+  BatchRun* out;
+  int used;
+  void operator()(const BatchSample<K>& smp) const {
+    (*acc)(smp);
+    for (int l = 0; l < used; ++l)
+      if (smp.active[l]) out->rows[l].push_back(FromLane(smp, l));
+  }
 };
 
 BatchRun RunBatch(const std::vector<Scenario>& scenarios, const CostOptions& options) {
@@ -94,11 +122,7 @@ BatchRun RunBatch(const std::vector<Scenario>& scenarios, const CostOptions& opt
   for (int l = 0; l < K; ++l) scale[l] = EffortScale(scenarios[std::min(l, used - 1)]);
   const SimOptions& so = scenarios[0].sim;
   BatchCostAccumulator<K> acc(options, so.Ts, so.steps(), scale);
-  out.status = sim.Run([&](const BatchSample<K>& smp) {
-    acc(smp);
-    for (int l = 0; l < used; ++l)
-      if (smp.active[l]) out.rows[l].push_back(FromLane(smp, l));
-  });
+  out.status = sim.Run(BatchRecorder{&acc, &out, used});
   for (int l = 0; l < used; ++l) {
     CostBreakdown b;
     EXPECT_TRUE(PrecheckCost(scenarios[l], options, &b));
@@ -283,6 +307,30 @@ TEST(BatchSimulator, UnstableLaneIsMaskedAndOthersGoOn) {
     ASSERT_TRUE(want.status.stable);
     ExpectLaneMatches(want, got.rows[l], got.status[l], got.cost[l], "lane " + std::to_string(l));
   }
+}
+
+// τ_w and f are the sink's to ask for: a sink without the traits (the
+// robust cost's, the Monte Carlo's) gets zeros, although the lanes' waves
+// and noise make both nonzero for a sink that asks (the test above).
+TEST(BatchSimulator, DisturbanceOnlyForSinksThatAsk) {
+  const testing::VariantForm vf{ObserverKind::kNheso, ObserverForm::kCurrent};
+  std::vector<Scenario> scenarios;
+  for (int l = 0; l < K; ++l) scenarios.push_back(LaneScenario(vf, Setting::kWavesNoise, l));
+  std::vector<const Scenario*> ptrs;
+  for (const Scenario& s : scenarios) ptrs.push_back(&s);
+  const BatchSimulator<K> sim(ptrs);
+  double plain = 0.0;
+  sim.Run([&](const BatchSample<K>& smp) {
+    for (int i = 0; i < 3; ++i)
+      for (int l = 0; l < K; ++l)
+        plain = std::max({plain, std::abs(smp.tau_w[i][l]), std::abs(smp.f[i][l])});
+  });
+  EXPECT_EQ(plain, 0.0);
+  const BatchRun asked = RunBatch(scenarios, CostOptions{});
+  double largest = 0.0;
+  for (const Row& r : asked.rows[0])
+    for (int q = 21; q < kQuantities; ++q) largest = std::max(largest, std::abs(r[q]));
+  EXPECT_GT(largest, 0.0);
 }
 
 TEST(BatchSimulator, RefusesLanesOfAnotherStructure) {

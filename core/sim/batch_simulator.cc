@@ -97,6 +97,16 @@ bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b) {
          a.table == b.table;
 }
 
+void LaneDisturbance(const Lane& lane, double t, const State6& x, const Eigen::Vector3d& tau_b,
+                     const Eigen::Vector3d& u_applied, Eigen::Vector3d* tau_w, Eigen::Vector3d* f) {
+  *tau_w = lane.sum->Evaluate(t, x[2], x.tail<3>());
+  if (!f) return;
+  const Eigen::Vector3d nu = x.tail<3>();
+  const Eigen::Vector3d tau_total_b = tau_b + *tau_w;
+  *f = EarthAcceleration<double>(lane.s.plant, std::cos(x[2]), std::sin(x[2]), nu, tau_total_b) -
+       lane.s.controller.adrc.b0 * u_applied;
+}
+
 std::string Incompatible(const Scenario& a, const Scenario& b) {
   try {
     const Lane la = MakeLane(a);

@@ -37,6 +37,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -71,7 +72,35 @@ struct BatchSample {
   L tau_b[3];             // applied force τ_k
   L u_applied[3];         // its virtual input
   L p_hat[3], v_hat[3], f_hat[3];
+  // τ_w(t_k, x_k) and the true total disturbance f = η̈ − b0 U_applied of
+  // each active lane, StepSample::tau_w and ::f of its scalar run (the same
+  // operations, BatchSimulator::EmitDisturbance): computed only for sinks
+  // that declare kWantsDisturbance (τ_w) or kWantsTrueDisturbance (both),
+  // so that the plain step pays nothing; zero otherwise.
+  L tau_w[3], f[3];
 };
+
+// Lane l of a BatchSample as the StepSample the scalar simulator hands its
+// sink (every field; τ_w and f are zero unless the batch's sink asked).
+template <int K>
+void LaneSample(const BatchSample<K>& b, int l, StepSample* s) {
+  s->k = b.k;
+  s->t = b.t;
+  for (int i = 0; i < 6; ++i) s->x[i] = b.x[i][l];
+  for (int i = 0; i < 3; ++i) {
+    s->ref.r[i] = b.r[i][l];
+    s->ref.rd[i] = b.rd[i][l];
+    s->ref.rdd[i] = b.rdd[i][l];
+    s->y[i] = b.y[i][l];
+    s->tau_b[i] = b.tau_b[i][l];
+    s->u_applied[i] = b.u_applied[i][l];
+    s->p_hat[i] = b.p_hat[i][l];
+    s->v_hat[i] = b.v_hat[i][l];
+    s->f_hat[i] = b.f_hat[i][l];
+    s->tau_w[i] = b.tau_w[i][l];
+    s->f[i] = b.f[i][l];
+  }
+}
 
 namespace batch_detail {
 // One lane's scenario with what its run needs, built once (batch_simulator.cc).
@@ -92,6 +121,13 @@ std::string Differ(const Lane& a, const Lane& b);
 std::string Incompatible(const Scenario& a, const Scenario& b);
 // Whether two references give the same r(t) (every field equal, the same table).
 bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b);
+// τ_w(t, x) of one lane as Simulator::Disturbance evaluates it (directly,
+// not from the table), and, when `f` is not null, its true total
+// disturbance f = η̈ − b0 U_applied under τ_b + τ_w, Simulator::
+// TrueDisturbance's operations (StepSample::f, equations.md §6): the scalar
+// run's bits. Out of line: only the sinks that ask pay for it.
+void LaneDisturbance(const Lane& lane, double t, const State6& x, const Eigen::Vector3d& tau_b,
+                     const Eigen::Vector3d& u_applied, Eigen::Vector3d* tau_w, Eigen::Vector3d* f);
 }  // namespace batch_detail
 
 template <int K>
@@ -125,6 +161,10 @@ class BatchSimulator {
 
   template <int N, typename Sink>
   std::array<RunStatus, K> RunAdrc(Sink& sink) const;
+
+  // smp->tau_w (and smp->f when `with_f`) of every active lane, lane by lane
+  // through batch_detail::LaneDisturbance, for sinks that ask for them.
+  void EmitDisturbance(BatchSample<K>* smp, bool with_f) const;
 
   // PlantStepper's cos, sin of ψ0 + δ from those of ψ0, lane by lane with
   // its branches as selects (its Taylor series, same operations). Inlined:
@@ -279,6 +319,26 @@ BatchSimulator<K>::BatchSimulator(std::span<const Scenario* const> scenarios) {
 }
 
 template <int K>
+void BatchSimulator<K>::EmitDisturbance(BatchSample<K>* smp, bool with_f) const {
+  for (int l = 0; l < used_; ++l) {
+    if (!smp->active[l]) continue;
+    State6 x;
+    for (int i = 0; i < 6; ++i) x[i] = smp->x[i][l];
+    Eigen::Vector3d tau_b, u_applied, tau_w, f;
+    for (int i = 0; i < 3; ++i) {
+      tau_b[i] = smp->tau_b[i][l];
+      u_applied[i] = smp->u_applied[i][l];
+    }
+    batch_detail::LaneDisturbance(lanes_[l], smp->t, x, tau_b, u_applied, &tau_w,
+                                  with_f ? &f : nullptr);
+    for (int i = 0; i < 3; ++i) {
+      smp->tau_w[i].set(l, tau_w[i]);
+      if (with_f) smp->f[i].set(l, f[i]);
+    }
+  }
+}
+
+template <int K>
 template <typename Sink>
 std::array<RunStatus, K> BatchSimulator<K>::Run(Sink&& sink) const {
   std::array<RunStatus, K> status;
@@ -421,6 +481,9 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
       smp.f_hat[i] = controller.disturbance(i);
       smp.u_applied[i] = controller.applied_virtual_input(i);
     }
+    using SinkType = std::remove_cvref_t<Sink>;
+    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
+      EmitDisturbance(&smp, WantsTrueDisturbance<SinkType>);
     sink(std::as_const(smp));
     // Simulator::Check, lane-wise: NaN fails every comparison.
     LaneMask<K> ok = LaneMask<K>::Of(true);

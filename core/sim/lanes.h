@@ -95,7 +95,10 @@ struct Lanes {
   V v;
 
   Lanes() : v(V{}) {}
-  Lanes(double x) : v(V{} + x) {}  // NOLINT: implicit broadcast, as Real(0) needs
+  // x − 0 rather than 0 + x: the same x in every lane, −0 included (0 + −0
+  // is +0, and a lane would lose the sign a scalar −0 keeps), and a pure
+  // broadcast (x − 0 = x folds; x + 0 does not).
+  Lanes(double x) : v(x - V{}) {}  // NOLINT: implicit broadcast, as Real(0) needs
   explicit Lanes(V x) : v(x) {}
 
   double operator[](int i) const { return v[i]; }
