@@ -33,9 +33,14 @@ struct BatchRecordingSink {
   static constexpr bool kWantsTrueDisturbance = true;
   std::vector<std::vector<StepSample>>* samples;  // one per used lane
   void operator()(const BatchSample<K>& b) const {
+    // Filled on the stack and copied, as the scalar sink copies: an
+    // emplace_back would zero every new sample first (its in-class
+    // initializers) and then overwrite it, which cost as much as the step.
+    StepSample one;
     for (std::size_t l = 0; l < samples->size(); ++l) {
       if (!b.active[static_cast<int>(l)]) continue;
-      LaneSample(b, static_cast<int>(l), &(*samples)[l].emplace_back());
+      LaneSample(b, static_cast<int>(l), &one);
+      (*samples)[l].push_back(one);
     }
   }
 };

@@ -4,6 +4,9 @@
 // bench metrics) on 1 and 2 threads, the same with every log formatted as
 // CSV in memory, and the studies (ω0 sweep, discretization). Target: the
 // whole matrix under 3 s on two cores, so that a bench is interactive.
+// batched: 1 runs compatible runs in BatchSimulator lanes (the default),
+// 0 every run on the scalar Simulator (BenchOptions::batched): the ratio
+// of the two is what the lanes buy the bench (issue 12 point 2).
 // BM_MonteCarlo: a verify-like campaign on one thread, the draws one by one
 // through the scalar Simulator (0) against RunMonteCarlo, which runs
 // kDefaultLanes draws per BatchSimulator (1): the ratio of the two is what
@@ -39,6 +42,7 @@ void BM_MainMatrix(benchmark::State& state) {
   BenchOptions o;
   o.threads = static_cast<int>(state.range(0));
   const bool logs = state.range(1) != 0;
+  o.batched = state.range(2) != 0;
   const BenchLogCallback format = [](std::size_t, std::span<const StepSample> samples) {
     std::ostringstream out;
     WriteBenchLogCsv(samples, out);
@@ -51,8 +55,8 @@ void BM_MainMatrix(benchmark::State& state) {
   state.counters["runs"] = static_cast<double>(runs.size());
 }
 BENCHMARK(BM_MainMatrix)
-    ->ArgsProduct({{1, 2}, {0, 1}})
-    ->ArgNames({"threads", "logs"})
+    ->ArgsProduct({{1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"threads", "logs", "batched"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -61,13 +65,19 @@ void BM_Studies(benchmark::State& state) {
   const std::span<const BenchRun> runs = std::span<const BenchRun>(c.runs).subspan(MainRuns(c));
   BenchOptions o;
   o.threads = 2;
+  o.batched = state.range(0) != 0;
   for (auto _ : state) {
     const std::vector<BenchResult> r = RunObserverBench(runs, o);
     benchmark::DoNotOptimize(r.data());
   }
   state.counters["runs"] = static_cast<double>(runs.size());
 }
-BENCHMARK(BM_Studies)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Studies)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("batched")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // 32 draws of the paper scenario (eq. (36) disturbance, noise, saturation),
 // 100 s each: plant scale, b0 and noise level drawn.

@@ -121,13 +121,18 @@ std::string Differ(const Lane& a, const Lane& b);
 std::string Incompatible(const Scenario& a, const Scenario& b);
 // Whether two references give the same r(t) (every field equal, the same table).
 bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b);
-// τ_w(t, x) of one lane as Simulator::Disturbance evaluates it (directly,
-// not from the table), and, when `f` is not null, its true total
-// disturbance f = η̈ − b0 U_applied under τ_b + τ_w, Simulator::
-// TrueDisturbance's operations (StepSample::f, equations.md §6): the scalar
-// run's bits. Out of line: only the sinks that ask pay for it.
-void LaneDisturbance(const Lane& lane, double t, const State6& x, const Eigen::Vector3d& tau_b,
-                     const Eigen::Vector3d& u_applied, Eigen::Vector3d* tau_w, Eigen::Vector3d* f);
+// τ_w(t_k, x) of one lane at period k (t = k Ts) with Simulator::
+// Disturbance's sums, and, when `f` is not null, its true total disturbance
+// f = η̈ − b0 U_applied under τ_b + τ_w, Simulator::TrueDisturbance's
+// operations (StepSample::f, equations.md §6): the scalar run's bits. The
+// wave elevations ζ(t_k) come from the lane's table, whose first stage of
+// substep k·substeps is ζ at the same t_k (DisturbanceTable: the same
+// Elevation call), so the scalar sum of ζ's components is not repeated;
+// the time-only force is summed directly (the table's carries its phasors,
+// Evaluate does not). Out of line: only the sinks that ask pay for it.
+void LaneDisturbance(const Lane& lane, long k, double t, const State6& x,
+                     const Eigen::Vector3d& tau_b, const Eigen::Vector3d& u_applied,
+                     Eigen::Vector3d* tau_w, Eigen::Vector3d* f);
 }  // namespace batch_detail
 
 template <int K>
@@ -329,7 +334,7 @@ void BatchSimulator<K>::EmitDisturbance(BatchSample<K>* smp, bool with_f) const 
       tau_b[i] = smp->tau_b[i][l];
       u_applied[i] = smp->u_applied[i][l];
     }
-    batch_detail::LaneDisturbance(lanes_[l], smp->t, x, tau_b, u_applied, &tau_w,
+    batch_detail::LaneDisturbance(lanes_[l], smp->k, smp->t, x, tau_b, u_applied, &tau_w,
                                   with_f ? &f : nullptr);
     for (int i = 0; i < 3; ++i) {
       smp->tau_w[i].set(l, tau_w[i]);
