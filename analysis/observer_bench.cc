@@ -25,13 +25,110 @@ struct RecordingSink {
   void operator()(const StepSample& s) const { samples->push_back(s); }
 };
 
-// RecordingSink for the lanes of a batch: each active lane's sample, as the
-// scalar run's StepSample, into that lane's record.
-template <int K>
-struct BatchRecordingSink {
+// EvaluateBenchSamples on the fly, for a run whose samples nobody keeps:
+// the same sums in the same order (observer_metrics.h's loops, unrolled
+// over the samples), so the same bits, without the run's samples in
+// memory. NoiseGain's two passes keep only p̂ − p of the steady window.
+class BenchMetricsSink {
+ public:
   static constexpr bool kWantsDisturbance = true;
   static constexpr bool kWantsTrueDisturbance = true;
-  std::vector<std::vector<StepSample>>* samples;  // one per used lane
+
+  explicit BenchMetricsSink(const BenchRun& run)
+      : run_(&run),
+        Ts_(run.config.sim.Ts),
+        summary_(run.config.sim.Ts, run.config.sim.steps(), run.steady_start) {
+    for (int i = 0; i < 3; ++i) {
+      noisy_[i] = run.config.noise.std[i] > 0.0;
+      if (noisy_[i]) p_error_[i].reserve(static_cast<std::size_t>(run.config.sim.steps()) + 1);
+    }
+  }
+
+  void operator()(const StepSample& s) {
+    summary_(s);
+    const bool steady = InSteadyWindow(s.t, run_->steady_start, Ts_);
+    // PeakAbsUntil stops at the first sample past 1 s.
+    peaking_ = peaking_ && s.t <= 1.0 + 1e-9 * Ts_;
+    for (int i = 0; i < 3; ++i) {
+      if (samples_ > 0) {
+        const double rate = (s.tau_b[i] - tau_prev_[i]) / Ts_;
+        rate2_[i] += rate * rate;
+      }
+      tau_prev_[i] = s.tau_b[i];
+      if (steady) {
+        const double d = s.f_hat[i] - s.f[i];
+        fhat2_[i] += d * d;
+        if (noisy_[i]) p_error_[i].push_back(s.p_hat[i] - s.x[i]);
+      }
+      if (peaking_)
+        peak_[i] =
+            std::isnan(peak_[i]) ? std::abs(s.tau_b[i]) : std::max(peak_[i], std::abs(s.tau_b[i]));
+    }
+    steady_ += steady;
+    ++samples_;
+  }
+
+  BenchResult Finish(const RunStatus& status) const {
+    constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+    const RunSummary summary = summary_.Finish(status);
+    BenchResult out;
+    out.status = status;
+    for (int i = 0; i < 3; ++i) {
+      ChannelBenchMetrics& m = out.channel[i];
+      const ChannelMetrics& c = summary.channel[i];
+      m.max_steady_error = c.max_steady_error;
+      m.rms_error = c.rms_error;
+      m.iae = c.iae;
+      m.effort = c.effort;
+      m.fhat_error_rms = run_->config.controller.type == ControllerOptions::Type::kPid || !steady_
+                             ? kNan
+                             : std::sqrt(fhat2_[i] / steady_);
+      m.rate_rms = samples_ < 2 ? kNan : std::sqrt(rate2_[i] / static_cast<double>(samples_ - 1));
+      m.noise_gain = NoiseGainOf(p_error_[i], run_->config.noise.std[i]);
+      m.peak_tau_1s = peak_[i];
+      if (!status.stable) m.max_steady_error = m.fhat_error_rms = m.noise_gain = kNan;
+    }
+    return out;
+  }
+
+ private:
+  // NoiseGain's passes over the kept p̂ − p.
+  static double NoiseGainOf(const std::vector<double>& d, double sigma) {
+    if (!(sigma > 0.0) || d.empty()) return std::numeric_limits<double>::quiet_NaN();
+    double mean = 0.0;
+    for (double e : d) mean += e;
+    const long n = static_cast<long>(d.size());
+    mean /= n;
+    double var = 0.0;
+    for (double e : d) {
+      const double c = e - mean;
+      var += c * c;
+    }
+    return std::sqrt(var / n) / sigma;
+  }
+
+  const BenchRun* run_;
+  double Ts_;
+  MetricsAccumulator summary_;
+  long samples_ = 0, steady_ = 0;
+  bool peaking_ = true;
+  std::array<double, 3> tau_prev_{}, rate2_{}, fhat2_{};
+  std::array<double, 3> peak_{std::numeric_limits<double>::quiet_NaN(),
+                              std::numeric_limits<double>::quiet_NaN(),
+                              std::numeric_limits<double>::quiet_NaN()};
+  std::array<bool, 3> noisy_{};
+  std::array<std::vector<double>, 3> p_error_;
+};
+
+// The lanes of a batch, each active lane's sample as its scalar run's
+// StepSample: into that lane's record when its run is logged, else into
+// its BenchMetricsSink.
+template <int K>
+struct BatchBenchSink {
+  static constexpr bool kWantsDisturbance = true;
+  static constexpr bool kWantsTrueDisturbance = true;
+  std::vector<std::vector<StepSample>>* samples;          // one per used lane
+  std::vector<std::optional<BenchMetricsSink>>* metrics;  // set: not logged
   void operator()(const BatchSample<K>& b) const {
     // Filled on the stack and copied, as the scalar sink copies: an
     // emplace_back would zero every new sample first (its in-class
@@ -40,15 +137,21 @@ struct BatchRecordingSink {
     for (std::size_t l = 0; l < samples->size(); ++l) {
       if (!b.active[static_cast<int>(l)]) continue;
       LaneSample(b, static_cast<int>(l), &one);
-      (*samples)[l].push_back(one);
+      if ((*metrics)[l])
+        (*(*metrics)[l])(one);
+      else
+        (*samples)[l].push_back(one);
     }
   }
 };
 
 // The runs `batch` of `runs` into their slots of `results`: on one
 // BatchSimulator when there are several, else (or should the simulator
-// refuse them) one by one on the scalar path. `samples` is the worker's
-// storage, one record per lane, reused from batch to batch.
+// refuse them) one by one on the scalar path. A logged run's samples are
+// kept for the callback; the others are measured on the fly
+// (BenchMetricsSink), so that K lanes of long runs do not each hold their
+// samples. `samples` is the worker's storage, one record per lane, reused
+// from batch to batch.
 void RunBatch(std::span<const BenchRun> runs, std::span<const std::size_t> batch,
               std::vector<std::vector<StepSample>>* samples, std::vector<BenchResult>* results,
               const BenchLogCallback& on_log) {
@@ -66,21 +169,37 @@ void RunBatch(std::span<const BenchRun> runs, std::span<const std::size_t> batch
   if (!sim) {
     samples->resize(std::max<std::size_t>(samples->size(), 1));
     for (std::size_t i : batch) {
-      (*results)[i] = RunBenchCase(runs[i], &samples->front());
-      if (runs[i].log && on_log) on_log(i, samples->front());
+      if (runs[i].log && on_log) {
+        (*results)[i] = RunBenchCase(runs[i], &samples->front());
+        on_log(i, samples->front());
+      } else {
+        const Simulator simulator(runs[i].config);
+        BenchMetricsSink metrics(runs[i]);
+        const RunStatus status = simulator.Run(metrics);
+        (*results)[i] = metrics.Finish(status);
+      }
     }
     return;
   }
   samples->resize(batch.size());
+  std::vector<std::optional<BenchMetricsSink>> metrics(batch.size());
   for (std::size_t l = 0; l < batch.size(); ++l) {
+    const BenchRun& run = runs[batch[l]];
     (*samples)[l].clear();
-    (*samples)[l].reserve(static_cast<std::size_t>(runs[batch[l]].config.sim.steps()) + 1);
+    if (run.log && on_log)
+      (*samples)[l].reserve(static_cast<std::size_t>(run.config.sim.steps()) + 1);
+    else
+      metrics[l].emplace(run);
   }
-  const std::array<RunStatus, K> status = sim->Run(BatchRecordingSink<K>{samples});
+  const std::array<RunStatus, K> status = sim->Run(BatchBenchSink<K>{samples, &metrics});
   for (std::size_t l = 0; l < batch.size(); ++l) {
     const std::size_t i = batch[l];
-    (*results)[i] = EvaluateBenchSamples(runs[i], status[l], (*samples)[l]);
-    if (runs[i].log && on_log) on_log(i, (*samples)[l]);
+    if (metrics[l]) {
+      (*results)[i] = metrics[l]->Finish(status[l]);
+    } else {
+      (*results)[i] = EvaluateBenchSamples(runs[i], status[l], (*samples)[l]);
+      on_log(i, (*samples)[l]);
+    }
   }
 }
 
@@ -197,7 +316,15 @@ std::vector<BenchResult> RunObserverBench(std::span<const BenchRun> runs,
     const auto stopped = [&] { return options.stop && options.stop->load(); };
     for (std::size_t b; !failed.load() && !stopped() && (b = next.fetch_add(1)) < batches.size();) {
       try {
-        RunBatch(runs, batches[b], &samples, &results, on_log);
+        if (options.batched) {
+          RunBatch(runs, batches[b], &samples, &results, on_log);
+        } else {
+          // Today's reference path: each run recorded, then measured.
+          samples.resize(1);
+          const std::size_t i = batches[b].front();
+          results[i] = RunBenchCase(runs[i], &samples.front());
+          if (runs[i].log && on_log) on_log(i, samples.front());
+        }
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!first_error) first_error = std::current_exception();

@@ -6,7 +6,9 @@
 // same order (core/sim/batch_simulator.h), and τ_w and f are evaluated per
 // lane by the scalar simulator's own expressions, so every sample the log
 // callback sees, and so every metric and every log byte, must be the scalar
-// run's bits, as the Monte Carlo runs' figures are (monte_carlo_test).
+// run's bits, as the Monte Carlo runs' figures are (monte_carlo_test). The
+// unlogged runs are measured on the fly instead of from recorded samples:
+// the same sums in the same order, so the same bits again.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -92,7 +94,10 @@ std::vector<BenchRun> Runs() {
         s.controller.tau_max = Eigen::Vector3d(20.0, 20.0, 5.0);
         s.controller.tau_rate_max = Eigen::Vector3d(40.0, 40.0, 10.0);
       }
-      runs.push_back({"s" + std::to_string(sc), testing::VariantFormName(vf), s, 5.0, true});
+      // Every other run unlogged: measured on the fly (BenchMetricsSink),
+      // against the scalar path's recorded samples.
+      const bool log = runs.size() % 2 == 0;
+      runs.push_back({"s" + std::to_string(sc), testing::VariantFormName(vf), s, 5.0, log});
     }
   }
   Scenario pid = runs[0].config;
@@ -100,13 +105,13 @@ std::vector<BenchRun> Runs() {
   runs.push_back({"s0", "PID", pid, 5.0, true});
   Scenario shorter = runs[1].config;
   shorter.sim.T = 10.0;
-  runs.push_back({"short", runs[1].variant, shorter, 5.0, true});
+  runs.push_back({"short", runs[1].variant, shorter, 5.0, false});
   // The NHESO current-form run (variant-form 10) on the paper disturbance,
   // which starts at rest and must reach the reference's 0.5 m/s surge: a
   // 0.3 m/s bound stops it in the transient (batch_simulator_test).
   Scenario failing = runs[10 * 5 + 3].config;
   failing.sim.velocity_bound = 0.3;
-  runs.push_back({"s2", "failing", failing, 5.0, true});
+  runs.push_back({"s2", "failing", failing, 5.0, false});
   return runs;
 }
 
@@ -166,6 +171,10 @@ TEST(ObserverBenchBatch, BatchedRunsAreTheScalarRuns) {
         ExpectSameBits(g.channel[c].*kBenchMetricFields[m], w.channel[c].*kBenchMetricFields[m],
                        kBenchMetricNames[m]);
     ASSERT_EQ(batched.logs[i].size(), scalar.logs[i].size());
+    if (!runs[i].log) {
+      EXPECT_TRUE(scalar.logs[i].empty());
+      continue;
+    }
     EXPECT_EQ(static_cast<long>(scalar.logs[i].size()), w.status.samples);
     for (std::size_t k = 0; k < scalar.logs[i].size(); ++k) {
       SCOPED_TRACE("k = " + std::to_string(k));
