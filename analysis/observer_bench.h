@@ -99,7 +99,7 @@ struct BenchOptions {
   // scalar runs). False: one scalar Simulator per run, the reference path
   // (tests, timing). Not a config field.
   bool batched = true;
-  // Polled between runs: once set, no further run starts and the call
+  // Polled between batches of runs: once set, no further run starts and the call
   // returns when the running ones end, with the results of the runs not
   // started left default (the caller discards them).
   const std::atomic<bool>* stop = nullptr;
