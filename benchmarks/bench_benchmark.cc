@@ -7,6 +7,9 @@
 // sync in a temporary directory, the kernel's copy included: what
 // bench.json's matrix_s measures). Then the studies (ω0 sweep,
 // discretization). Target (issue 12): the matrix with its logs ≤ 0.25 s.
+// batched: 1 runs compatible runs in BatchSimulator lanes (the default),
+// 0 every run on the scalar Simulator (BenchOptions::batched): the ratio
+// of the two is what the lanes buy the bench (issue 12 point 2).
 // BM_MonteCarlo: a verify-like campaign on one thread, the draws one by one
 // through the scalar Simulator (0) against RunMonteCarlo, which runs
 // kDefaultLanes draws per BatchSimulator (1): the ratio of the two is what
@@ -68,6 +71,7 @@ void BM_MainMatrix(benchmark::State& state) {
   BenchOptions o;
   o.threads = static_cast<int>(state.range(0));
   const int logs = static_cast<int>(state.range(1));
+  o.batched = state.range(2) != 0;
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("usvtune_bench_benchmark_" + std::to_string(::getpid()));
   if (logs == 2) std::filesystem::create_directories(dir);
@@ -97,8 +101,8 @@ void BM_MainMatrix(benchmark::State& state) {
         static_cast<double>(bytes.load()) / 1e6 / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_MainMatrix)
-    ->ArgsProduct({{1, 2}, {0, 1, 2}})
-    ->ArgNames({"threads", "logs"})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}, {0, 1}})
+    ->ArgNames({"threads", "logs", "batched"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -158,13 +162,19 @@ void BM_Studies(benchmark::State& state) {
   const std::span<const BenchRun> runs = std::span<const BenchRun>(c.runs).subspan(MainRuns(c));
   BenchOptions o;
   o.threads = 2;
+  o.batched = state.range(0) != 0;
   for (auto _ : state) {
     const std::vector<BenchResult> r = RunObserverBench(runs, o);
     benchmark::DoNotOptimize(r.data());
   }
   state.counters["runs"] = static_cast<double>(runs.size());
 }
-BENCHMARK(BM_Studies)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Studies)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("batched")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // 32 draws of the paper scenario (eq. (36) disturbance, noise, saturation),
 // 100 s each: plant scale, b0 and noise level drawn.
