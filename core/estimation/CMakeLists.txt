@@ -3,5 +3,5 @@
 # runtime only: nothing here knows the vessel.
 usvtune_library(usvtune_estimation EXPORT estimation
   SOURCES eso_design.cc
-  HEADERS eso.h eso_design.h
+  HEADERS eso.h eso_design.h fixed_order_expm.h
   LINKS Eigen3::Eigen usvtune_runtime)

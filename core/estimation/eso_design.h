@@ -24,8 +24,11 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
+
+#include "core/estimation/fixed_order_expm.h"
 
 namespace usvtune {
 
@@ -174,10 +177,19 @@ void DiscretizeZoh(const MatX<S>& A, const VecX<S>& B, S Ts, MatX<S>* Ad, VecX<S
   MatX<S> aug = MatX<S>::Zero(2 * n, 2 * n);
   aug.topLeftCorner(n, n) = A * Ts;
   aug.topRightCorner(n, n) = MatX<S>::Identity(n, n);
-  const MatX<S> phi1 = MatX<S>(aug.exp()).topRightCorner(n, n);
-  const MatX<S> delta = (A * Ts) * phi1;
+  // Every sum in a fixed order (fixed_order_expm.h), so that a build with
+  // wider SIMD packets (USVTUNE_NATIVE) gives a generic build's bits. Eigen's
+  // e^M for other scalars: they are not vectorized, and the θ_m of the
+  // fixed-order exponential are double's.
+  MatX<S> phi1;
+  if constexpr (std::is_same_v<S, double>) {
+    phi1 = fixed_order::MatrixExp(aug).topRightCorner(n, n);
+  } else {
+    phi1 = MatX<S>(aug.exp()).topRightCorner(n, n);
+  }
+  const MatX<S> delta = fixed_order::ScaledProduct<S>(A, Ts, phi1);
   *Ad = MatX<S>::Identity(n, n) + delta;
-  *Bd = Ts * (phi1 * B);
+  *Bd = fixed_order::MatVec<S>(phi1, B, Ts);
   if (Delta) *Delta = delta;
 }
 
@@ -208,7 +220,7 @@ DiscreteEso<S> DesignDiscreteEso(const ObserverSpec& spec, S omega0, S Ts, Obser
   MatX<S> O(n, n);
   for (int i = 0; i < n; ++i) {
     O.row(i) = row;
-    row = row * delta;
+    row = fixed_order::RowVecMat<S>(row, delta);
   }
   VecX<S> col_scale(n);
   for (int j = 0; j < n; ++j) {
@@ -218,13 +230,14 @@ DiscreteEso<S> DesignDiscreteEso(const ObserverSpec& spec, S omega0, S Ts, Obser
   }
   VecX<S> en = VecX<S>::Zero(n);
   en[n - 1] = S(1);
-  VecX<S> q = O.fullPivLu().solve(en).cwiseQuotient(col_scale);
-  if (form == ObserverForm::kCurrent) q = d.Ad.partialPivLu().solve(q);
+  // The solves, products and sums below in a fixed order too.
+  VecX<S> q = fixed_order::FullPivSolve<S>(O, en).cwiseQuotient(col_scale);
+  if (form == ObserverForm::kCurrent) q = fixed_order::PartialPivSolve<S>(d.Ad, q);
 
   const S one_minus_beta = -expm1(-omega0 * Ts);
   const MatX<S> shifted = delta + one_minus_beta * MatX<S>::Identity(n, n);
   d.L = q;
-  for (int i = 0; i < n; ++i) d.L = shifted * d.L;
+  for (int i = 0; i < n; ++i) d.L = fixed_order::MatVec<S>(shifted, d.L);
   return d;
 }
 
