@@ -66,9 +66,14 @@ void GemmAccumulate(const Mat<S>& a, const Mat<S>& b, S alpha, Mat<S>* c) {
   }
 }
 
-// A B as Eigen's operator* evaluates it for dynamic sizes: coefficient by
-// coefficient (k = 0, 1, … in turn) when rows(B) + rows(A) + cols(B) < 20
-// (EIGEN_GEMM_TO_COEFFBASED_THRESHOLD), else by GEMM into zeros.
+// A B as Eigen's operator* evaluates it for dynamic sizes: by GEMM into
+// zeros, or, when rows(B) + rows(A) + cols(B) < 20
+// (EIGEN_GEMM_TO_COEFFBASED_THRESHOLD), coefficient by coefficient, k = 0,
+// 1, … in turn. There the assignment goes by packets of 2 rows from a
+// 16-byte-aligned column start; with an odd row count the column starts
+// alternate, and the one row left over in each column (the last in even
+// columns, the first in odd ones) is a scalar sum that starts at its first
+// term, not at +0 (the two differ only in the sign of a zero sum).
 template <typename S>
 Mat<S> Product(const Mat<S>& a, const Mat<S>& b) {
   const int m = static_cast<int>(a.rows());
@@ -81,8 +86,10 @@ Mat<S> Product(const Mat<S>& a, const Mat<S>& b) {
   }
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < m; ++i) {
-      S acc(0);
-      for (int k = 0; k < depth; ++k) acc = a(i, k) * b(k, j) + acc;
+      const bool scalar = m % 2 == 1 && i == (j % 2 == 0 ? m - 1 : 0);
+      S acc = scalar ? a(i, 0) * b(0, j) : a(i, 0) * b(0, j) + S(0);
+      for (int k = 1; k < depth; ++k)
+        acc = scalar ? acc + a(i, k) * b(k, j) : a(i, k) * b(k, j) + acc;
       c(i, j) = acc;
     }
   return c;
