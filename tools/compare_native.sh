@@ -2,7 +2,9 @@
 # Same numbers from a native and a generic build (issue 12 point 4,
 # CMakeLists.txt's USVTUNE_NATIVE): runs the shipped commands with the
 # usvtune of each build tree and compares every file they write, byte for
-# byte. Only the tune results' "wall_time_s" (a clock reading) is left out.
+# byte: simulate (HESO, NHESO in both forms), tune (paper; robust, four
+# variants), bench --no-plots, verify, analyze, export, replay and identify.
+# Only the clock readings ("wall_time_s") are left out.
 #
 #   tools/compare_native.sh GENERIC_BUILD NATIVE_BUILD [WORK_DIR]
 #
@@ -28,14 +30,29 @@ run() {  # run NAME BUILD: every command's outputs under $work/NAME
   rm -rf "$out" && mkdir -p "$out"
   "$cli" simulate --config configs/paper.json --out "$out/paper.csv" \
     --summary "$out/paper_summary.json" --quiet
+  # NHESO (6 observer states, the design that differed) in both forms.
+  for form in current predictive; do
+    "$cli" simulate --config configs/paper.json --set controller.observer=NHESO \
+      --set controller.observer_form=$form --out "$out/nheso_$form.csv" \
+      --summary "$out/nheso_${form}_summary.json" --quiet
+  done
   "$cli" tune --config configs/tune_paper.json --out "$out/tune_paper.json" --quiet
   # The robust cost, in SIMD lanes: 2 per batch in a generic build, 4 with AVX2.
-  "$cli" tune --config configs/tune_robust.json --variants HESO,NHESO --out "$out/tune_robust.json" \
-    --quiet
+  "$cli" tune --config configs/tune_robust.json --variants LESO,HESO,NGESO,NHESO \
+    --out "$out/tune_robust.json" --quiet
   "$cli" bench --config configs/bench_paper.json --out "$out/bench" --no-plots > /dev/null
   "$cli" verify --config configs/verify_paper.json --out "$out/verify" --no-plots --quiet
-  # The one clock reading.
+  "$cli" analyze --config configs/tune_paper.json --gains "$out/tune_paper.json" \
+    --out "$out/analyze" --quiet
+  "$cli" export --gains "$out/tune_paper.json" --variant NHESO --format json \
+    --out "$out/nheso_controller.json" --quiet
+  "$cli" replay --controller "$out/nheso_controller.json" --log "$out/nheso_current.csv" \
+    --out "$out/nheso_replay.csv" --quiet
+  "$cli" identify --log configs/logs/twin_thruster_10hz.csv \
+    --config configs/identify_twin_thruster.json --out "$out/hull.json" --quiet
+  # The clock readings.
   sed -i '/"wall_time_s"/d' "$out/tune_paper.json" "$out/tune_robust.json"
+  sed -i '/"solver_time_s"/d' "$out/hull.json"
 }
 
 run generic "$1"
