@@ -46,7 +46,7 @@ run() {  # run NAME BUILD: every command's outputs under $work/NAME
     --out "$out/analyze" --quiet
   "$cli" export --gains "$out/tune_paper.json" --variant NHESO --format json \
     --out "$out/nheso_controller.json" --quiet
-  "$cli" replay --controller "$out/nheso_controller.json" --log "$out/nheso_current.csv" \
+  "$cli" replay --gains "$out/tune_paper.json" --variant NHESO --log "$out/nheso_current.csv" \
     --out "$out/nheso_replay.csv" --quiet
   "$cli" identify --log configs/logs/twin_thruster_10hz.csv \
     --config configs/identify_twin_thruster.json --out "$out/hull.json" --quiet
