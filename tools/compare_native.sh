@@ -36,14 +36,16 @@ run() {  # run NAME BUILD: every command's outputs under $work/NAME
       --set controller.observer_form=$form --out "$out/nheso_$form.csv" \
       --summary "$out/nheso_${form}_summary.json" --quiet
   done
-  "$cli" tune --config configs/tune_paper.json --out "$out/tune_paper.json" --quiet
+  "$cli" tune --config configs/tune_paper.json --out "$out/tune_paper.json" --quiet > /dev/null
   # The robust cost, in SIMD lanes: 2 per batch in a generic build, 4 with AVX2.
   "$cli" tune --config configs/tune_robust.json --variants LESO,HESO,NGESO,NHESO \
-    --out "$out/tune_robust.json" --quiet
+    --out "$out/tune_robust.json" --quiet > /dev/null
   "$cli" bench --config configs/bench_paper.json --out "$out/bench" --no-plots > /dev/null
   "$cli" verify --config configs/verify_paper.json --out "$out/verify" --no-plots --quiet
   "$cli" analyze --config configs/tune_paper.json --gains "$out/tune_paper.json" \
     --out "$out/analyze" --quiet
+  # Its PNGs are matplotlib's drawing of frequency_response.csv, compared itself.
+  rm -rf "$out/analyze/figures"
   "$cli" export --gains "$out/tune_paper.json" --variant NHESO --format json \
     --out "$out/nheso_controller.json" --quiet
   "$cli" replay --gains "$out/tune_paper.json" --variant NHESO --log "$out/nheso_current.csv" \
@@ -52,7 +54,7 @@ run() {  # run NAME BUILD: every command's outputs under $work/NAME
     --config configs/identify_twin_thruster.json --out "$out/hull.json" --quiet
   # The clock readings.
   sed -i '/"wall_time_s"/d' "$out/tune_paper.json" "$out/tune_robust.json"
-  sed -i '/"solver_time_s"/d' "$out/hull.json"
+  sed -i -e '/"solver_time_s"/d' -e '/"time_s"/d' "$out/hull.json"
 }
 
 run generic "$1"
