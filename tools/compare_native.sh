@@ -4,7 +4,8 @@
 # usvtune of each build tree and compares every file they write, byte for
 # byte: simulate (HESO, NHESO in both forms), tune (paper; robust, four
 # variants), bench --no-plots, verify, analyze, export, replay and identify.
-# Only the clock readings ("wall_time_s") are left out.
+# Only the clock readings (tune's "wall_time_s", identify's "time_s", bench's
+# "matrix_s"/"total_s" and report.md's sentence with them) are left out.
 #
 #   tools/compare_native.sh GENERIC_BUILD NATIVE_BUILD [WORK_DIR]
 #
@@ -26,8 +27,10 @@ for b in "$1" "$2"; do
 done
 
 run() {  # run NAME BUILD: every command's outputs under $work/NAME
-  local out="$work/$1" cli="$2/apps/usvtune"
-  rm -rf "$out" && mkdir -p "$out"
+  # Both runs write under the same path ($work/run), which some outputs
+  # record (export's "source", analyze's "gains").
+  local out="$work/run" cli="$2/apps/usvtune"
+  rm -rf "$out" "$work/$1" && mkdir -p "$out"
   "$cli" simulate --config configs/paper.json --out "$out/paper.csv" \
     --summary "$out/paper_summary.json" --quiet
   # NHESO (6 observer states, the design that differed) in both forms.
@@ -55,6 +58,9 @@ run() {  # run NAME BUILD: every command's outputs under $work/NAME
   # The clock readings.
   sed -i '/"wall_time_s"/d' "$out/tune_paper.json" "$out/tune_robust.json"
   sed -i -e '/"solver_time_s"/d' -e '/"time_s"/d' "$out/hull.json"
+  sed -i -e '/"matrix_s"/d' -e '/"total_s"/d' "$out/bench/bench.json"
+  sed -i -E 's/the main matrix in [0-9.]+ s, everything in [0-9.]+ s/(times)/' "$out/bench/report.md"
+  mv "$out" "$work/$1"
 }
 
 run generic "$1"
