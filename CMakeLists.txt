@@ -44,10 +44,15 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # of operations is the same (GCC does not reorder floating-point sums
 # without -ffast-math), so a native build should compute a generic one's
 # doubles in the step; tools/compare_native.sh checks that on the shipped
-# configs. Still off by default: the NHESO runs of bench_paper.json differ
-# from the generic build's from k = 1 on (4e-16 relative), most likely from
-# Eigen's 4-wide reductions in the ESO design, and the whole suite has not
-# run natively (benchmarks/RESULTS.md, "batched lanes at K = 4").
+# configs. The observer design, where Eigen's order followed its packet
+# width, now sums in a fixed order (core/estimation/fixed_order_expm.h), and
+# simulate, tune's gains and costs, bench, verify, export and replay give a
+# generic build's bytes. Still off by default (benchmarks/RESULTS.md,
+# "h1-native"): the loop margins (analysis/loop_analysis.cc: Eigen's complex
+# LU and eigenvalue solvers) differ in the last digits; `identify` aborts
+# (double free), since with AVX Eigen's default alignment is 32, so its
+# EIGEN_MALLOC_ALREADY_ALIGNED becomes 0 in our code and stays 1 in Debian's
+# Ceres; and the whole suite has not run natively.
 option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
 
 if(USVTUNE_NATIVE)
