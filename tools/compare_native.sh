@@ -2,7 +2,10 @@
 # Same numbers from a native and a generic build (issue 12 point 4,
 # CMakeLists.txt's USVTUNE_NATIVE): runs the shipped commands with the
 # usvtune of each build tree and compares every file they write, byte for
-# byte. Only the tune results' "wall_time_s" (a clock reading) is left out.
+# byte: simulate (HESO, NHESO in both forms), tune (paper; robust, four
+# variants), bench --no-plots, verify, analyze, export, replay and identify.
+# Only the clock readings (tune's "wall_time_s", identify's "time_s", bench's
+# "matrix_s"/"total_s" and report.md's sentence with them) are left out.
 #
 #   tools/compare_native.sh GENERIC_BUILD NATIVE_BUILD [WORK_DIR]
 #
@@ -24,18 +27,40 @@ for b in "$1" "$2"; do
 done
 
 run() {  # run NAME BUILD: every command's outputs under $work/NAME
-  local out="$work/$1" cli="$2/apps/usvtune"
-  rm -rf "$out" && mkdir -p "$out"
+  # Both runs write under the same path ($work/run), which some outputs
+  # record (export's "source", analyze's "gains").
+  local out="$work/run" cli="$2/apps/usvtune"
+  rm -rf "$out" "$work/$1" && mkdir -p "$out"
   "$cli" simulate --config configs/paper.json --out "$out/paper.csv" \
     --summary "$out/paper_summary.json" --quiet
-  "$cli" tune --config configs/tune_paper.json --out "$out/tune_paper.json" --quiet
+  # NHESO (6 observer states, the design that differed) in both forms.
+  for form in current predictive; do
+    "$cli" simulate --config configs/paper.json --set controller.observer=NHESO \
+      --set controller.observer_form=$form --out "$out/nheso_$form.csv" \
+      --summary "$out/nheso_${form}_summary.json" --quiet
+  done
+  "$cli" tune --config configs/tune_paper.json --out "$out/tune_paper.json" --quiet > /dev/null
   # The robust cost, in SIMD lanes: 2 per batch in a generic build, 4 with AVX2.
-  "$cli" tune --config configs/tune_robust.json --variants HESO,NHESO --out "$out/tune_robust.json" \
-    --quiet
+  "$cli" tune --config configs/tune_robust.json --variants LESO,HESO,NGESO,NHESO \
+    --out "$out/tune_robust.json" --quiet > /dev/null
   "$cli" bench --config configs/bench_paper.json --out "$out/bench" --no-plots > /dev/null
   "$cli" verify --config configs/verify_paper.json --out "$out/verify" --no-plots --quiet
-  # The one clock reading.
+  "$cli" analyze --config configs/tune_paper.json --gains "$out/tune_paper.json" \
+    --out "$out/analyze" --quiet
+  # Its PNGs are matplotlib's drawing of frequency_response.csv, compared itself.
+  rm -rf "$out/analyze/figures"
+  "$cli" export --gains "$out/tune_paper.json" --variant NHESO --format json \
+    --out "$out/nheso_controller.json" --quiet
+  "$cli" replay --gains "$out/tune_paper.json" --variant NHESO --log "$out/nheso_current.csv" \
+    --out "$out/nheso_replay.csv" --quiet
+  "$cli" identify --log configs/logs/twin_thruster_10hz.csv \
+    --config configs/identify_twin_thruster.json --out "$out/hull.json" --quiet
+  # The clock readings.
   sed -i '/"wall_time_s"/d' "$out/tune_paper.json" "$out/tune_robust.json"
+  sed -i -e '/"solver_time_s"/d' -e '/"time_s"/d' "$out/hull.json"
+  sed -i -e '/"matrix_s"/d' -e '/"total_s"/d' "$out/bench/bench.json"
+  sed -i -E 's/the main matrix in [0-9.]+ s, everything in [0-9.]+ s/(times)/' "$out/bench/report.md"
+  mv "$out" "$work/$1"
 }
 
 run generic "$1"
