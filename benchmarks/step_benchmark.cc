@@ -4,6 +4,7 @@
 // of 10,000 steps) takes seconds.
 #include <benchmark/benchmark.h>
 
+#include <variant>
 #include <vector>
 
 #include "core/sim/batch_simulator.h"
@@ -76,7 +77,10 @@ BENCHMARK_CAPTURE(BM_StepsWaves, NHESO, ObserverKind::kNheso);
 
 // Issue 12 point 2: K scenarios in the lanes of one BatchSimulator
 // (core/sim/batch_simulator.h), the setting of BM_Steps (arg 0) or of
-// BM_StepsWaves (arg 1) with a different seed and hull per lane. The rate
+// BM_StepsWaves (arg 1) with a different seed and hull per lane. Arg 0's
+// lanes share one disturbance table (read by broadcast); arg 2 is arg 0 with
+// a different ψ bias per lane, so one table per lane (read by gathers), as
+// the scenarios of a robust cost have them. The rate
 // counts scenario-steps: K per batched period. BM_BatchSteps runs this
 // build's kDefaultLanes; BM_BatchSteps2/4/8 the other widths, to choose it.
 template <int K>
@@ -100,6 +104,8 @@ void BatchSteps(benchmark::State& state, ObserverKind kind) {
       sc.disturbances = {w, BiasDisturbance{{1.0, 1.0, 0.5}}};
       sc.noise.std = {0.01, 0.01, 0.002};
       sc.noise.seed = 1 + l;
+    } else if (state.range(0) == 2) {
+      std::get<BiasDisturbance>(sc.disturbances[1]).value[2] += 0.1 * l;
     }
     set.push_back(sc);
   }
@@ -128,8 +134,8 @@ void BM_BatchSteps2(benchmark::State& state, ObserverKind kind) { BatchSteps<2>(
 void BM_BatchSteps4(benchmark::State& state, ObserverKind kind) { BatchSteps<4>(state, kind); }
 void BM_BatchSteps8(benchmark::State& state, ObserverKind kind) { BatchSteps<8>(state, kind); }
 BENCHMARK_CAPTURE(BM_BatchSteps, HESO, ObserverKind::kHeso)->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_BatchSteps, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_BatchSteps2, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_BatchSteps, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK_CAPTURE(BM_BatchSteps2, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK_CAPTURE(BM_BatchSteps4, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
 BENCHMARK_CAPTURE(BM_BatchSteps8, NHESO, ObserverKind::kNheso)->Arg(0)->Arg(1);
 

@@ -16,7 +16,10 @@
 // pays for its n only.
 #pragma once
 
+#include <type_traits>
+
 #include "runtime/adrc_params.h"
+#include "runtime/real_ops.h"
 
 namespace usvtune {
 namespace runtime {
@@ -44,6 +47,12 @@ class EsoChannels {
         ch.z[i] = Real(0);
         for (int j = 0; j < Capacity; ++j) ch.Ad_cols[j][i] = o.Ad[i][j];
       }
+      // A_d = e^{A Ts} of a chain of integrators with 2 × 2 harmonic blocks
+      // (SPEC §6) is upper Hessenberg: zero below the subdiagonal. Checked
+      // on the values (every lane of a lane type), not assumed.
+      ch.hessenberg = true;
+      for (int i = 0; i < Capacity; ++i)
+        for (int j = 0; j + 1 < i; ++j) ch.hessenberg &= !AnyTrue(o.Ad[i][j] != Real(0));
     }
   }
 
@@ -76,9 +85,13 @@ class EsoChannels {
       // dot products; each next[i] still sums Ad(i, j) z_j in ascending j.
       Real next[Capacity];
       for (int i = 0; i < Bound(ch); ++i) next[i] = Real(0);
-      for (int j = 0; j < Bound(ch); ++j) {
-        const Real zj = ch.z[j];
-        for (int i = 0; i < Bound(ch); ++i) next[i] += ch.Ad_cols[j][i] * zj;
+      if (kHessenbergColumns && ch.hessenberg) {
+        AddHessenbergColumns<0>(ch, next);
+      } else {
+        for (int j = 0; j < Bound(ch); ++j) {
+          const Real zj = ch.z[j];
+          for (int i = 0; i < Bound(ch); ++i) next[i] += ch.Ad_cols[j][i] * zj;
+        }
       }
       for (int i = 0; i < Bound(ch); ++i) {
         next[i] += ch.Bd[i] * u_applied[c];
@@ -103,7 +116,27 @@ class EsoChannels {
     Real z[Capacity]{};
     int n = 1, out = 0, ip = 0, iv = 0, jf = 0;
     bool current = true;
+    bool hessenberg = false;  // A_d(i, j) = 0 for j < i − 1 (see the constructor)
   };
+  // On a lane type (core/sim/lanes.h), where each Real operation is already
+  // a vector, with the compile-time capacity: the column loop of Advance
+  // without the terms A_d(i, j) z_j, j < i − 1, of an upper Hessenberg A_d.
+  // They are exact zeros, each adding ±0 to a sum that starts at +0, which
+  // leaves it unchanged (for finite z): the full loop's bits. A scalar Real
+  // keeps the full loop, which vectorizes over i.
+  static constexpr bool kHessenbergColumns =
+      !std::is_floating_point<Real>::value && Capacity < kMaxStates;
+  // Columns J … Capacity − 1, each over rows 0 … min(J + 1, Capacity − 1),
+  // the bounds constants (one instantiation per column).
+  template <int J>
+  static void AddHessenbergColumns(const Channel& ch, Real (&next)[Capacity]) {
+    if constexpr (J < Capacity) {
+      constexpr int kRows = J + 2 < Capacity ? J + 2 : Capacity;
+      const Real zj = ch.z[J];
+      for (int i = 0; i < kRows; ++i) next[i] += ch.Ad_cols[J][i] * zj;
+      AddHessenbergColumns<J + 1>(ch, next);
+    }
+  }
   // A compile-time trip count below the full capacity (see the file comment).
   static int Bound(const Channel& ch) { return Capacity < kMaxStates ? Capacity : ch.n; }
 

@@ -46,6 +46,8 @@ usvtune_test(pid_closed_loop_test LINKS usvtune_sim)
 usvtune_test(runtime_test LINKS usvtune_sim usvtune_testing)
 # Issue 12 point 2: the batched lockstep simulator against the scalar one.
 usvtune_test(batch_simulator_test LINKS usvtune_analysis usvtune_testing)
+# Its lane helpers and the runtime observer bank's lane path, bit for bit.
+usvtune_test(lanes_test LINKS usvtune_sim)
 # analysis, optimizers
 usvtune_test(bench_metrics_test LINKS usvtune_analysis)
 usvtune_test(cost_penalty_test LINKS usvtune_analysis)

@@ -337,7 +337,7 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
   // τ_w's time-only part of stage s of substep j at force_base[l] + (3 j +
   // s) force_step[l]: the lane's table (DisturbanceTable::Stage), or, for a
   // disturbance that does not depend on time, its constant (step 0).
-  double constant_force[K][3];
+  double constant_force[K][4] = {};  // padded: LoadTransposed<4> may read 4
   const double* force_base[K];
   long force_step[K];
   for (int l = 0; l < K; ++l) {
@@ -353,6 +353,15 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
       force_step[l] = 0;
     }
   }
+  // One table for every lane (a tune's gain sets of one scenario, or lanes
+  // that differ in the hull only): its entries are broadcast, not gathered.
+  bool one_table = true;
+  for (int l = 1; l < K; ++l)
+    one_table &= force_base[l] == force_base[0] && force_step[l] == force_step[0];
+  // Substep j's stage-0 record of each lane, advanced by 3 records per
+  // substep (the table's order) instead of recomputed from j.
+  const double* substep_force[K];
+  for (int l = 0; l < K; ++l) substep_force[l] = force_base[l];
 
   runtime::AdrcController<L, N> controller(params_);
   BatchSample<K> smp;
@@ -479,13 +488,30 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
         // order (time-only part, winds, waves), then τ + τ_w.
         const double* stage[3][K];
         for (int st = 0; st < 3; ++st)
-          for (int l = 0; l < K; ++l) stage[st][l] = force_base[l] + (3 * j + st) * force_step[l];
+          for (int l = 0; l < K; ++l) stage[st][l] = substep_force[l] + st * force_step[l];
         auto force = [&](int st, const L* xs, L* cs, L* sn, L* tau) __attribute__((always_inline)) {
-          RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
-          const double* const* p = stage[st];
-          L tw[3];
-          for (int d = 0; d < 3; ++d)
-            for (int l = 0; l < K; ++l) tw[d].set(l, p[l][d]);
+          // Stage 0 is x itself, so δ = ψ − ψ0 = 0 and RotateHeading would
+          // give c0, s0 (PlantStepper's δ = 0 branch): skip its series.
+          if (st == 0) {
+            *cs = c0;
+            *sn = s0;
+          } else {
+            RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
+          }
+          const double* const(&p)[K] = stage[st];
+          // The time-only force, then (one wave train or more) ζ of train 0.
+          L tw[3], zeta0;
+          if (one_table) {
+            for (int d = 0; d < 3; ++d) tw[d] = L(p[0][d]);
+            if (!wave_.empty()) zeta0 = L(p[0][3]);
+          } else if (!wave_.empty()) {
+            L rec[4];
+            LoadTransposed<4>(p, rec);
+            for (int d = 0; d < 3; ++d) tw[d] = rec[d];
+            zeta0 = rec[3];
+          } else {
+            LoadTransposed<3>(p, tw);
+          }
           for (const WindCoefficients<L>& w : wind_) {
             L v2, f[3];
             WindForceOf(w, *cs, *sn, xs[3], xs[4], &v2, f);
@@ -493,8 +519,9 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
             for (int d = 0; d < 3; ++d) tw[d] += Select(calm, L(0.0), f[d]);
           }
           for (std::size_t w = 0; w < wave_.size(); ++w) {
-            L zeta, f[3];
-            for (int l = 0; l < K; ++l) zeta.set(l, p[l][3 + w]);
+            L zeta = zeta0, f[3];
+            if (w > 0)
+              for (int l = 0; l < K; ++l) zeta.set(l, one_table ? p[0][3 + w] : p[l][3 + w]);
             WaveTrain::ForceOfElevation(zeta, *cs, *sn, wave_[w].cos_dir, wave_[w].sin_dir,
                                         wave_[w].gain, f);
             for (int d = 0; d < 3; ++d) tw[d] += f[d];
@@ -505,7 +532,12 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
       } else {
         const double stage_t[3] = {t0, t0 + 0.5 * h, t0 + h};
         auto force = [&](int st, const L* xs, L* cs, L* sn, L* tau) {
-          RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
+          if (st == 0) {  // δ = 0, as above
+            *cs = c0;
+            *sn = s0;
+          } else {
+            RotateHeading(c0, s0, xs[2] - psi0, xs[2], cs, sn);
+          }
           for (int l = 0; l < K; ++l) {
             const Lane& lane = lanes_[l];
             const Eigen::Vector3d nu_l(xs[3][l], xs[4][l], xs[5][l]);
@@ -518,6 +550,7 @@ std::array<RunStatus, K> BatchSimulator<K>::RunAdrc(Sink& sink) const {
         };
         VesselRk4Step(rates_, L(h), out.data(), force);
       }
+      for (int l = 0; l < K; ++l) substep_force[l] += 3 * force_step[l];
       ++age;
       t_end = t0 + h;
       psi_end = out[2];

@@ -13,7 +13,8 @@ namespace usvtune {
 constexpr double kSmallHeadingStep = 1e-2;
 
 template <typename T>
-__attribute__((always_inline)) inline void RotateBySmallAngle(const T& c0, const T& s0, const T& delta, T* c, T* s) {
+__attribute__((always_inline)) inline void RotateBySmallAngle(const T& c0, const T& s0,
+                                                              const T& delta, T* c, T* s) {
   constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
   constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
   const T d2 = delta * delta;

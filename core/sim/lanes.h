@@ -136,6 +136,56 @@ struct Lanes {
   friend Lanes max(Lanes a, Lanes b) { return Select(a < b, b, a); }
 };
 
+// The first doubles of K records, one per lane, as lane vectors:
+// out[d][l] = p[l][d] for d < D (D = 3 or 4; each p[l] must hold D readable
+// doubles). With AVX at K = 4 (SSE2 at K = 2) by vector loads and a
+// transpose instead of D K scalar loads and inserts: the batched plant reads
+// each lane's disturbance table record this way at every RK4 stage. Pure data
+// movement, so the values are the records' bits.
+template <int D, int K>
+inline void LoadTransposed(const double* const (&p)[K], Lanes<K> (&out)[D]) {
+  static_assert(D == 3 || D == 4, "D must be 3 or 4");
+#if defined(__AVX__)
+  if constexpr (K == 4) {
+    if constexpr (D == 4) {
+      const __m256d r0 = _mm256_loadu_pd(p[0]), r1 = _mm256_loadu_pd(p[1]);
+      const __m256d r2 = _mm256_loadu_pd(p[2]), r3 = _mm256_loadu_pd(p[3]);
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+      const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+      out[0].v = reinterpret_cast<typename Lanes<K>::V>(_mm256_permute2f128_pd(t0, t2, 0x20));
+      out[1].v = reinterpret_cast<typename Lanes<K>::V>(_mm256_permute2f128_pd(t1, t3, 0x20));
+      out[2].v = reinterpret_cast<typename Lanes<K>::V>(_mm256_permute2f128_pd(t0, t2, 0x31));
+      out[3].v = reinterpret_cast<typename Lanes<K>::V>(_mm256_permute2f128_pd(t1, t3, 0x31));
+    } else {
+      // [x0 x1] of lanes 0 | 2 and 1 | 3, then x2 lane by lane.
+      const __m256d y02 =
+          _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[0])), _mm_loadu_pd(p[2]), 1);
+      const __m256d y13 =
+          _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p[1])), _mm_loadu_pd(p[3]), 1);
+      out[0].v = reinterpret_cast<typename Lanes<K>::V>(_mm256_unpacklo_pd(y02, y13));
+      out[1].v = reinterpret_cast<typename Lanes<K>::V>(_mm256_unpackhi_pd(y02, y13));
+      out[2].v =
+          reinterpret_cast<typename Lanes<K>::V>(_mm256_set_pd(p[3][2], p[2][2], p[1][2], p[0][2]));
+    }
+    return;
+  }
+#endif
+#if defined(__SSE2__)
+  if constexpr (K == 2) {
+    for (int d = 0; d + 1 < D; d += 2) {
+      const __m128d r0 = _mm_loadu_pd(p[0] + d), r1 = _mm_loadu_pd(p[1] + d);
+      out[d].v = reinterpret_cast<typename Lanes<K>::V>(_mm_unpacklo_pd(r0, r1));
+      out[d + 1].v = reinterpret_cast<typename Lanes<K>::V>(_mm_unpackhi_pd(r0, r1));
+    }
+    if constexpr (D == 3)
+      out[2].v = reinterpret_cast<typename Lanes<K>::V>(_mm_set_pd(p[1][2], p[0][2]));
+    return;
+  }
+#endif
+  for (int d = 0; d < D; ++d)
+    for (int l = 0; l < K; ++l) out[d].set(l, p[l][d]);
+}
+
 // Whether every lane is finite (no NaN, no ±∞).
 template <int K>
 LaneMask<K> IsFinite(Lanes<K> a) {
