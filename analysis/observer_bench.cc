@@ -16,6 +16,14 @@
 namespace usvtune {
 namespace {
 
+// The bench metrics that are the run summary's own (core/sim/run_metrics.h).
+void CopySummaryMetrics(const ChannelMetrics& c, ChannelBenchMetrics* m) {
+  m->max_steady_error = c.max_steady_error;
+  m->rms_error = c.rms_error;
+  m->iae = c.iae;
+  m->effort = c.effort;
+}
+
 // Keeps every sample, with τ_w and the true total disturbance f, which the
 // simulator computes only for sinks that ask for them.
 struct RecordingSink {
@@ -75,11 +83,7 @@ class BenchMetricsSink {
     out.status = status;
     for (int i = 0; i < 3; ++i) {
       ChannelBenchMetrics& m = out.channel[i];
-      const ChannelMetrics& c = summary.channel[i];
-      m.max_steady_error = c.max_steady_error;
-      m.rms_error = c.rms_error;
-      m.iae = c.iae;
-      m.effort = c.effort;
+      CopySummaryMetrics(summary.channel[i], &m);
       m.fhat_error_rms = run_->config.controller.type == ControllerOptions::Type::kPid || !steady_
                              ? kNan
                              : std::sqrt(fhat2_[i] / steady_);
@@ -230,11 +234,7 @@ BenchResult EvaluateBenchSamples(const BenchRun& run, const RunStatus& status,
       p[k] = s.x[i];
     }
     ChannelBenchMetrics& m = out.channel[i];
-    const ChannelMetrics& c = summary.channel[i];
-    m.max_steady_error = c.max_steady_error;
-    m.rms_error = c.rms_error;
-    m.iae = c.iae;
-    m.effort = c.effort;
+    CopySummaryMetrics(summary.channel[i], &m);
     // The PID estimates no disturbance (it logs f̂ = 0): no estimation error.
     m.fhat_error_rms = run.config.controller.type == ControllerOptions::Type::kPid
                            ? std::numeric_limits<double>::quiet_NaN()
