@@ -116,11 +116,8 @@ void LaneDisturbance(const Lane& lane, long k, double t, const State6& x,
   } else {
     *tau_w = sum.Evaluate(t, x[2], x.tail<3>());
   }
-  if (!f) return;
-  const Eigen::Vector3d nu = x.tail<3>();
-  const Eigen::Vector3d tau_total_b = tau_b + *tau_w;
-  *f = EarthAcceleration<double>(lane.s.plant, std::cos(x[2]), std::sin(x[2]), nu, tau_total_b) -
-       lane.s.controller.adrc.b0 * u_applied;
+  if (f)
+    *f = TrueDisturbanceOf(lane.s.plant, x, tau_b + *tau_w, u_applied, lane.s.controller.adrc.b0);
 }
 
 std::string Incompatible(const Scenario& a, const Scenario& b) {

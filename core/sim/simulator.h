@@ -86,6 +86,16 @@ concept WantsTrueDisturbance = requires {
   requires Sink::kWantsTrueDisturbance;
 };
 
+// f = η̈ − b0 U_applied (StepSample::f) at state x under the total force
+// τ + τ_w: the scalar simulator's and each batch lane's.
+inline Eigen::Vector3d TrueDisturbanceOf(const HullParams& plant, const State6& x,
+                                         const Eigen::Vector3d& tau_total_b,
+                                         const Eigen::Vector3d& u_applied, double b0) {
+  const Eigen::Vector3d nu = x.tail<3>();
+  return EarthAcceleration<double>(plant, std::cos(x[2]), std::sin(x[2]), nu, tau_total_b) -
+         b0 * u_applied;
+}
+
 class Simulator {
  public:
   // Validates (throws std::invalid_argument naming the field) and designs
@@ -108,13 +118,9 @@ class Simulator {
   }
 
  private:
-  // f = η̈ − b0 U_applied (StepSample::f) at state x under the total force
-  // τ + τ_w.
   Eigen::Vector3d TrueDisturbance(const State6& x, const Eigen::Vector3d& tau_total_b,
                                   const Eigen::Vector3d& u_applied, double b0) const {
-    const Eigen::Vector3d nu = x.tail<3>();
-    return EarthAcceleration<double>(s_.plant, std::cos(x[2]), std::sin(x[2]), nu, tau_total_b) -
-           b0 * u_applied;
+    return TrueDisturbanceOf(s_.plant, x, tau_total_b, u_applied, b0);
   }
 
   // Step 1 (equations.md §4.1, (4.1)): y_k = η(t_k) + n_k, the noise drawn
