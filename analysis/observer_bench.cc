@@ -33,10 +33,12 @@ struct RecordingSink {
   void operator()(const StepSample& s) const { samples->push_back(s); }
 };
 
-// EvaluateBenchSamples on the fly, for a run whose samples nobody keeps:
-// the same sums in the same order (observer_metrics.h's loops, unrolled
-// over the samples), so the same bits, without the run's samples in
-// memory. NoiseGain's two passes keep only p̂ − p of the steady window.
+// The bench metrics of one run, fed its samples one at a time: the run
+// summary's MetricsAccumulator and, per channel, observer_metrics.h's
+// accumulators. EvaluateBenchSamples feeds it the recorded samples and a
+// run that nobody logs feeds it on the fly, so both are the same sums in
+// the same order (the same bits) and the unlogged run keeps no samples
+// (only p̂ − p of a noisy channel's steady window, NoiseGain's two passes).
 class BenchMetricsSink {
  public:
   static constexpr bool kWantsDisturbance = true;
@@ -45,35 +47,23 @@ class BenchMetricsSink {
   explicit BenchMetricsSink(const BenchRun& run)
       : run_(&run),
         Ts_(run.config.sim.Ts),
-        summary_(run.config.sim.Ts, run.config.sim.steps(), run.steady_start) {
-    for (int i = 0; i < 3; ++i) {
-      noisy_[i] = run.config.noise.std[i] > 0.0;
-      if (noisy_[i]) p_error_[i].reserve(static_cast<std::size_t>(run.config.sim.steps()) + 1);
-    }
-  }
+        summary_(run.config.sim.Ts, run.config.sim.steps(), run.steady_start),
+        rate_{RateRmsAccumulator(Ts_), RateRmsAccumulator(Ts_), RateRmsAccumulator(Ts_)},
+        noise_{NoiseGainOf(run, 0), NoiseGainOf(run, 1), NoiseGainOf(run, 2)} {}
 
   void operator()(const StepSample& s) {
     summary_(s);
     const bool steady = InSteadyWindow(s.t, run_->steady_start, Ts_);
-    // PeakAbsUntil stops at the first sample past 1 s.
-    peaking_ = peaking_ && s.t <= 1.0 + 1e-9 * Ts_;
+    // PeakAbsUntil's window ends at the first sample past 1 s.
+    peaking_ = peaking_ && InStartWindow(s.t, 1.0, Ts_);
     for (int i = 0; i < 3; ++i) {
-      if (samples_ > 0) {
-        const double rate = (s.tau_b[i] - tau_prev_[i]) / Ts_;
-        rate2_[i] += rate * rate;
-      }
-      tau_prev_[i] = s.tau_b[i];
+      rate_[i].Add(s.tau_b[i]);
       if (steady) {
-        const double d = s.f_hat[i] - s.f[i];
-        fhat2_[i] += d * d;
-        if (noisy_[i]) p_error_[i].push_back(s.p_hat[i] - s.x[i]);
+        fhat_[i].Add(s.f_hat[i] - s.f[i]);
+        noise_[i].Add(s.p_hat[i] - s.x[i]);
       }
-      if (peaking_)
-        peak_[i] =
-            std::isnan(peak_[i]) ? std::abs(s.tau_b[i]) : std::max(peak_[i], std::abs(s.tau_b[i]));
+      if (peaking_) peak_[i].Add(s.tau_b[i]);
     }
-    steady_ += steady;
-    ++samples_;
   }
 
   BenchResult Finish(const RunStatus& status) const {
@@ -84,44 +74,33 @@ class BenchMetricsSink {
     for (int i = 0; i < 3; ++i) {
       ChannelBenchMetrics& m = out.channel[i];
       CopySummaryMetrics(summary.channel[i], &m);
-      m.fhat_error_rms = run_->config.controller.type == ControllerOptions::Type::kPid || !steady_
-                             ? kNan
-                             : std::sqrt(fhat2_[i] / steady_);
-      m.rate_rms = samples_ < 2 ? kNan : std::sqrt(rate2_[i] / static_cast<double>(samples_ - 1));
-      m.noise_gain = NoiseGainOf(p_error_[i], run_->config.noise.std[i]);
-      m.peak_tau_1s = peak_[i];
+      // The PID estimates no disturbance (it logs f̂ = 0): no estimation error.
+      m.fhat_error_rms =
+          run_->config.controller.type == ControllerOptions::Type::kPid ? kNan : fhat_[i].Value();
+      m.rate_rms = rate_[i].Value();
+      m.noise_gain = noise_[i].Value();
+      m.peak_tau_1s = peak_[i].Value();
+      // A run that stopped early has no (complete) steady window.
       if (!status.stable) m.max_steady_error = m.fhat_error_rms = m.noise_gain = kNan;
     }
     return out;
   }
 
  private:
-  // NoiseGain's passes over the kept p̂ − p.
-  static double NoiseGainOf(const std::vector<double>& d, double sigma) {
-    if (!(sigma > 0.0) || d.empty()) return std::numeric_limits<double>::quiet_NaN();
-    double mean = 0.0;
-    for (double e : d) mean += e;
-    const long n = static_cast<long>(d.size());
-    mean /= n;
-    double var = 0.0;
-    for (double e : d) {
-      const double c = e - mean;
-      var += c * c;
-    }
-    return std::sqrt(var / n) / sigma;
+  // Room for every sample of the run: the steady window is at most that.
+  static NoiseGainAccumulator NoiseGainOf(const BenchRun& run, int i) {
+    return NoiseGainAccumulator(run.config.noise.std[i],
+                                static_cast<std::size_t>(run.config.sim.steps()) + 1);
   }
 
   const BenchRun* run_;
   double Ts_;
   MetricsAccumulator summary_;
-  long samples_ = 0, steady_ = 0;
   bool peaking_ = true;
-  std::array<double, 3> tau_prev_{}, rate2_{}, fhat2_{};
-  std::array<double, 3> peak_{std::numeric_limits<double>::quiet_NaN(),
-                              std::numeric_limits<double>::quiet_NaN(),
-                              std::numeric_limits<double>::quiet_NaN()};
-  std::array<bool, 3> noisy_{};
-  std::array<std::vector<double>, 3> p_error_;
+  std::array<RateRmsAccumulator, 3> rate_;
+  std::array<RmsAccumulator, 3> fhat_{};
+  std::array<NoiseGainAccumulator, 3> noise_;
+  std::array<PeakAbsAccumulator, 3> peak_{};
 };
 
 // The lanes of a batch, each active lane's sample as its scalar run's
@@ -211,44 +190,11 @@ void RunBatch(std::span<const BenchRun> runs, std::span<const std::size_t> batch
 
 BenchResult EvaluateBenchSamples(const BenchRun& run, const RunStatus& status,
                                  std::span<const StepSample> samples) {
-  const SimOptions& sim = run.config.sim;
-  const double Ts = sim.Ts;
-  // The four figures of the simulate summary come from the same
-  // accumulator, so bench and `simulate --summary` agree to the bit.
-  MetricsAccumulator acc(Ts, sim.steps(), run.steady_start);
-  for (const StepSample& s : samples) acc(s);
-  const RunSummary summary = acc.Finish(status);
-
-  BenchResult out;
-  out.status = status;
-  const std::size_t n = samples.size();
-  std::vector<double> t(n), tau(n), f_hat(n), f(n), p_hat(n), p(n);
-  for (std::size_t k = 0; k < n; ++k) t[k] = samples[k].t;
-  for (int i = 0; i < 3; ++i) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const StepSample& s = samples[k];
-      tau[k] = s.tau_b[i];
-      f_hat[k] = s.f_hat[i];
-      f[k] = s.f[i];
-      p_hat[k] = s.p_hat[i];
-      p[k] = s.x[i];
-    }
-    ChannelBenchMetrics& m = out.channel[i];
-    CopySummaryMetrics(summary.channel[i], &m);
-    // The PID estimates no disturbance (it logs f̂ = 0): no estimation error.
-    m.fhat_error_rms = run.config.controller.type == ControllerOptions::Type::kPid
-                           ? std::numeric_limits<double>::quiet_NaN()
-                           : RmsDifferenceFrom(f_hat, f, t, run.steady_start, Ts);
-    m.rate_rms = RateRms(tau, Ts);
-    m.noise_gain = NoiseGain(p_hat, p, t, run.steady_start, Ts, run.config.noise.std[i]);
-    m.peak_tau_1s = PeakAbsUntil(tau, t, 1.0, Ts);
-    // A run that stopped early has no (complete) steady window.
-    if (!status.stable) {
-      constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-      m.max_steady_error = m.fhat_error_rms = m.noise_gain = kNan;
-    }
-  }
-  return out;
+  // The four figures of the simulate summary come from its accumulator
+  // (inside the sink), so bench and `simulate --summary` agree to the bit.
+  BenchMetricsSink metrics(run);
+  for (const StepSample& s : samples) metrics(s);
+  return metrics.Finish(status);
 }
 
 BenchResult RunBenchCase(const BenchRun& run, std::vector<StepSample>* samples) {

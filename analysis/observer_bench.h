@@ -19,9 +19,11 @@
 // loop, a lone run) run on the scalar Simulator. A lane performs its scalar
 // run's IEEE operations in the same order, τ_w and f included, so its
 // samples, metrics and logs are the scalar run's bits: the grouping changes
-// no result. A run that is not logged is measured on the fly, with the
-// sums of EvaluateBenchSamples in the same order (the same bits), so that
-// a batch of long runs does not hold K runs' samples.
+// no result. A run that is not logged is measured on the fly, sample by
+// sample, by the accumulators that EvaluateBenchSamples feeds with a
+// recorded run (observer_metrics.h: one definition of each metric, the
+// same sums in the same order, the same bits), so that a batch of long
+// runs does not hold K runs' samples.
 //
 // Results come back in the order of the runs whatever the thread count:
 // every run is independent (its own lane or Simulator, its own seeded

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "analysis/observer_bench.h"
@@ -76,6 +77,36 @@ TEST(ObserverMetrics, PeakAbsUntilIncludesTheEndSample) {
   EXPECT_EQ(PeakAbsUntil(x, t, 2.0, 0.5), 10.0);
 }
 
+TEST(ObserverMetrics, AccumulatorsWithoutSamplesHaveNoValue) {
+  // An empty window: no mean, no max, no difference quotient.
+  EXPECT_TRUE(std::isnan(RmsAccumulator().Value()));
+  EXPECT_TRUE(std::isnan(PeakAbsAccumulator().Value()));
+  EXPECT_TRUE(std::isnan(NoiseGainAccumulator(0.1, 4).Value()));
+  RateRmsAccumulator rate(0.5);
+  EXPECT_TRUE(std::isnan(rate.Value()));
+  rate.Add(1.0);
+  EXPECT_TRUE(std::isnan(rate.Value()));
+  // One difference, 2 over 0.5 s: the rate 4 exactly.
+  rate.Add(3.0);
+  EXPECT_EQ(rate.Value(), 4.0);
+}
+
+TEST(ObserverMetrics, NoiseGainIsUndefinedWithoutNoiseWhateverItIsFed) {
+  // σ = 0 (no noise) or not a number: the ratio std/σ is undefined even
+  // though the error has a spread.
+  for (double sigma : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    NoiseGainAccumulator acc(sigma, 2);
+    acc.Add(1.0);
+    acc.Add(3.0);
+    EXPECT_TRUE(std::isnan(acc.Value())) << sigma;
+  }
+  // σ = 0.5 and errors 1, 3: std 1, gain 2 (exact binary fractions).
+  NoiseGainAccumulator acc(0.5, 2);
+  acc.Add(1.0);
+  acc.Add(3.0);
+  EXPECT_EQ(acc.Value(), 2.0);
+}
+
 // Five samples, Ts = 0.5, K = 4, on channel x: e = 1, −2, 3, −4, 5 and
 // τ = 1, 2, 3, 4, 5; p̂ − p = 0, 0, +0.1, −0.1, +0.1; f̂ − f = 0, 0, 1, 1, 1.
 std::vector<StepSample> Synthetic() {
@@ -134,6 +165,15 @@ TEST(BenchMetrics, EveryMetricOfASyntheticRun) {
   // Channels without noise have no noise gain.
   EXPECT_TRUE(std::isnan(r.channel[1].noise_gain));
   EXPECT_EQ(r.channel[1].max_steady_error, 0.0);
+}
+
+TEST(BenchMetrics, APidRunHasNoDisturbanceEstimationError) {
+  // The PID estimates no f̂ (it logs 0), so f̂ − f measures nothing.
+  BenchRun run = SyntheticRun();
+  run.config.controller.type = ControllerOptions::Type::kPid;
+  const BenchResult r = EvaluateBenchSamples(run, RunStatus{}, Synthetic());
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::isnan(r.channel[i].fhat_error_rms)) << i;
+  EXPECT_EQ(r.channel[0].peak_tau_1s, 3.0);  // the rest as for the ADRC
 }
 
 TEST(BenchMetrics, AnUnstableRunHasNoSteadyWindowMetrics) {

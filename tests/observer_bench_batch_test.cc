@@ -7,8 +7,9 @@
 // lane by the scalar simulator's own expressions, so every sample the log
 // callback sees, and so every metric and every log byte, must be the scalar
 // run's bits, as the Monte Carlo runs' figures are (monte_carlo_test). The
-// unlogged runs are measured on the fly instead of from recorded samples:
-// the same sums in the same order, so the same bits again.
+// unlogged runs are measured on the fly instead of from recorded samples,
+// by the accumulators EvaluateBenchSamples feeds: the same sums in the
+// same order, so the same bits again.
 #include <gtest/gtest.h>
 
 #include <algorithm>
