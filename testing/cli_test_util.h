@@ -1,6 +1,7 @@
-// The fixture every CLI test shares: a private temporary directory with a
-// work/ subdirectory the binary runs in, stdout and stderr captured to
-// files, and helpers to write inputs and list what the run left behind.
+// The fixture every CLI test shares: a private temporary directory
+// (temp_dir.h) with a work/ subdirectory the binary runs in, stdout and
+// stderr captured to files, and helpers to write inputs and list what the
+// run left behind.
 // Runs go through fork/exec with an argv (no shell), so paths need no
 // quoting; RunLine splits a command line on spaces for the simple cases.
 #pragma once
@@ -14,9 +15,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "testing/temp_dir.h"
 
 namespace usvtune::testing {
 
@@ -40,16 +44,13 @@ class CliTest : public ::testing::Test {
 #ifndef USVTUNE_CLI
     GTEST_SKIP() << "the usvtune target is not built";
 #else
-    std::string tmpl = (fs::temp_directory_path() / "usvtune_cli_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl;
+    scratch_.emplace("usvtune_cli_");
+    dir_ = scratch_->path();
+    ASSERT_FALSE(dir_.empty()) << "no temporary directory";
     fs::create_directory(dir_ / "work");
 #endif
   }
-  void TearDown() override {
-    std::error_code ec;
-    if (!dir_.empty()) fs::remove_all(dir_, ec);
-  }
+  void TearDown() override { scratch_.reset(); }
 
   // Starts `usvtune <args>` in work/; stdout and stderr go to files.
   pid_t Spawn(const std::vector<std::string>& args) const {
@@ -144,7 +145,8 @@ class CliTest : public ::testing::Test {
   // What the running (or finished) command has written to stderr so far.
   std::string StderrSoFar() const { return Slurp(dir_ / "stderr"); }
 
-  fs::path dir_;
+  std::optional<TempDir> scratch_;  // set in SetUp, removed in TearDown
+  fs::path dir_;                    // scratch_->path()
 };
 
 }  // namespace usvtune::testing

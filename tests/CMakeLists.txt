@@ -74,13 +74,13 @@ usvtune_test(actuator_mapping_test LINKS usvtune_io_identification usvtune_ident
 # io
 usvtune_test(config_reader_test LINKS usvtune_io usvtune_testing)
 usvtune_test(no_allocation_test LINKS usvtune_io)
-usvtune_test(output_paths_test LINKS usvtune_io)
+usvtune_test(output_paths_test LINKS usvtune_io usvtune_testing)
 usvtune_test(paper_closed_loop_test LINKS usvtune_io)
 usvtune_test(rate_limit_test LINKS usvtune_sim)
 usvtune_test(run_log_writer_test LINKS usvtune_io)
 usvtune_test(cli_checks_test LINKS usvtune_io)
 usvtune_test(identification_log_reader_test LINKS usvtune_io_identification)
-usvtune_test(bench_config_reader_test LINKS usvtune_io_bench usvtune_io_tuning)
+usvtune_test(bench_config_reader_test LINKS usvtune_io_bench usvtune_io_tuning usvtune_testing)
 usvtune_test(tune_results_writer_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(pid_tuning_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(input_limits_test

@@ -4,7 +4,6 @@
 #include "io/bench/bench_config_reader.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +14,7 @@
 
 #include "io/json_path.h"
 #include "io/tuning/tuned_gains_reader.h"
+#include "testing/temp_dir.h"
 
 namespace usvtune {
 namespace {
@@ -208,8 +208,9 @@ TEST(BenchConfigReader, ErrorsNameTheFileAndThePlace) {
 // and against the working directory when --set wrote it.
 TEST(BenchConfigReader, FileNamesResolveWhereTheyWereWritten) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("usvtune-bench-anchors-" + std::to_string(::getpid()));
+  const testing::TempDir scratch("usvtune-bench-anchors-");
+  const fs::path& dir = scratch.path();
+  ASSERT_FALSE(dir.empty()) << "no temporary directory";
   fs::create_directories(dir / "sub");
   const std::string hull = R"({"params": {"m11": 25}})";
   std::ofstream(dir / "sub" / "hull.json") << hull;
@@ -240,7 +241,6 @@ TEST(BenchConfigReader, FileNamesResolveWhereTheyWereWritten) {
   EXPECT_THROW(LoadBenchConfigFile((dir / "bench.json").string(),
                                    std::vector<std::string>{"base=sub/base.json"}, nullptr),
                ConfigError);
-  fs::remove_all(dir);
 }
 
 TEST(BenchConfigReader, ShippedBenchPaperConfig) {

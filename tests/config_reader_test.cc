@@ -21,7 +21,7 @@
 #include "io/csv_table.h"
 #include "io/json_reader.h"
 #include "io/run_log_writer.h"
-#include "testing/test_util.h"
+#include "testing/temp_dir.h"
 
 #if __has_include("core/sim/paper_scenario.h")
 #include "core/sim/paper_scenario.h"

@@ -21,7 +21,7 @@
 #include "io/identification/identification_log_reader.h"
 #include "io/json_reader.h"
 #include "io/tuning/tune_config_reader.h"
-#include "testing/test_util.h"
+#include "testing/temp_dir.h"
 
 namespace usvtune {
 namespace {

@@ -1,11 +1,12 @@
 #include "io/output_paths.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <vector>
+
+#include "testing/temp_dir.h"
 
 namespace usvtune {
 namespace {
@@ -15,17 +16,18 @@ namespace fs = std::filesystem;
 class OutputPathsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("usvtune-output-paths-" + std::to_string(::getpid()));
+    ASSERT_FALSE(dir_.empty()) << "no temporary directory";
     fs::create_directories(dir_ / "sub");
     std::ofstream(dir_ / "p.json") << "{}";
     old_cwd_ = fs::current_path();
     fs::current_path(dir_ / "sub");
   }
   void TearDown() override {
-    fs::current_path(old_cwd_);
-    fs::remove_all(dir_);
+    if (!old_cwd_.empty()) fs::current_path(old_cwd_);
   }
-  fs::path dir_, old_cwd_;
+  const testing::TempDir scratch_{"usvtune-output-paths-"};
+  const fs::path& dir_ = scratch_.path();
+  fs::path old_cwd_;
 };
 
 TEST_F(OutputPathsTest, SpellingsOfOneFileAreTheSameFile) {

@@ -18,7 +18,7 @@
 #include "runtime/adrc_controller.h"
 #include "runtime/usvtune_runtime.h"
 #include "testing/paper_on_reference.h"
-#include "testing/test_util.h"
+#include "testing/temp_dir.h"
 
 namespace usvtune {
 namespace {

@@ -16,7 +16,7 @@
 
 #include "io/config_reader.h"
 #include "io/tuning/tuned_gains_reader.h"
-#include "testing/test_util.h"
+#include "testing/temp_dir.h"
 
 namespace usvtune {
 namespace {
