@@ -94,6 +94,8 @@ find_package(NLopt REQUIRED CONFIG)
 find_package(Ceres REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# Header only, for io/shortest_number.cc (its Dragonbox), never seen by users.
+find_package(fmt 8 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 if(USVTUNE_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)

@@ -6,8 +6,6 @@
 // logs large and slow (issue 12 point 5).
 #pragma once
 
-#include <charconv>
-#include <cmath>
 #include <cstddef>
 
 namespace usvtune {
@@ -17,16 +15,11 @@ namespace usvtune {
 inline constexpr std::size_t kShortestNumberChars = 24;
 
 // Writes x at `first` and returns one past its last character; needs
-// kShortestNumberChars of room. NaN is always "nan" (to_chars would keep a
-// sign bit, which no reader needs); ±inf is "inf"/"-inf", -0 is "-0".
-inline char* WriteShortestNumber(char* first, double x) {
-  if (std::isnan(x)) {
-    first[0] = 'n';
-    first[1] = 'a';
-    first[2] = 'n';
-    return first + 3;
-  }
-  return std::to_chars(first, first + kShortestNumberChars, x).ptr;
-}
+// kShortestNumberChars of room. The bytes are those of std::to_chars(first,
+// last, x), except that NaN is always "nan" (to_chars would keep a sign
+// bit, which no reader needs); ±inf is "inf"/"-inf", -0 is "-0". Faster
+// than libstdc++'s to_chars (shortest_number.cc), which is what the bench's
+// 11.5 M logged numbers cost (issue 12 point 5).
+char* WriteShortestNumber(char* first, double x);
 
 }  // namespace usvtune
