@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake libeigen3-dev libnlopt-cxx-dev libceres-dev
-          nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
+          nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
           python3-matplotlib pybind11-dev python3-dev python3-numpy python3-pytest)
 
 missing=()
