@@ -82,6 +82,7 @@ usvtune_test(shortest_number_test LINKS usvtune_io)
 usvtune_test(cli_checks_test LINKS usvtune_io)
 usvtune_test(identification_log_reader_test LINKS usvtune_io_identification)
 usvtune_test(bench_config_reader_test LINKS usvtune_io_bench usvtune_io_tuning)
+usvtune_test(bench_log_csv_test LINKS usvtune_io_bench)
 usvtune_test(tune_results_writer_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(pid_tuning_test LINKS usvtune_io_tuning usvtune_testing)
 usvtune_test(input_limits_test
