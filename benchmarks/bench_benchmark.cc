@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
 #include <filesystem>
 #include <ostream>
 #include <streambuf>
@@ -156,6 +157,40 @@ void BM_BenchLogCsv(benchmark::State& state) {
       static_cast<double>(samples.size()) * 31, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_BenchLogCsv)->Arg(0)->Arg(1)->ArgName("block")->Unit(benchmark::kMillisecond);
+
+// The numbers of that log (310,031) through std::to_chars (0) against
+// WriteShortestNumber (1, Dragonbox digits, io/shortest_number.cc): the
+// conversion alone, into one buffer, in one binary (the two give the same
+// bytes, tests/shortest_number_test.cc).
+void BM_ShortestNumber(benchmark::State& state) {
+  const BenchConfig& c = Config();
+  std::size_t run = 0;
+  while (c.runs[run].scenario != "paper_noise" || c.runs[run].variant != "NHESO") ++run;
+  std::vector<StepSample> samples;
+  RunBenchCase(c.runs[run], &samples);
+  std::vector<double> numbers;
+  for (const StepSample& s : samples) {
+    for (double x : ToRunLogRow(s)) numbers.push_back(x);
+    for (const Eigen::Vector3d* v : {&s.f, &s.p_hat, &s.v_hat})
+      for (int i = 0; i < 3; ++i) numbers.push_back((*v)[i]);
+  }
+  std::vector<char> text(numbers.size() * (kShortestNumberChars + 1));
+  const bool ours = state.range(0) != 0;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    char* p = text.data();
+    for (double x : numbers) {
+      p = ours ? WriteShortestNumber(p, x) : std::to_chars(p, p + kShortestNumberChars, x).ptr;
+      *p++ = ',';
+    }
+    bytes = static_cast<std::size_t>(p - text.data());
+    benchmark::DoNotOptimize(text.data());
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+  state.counters["numbers_per_s"] = benchmark::Counter(
+      static_cast<double>(numbers.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ShortestNumber)->Arg(0)->Arg(1)->ArgName("ours")->Unit(benchmark::kMillisecond);
 
 void BM_Studies(benchmark::State& state) {
   const BenchConfig& c = Config();
