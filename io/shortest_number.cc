@@ -6,14 +6,17 @@
 // The digits come from Dragonbox (Jeon 2020, in libfmt as
 // fmt::detail::dragonbox::to_decimal): the same specification as the Ryu
 // that libstdc++ runs (the shortest significand s and exponent e with
-// s·10^e inside x's rounding interval, the closest to x, ties to even s),
-// at about half the cost. The layout below is ours; it is tested against
-// std::to_chars on random bit patterns and on the awkward cases
-// (tests/shortest_number_test.cc).
+// s·10^e inside x's rounding interval, the closest to x, ties to even s).
+// The whole conversion is ≈ 1.2× faster than libstdc++'s to_chars on the
+// bench logs' numbers (benchmarks/RESULTS.md "h3-logfmt"). The layout below
+// is ours; it is tested against std::to_chars on random bit patterns and on
+// the awkward cases (tests/shortest_number_test.cc).
 #include "io/shortest_number.h"
 
-// Only to_decimal is used, inlined here: no fmt library is linked and no
-// fmt header is seen by the users of usvtune_io.
+// Only to_decimal is used, compiled into this file (header-only mode): no
+// fmt library is linked and no fmt header is seen by the users of
+// usvtune_io. fmt::detail is not a stable API: written against Debian's
+// fmt 9.1; a change would fail to compile or fail the test.
 #define FMT_HEADER_ONLY
 #include <fmt/format.h>
 
