@@ -164,8 +164,14 @@ class BatchSimulator {
  private:
   using Lane = batch_detail::Lane;
 
+  // Flattened: the controller's step (observer, law, actuator map) and the
+  // reference of each period are inlined whole into the loop. Out of line,
+  // each call spills every live lane register (all vector registers are
+  // caller-saved) and passes the lanes through memory. The attribute here,
+  // not always_inline on the runtime's and the reference's functions, so
+  // that the scalar simulator's code stays as the compiler chooses it.
   template <int N, typename Sink>
-  std::array<RunStatus, K> RunAdrc(Sink& sink) const;
+  __attribute__((flatten)) std::array<RunStatus, K> RunAdrc(Sink& sink) const;
 
   // smp->tau_w (and smp->f when `with_f`) of every active lane, lane by lane
   // through batch_detail::LaneDisturbance, for sinks that ask for them.
