@@ -354,6 +354,36 @@ TEST(BatchSimulator, RefusesLanesOfAnotherStructure) {
   }
 }
 
+// The observers are designed once per thread for each distinct set of
+// design inputs (batch_simulator.cc keeps the last designs): batches built
+// one after another on this thread, each differing from the first in one
+// input of a design only (form, b0, ω0 of one channel, ω_d, Ts, the
+// observer's order), must each run on their own design, i.e. match their
+// scalar runs to the 1e-12 of the tests above. Every change is far larger
+// than that (a design from the wrong inputs moves L by percents).
+TEST(BatchSimulator, EachDesignInputGetsItsOwnDesign) {
+  const CostOptions cost;
+  for (ObserverKind kind : {ObserverKind::kHeso, ObserverKind::kGeso}) {
+    Scenario base = LaneScenario({kind, ObserverForm::kCurrent}, Setting::kPaper, 0);
+    base.sim.T = 2.0;
+    std::vector<Scenario> variants(7, base);
+    variants[1].controller.adrc.form = ObserverForm::kPredictive;
+    variants[2].controller.adrc.b0 *= 1.25;
+    variants[3].controller.adrc.omega0[1] *= 1.1;
+    variants[4].controller.adrc.omegad[2] = {0.5};
+    variants[5].sim.Ts *= 0.5;
+    variants[6].controller.adrc.geso_order = 2;
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      const std::vector<Scenario> one = {variants[v]};
+      const BatchRun got = RunBatch(one, cost);
+      const ScalarRun want = RunScalar(variants[v], cost);
+      ExpectLaneMatches(
+          want, got.rows[0], got.status[0], got.cost[0],
+          "kind " + std::to_string(static_cast<int>(kind)) + ", variant " + std::to_string(v));
+    }
+  }
+}
+
 // The robust cost with its scenarios in lanes against the scalar path:
 // 11 scenarios (no K of 2 or 4 divides it, so the last group has spare
 // lanes), among them one the pre-check rejects (its lane stays empty), one

@@ -3,6 +3,9 @@
 #include <bit>
 #include <cstdint>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/sim/disturbance_table_cache.h"
 #include "core/sim/runtime_params.h"
@@ -12,27 +15,45 @@ namespace batch_detail {
 
 namespace {
 
-DiscreteEso<double> Design(const ObserverSpec& spec, double omega0, double Ts, ObserverForm form,
-                           DesignMemo* memo) {
-  if (!memo) return DesignDiscreteEso<double>(spec, omega0, Ts, form);
+// The discrete observers designed last on this thread, by every bit of what
+// a design depends on (ObserverSpec, ω0, Ts, form). The lanes of a batch
+// share their gains, and so do the batches of one robust-cost evaluation,
+// a Monte Carlo campaign and a bench matrix: each distinct channel is
+// designed once, not once per batch (the design, a 2n × 2n matrix
+// exponential and two solves, cost a tenth of a 10 s batch of NHESO).
+// The same key gives the same bits, so a cached design is the one
+// DesignDiscreteEso would return. Per thread: no lock, and no order
+// between threads to depend on.
+constexpr std::size_t kCachedDesigns = 32;
+
+DiscreteEso<double> Design(const ObserverSpec& spec, double omega0, double Ts, ObserverForm form) {
+  using Key = std::vector<std::uint64_t>;
+  thread_local std::vector<std::pair<Key, DiscreteEso<double>>> cache;
+  thread_local std::size_t next = 0;  // the entry replaced next, once full
   const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
-  std::vector<std::uint64_t> key = {static_cast<std::uint64_t>(spec.kind),
-                                    static_cast<std::uint64_t>(spec.geso_order),
-                                    static_cast<std::uint64_t>(form),
-                                    bits(spec.b0),
-                                    bits(omega0),
-                                    bits(Ts),
-                                    spec.omegad.size()};
+  Key key = {static_cast<std::uint64_t>(spec.kind),
+             static_cast<std::uint64_t>(spec.geso_order),
+             static_cast<std::uint64_t>(form),
+             bits(spec.b0),
+             bits(omega0),
+             bits(Ts),
+             spec.omegad.size()};
   for (double w : spec.omegad) key.push_back(bits(w));
-  for (const auto& [k, design] : *memo)
+  for (const auto& [k, design] : cache)
     if (k == key) return design;
-  memo->emplace_back(std::move(key), DesignDiscreteEso<double>(spec, omega0, Ts, form));
-  return memo->back().second;
+  DiscreteEso<double> design = DesignDiscreteEso<double>(spec, omega0, Ts, form);
+  if (cache.size() < kCachedDesigns) {
+    cache.emplace_back(std::move(key), design);
+  } else {
+    cache[next] = {std::move(key), design};
+    next = (next + 1) % kCachedDesigns;
+  }
+  return design;
 }
 
 }  // namespace
 
-Lane MakeLane(const Scenario& s, DesignMemo* memo) {
+Lane MakeLane(const Scenario& s) {
   std::string error;
   if (!s.IsValid(&error)) throw std::invalid_argument(error);
   if (s.controller.type != ControllerOptions::Type::kAdrc)
@@ -54,23 +75,24 @@ Lane MakeLane(const Scenario& s, DesignMemo* memo) {
         "kMaxDisturbanceTableBytes)");
   const AdrcOptions& o = s.controller.adrc;
   std::array<DiscreteEso<double>, 3> designs;
-  for (int i = 0; i < 3; ++i)
-    designs[i] = Design(o.ChannelSpec(i), o.omega0[i], s.sim.Ts, o.form, memo);
+  for (int i = 0; i < 3; ++i) designs[i] = Design(o.ChannelSpec(i), o.omega0[i], s.sim.Ts, o.form);
   lane.params = AdrcRuntimeParams(s, designs);
   return lane;
 }
 
 std::string Differ(const Lane& a, const Lane& b) {
-  std::ostringstream why;
-  if (a.s.sim.Ts != b.s.sim.Ts)
-    why << "sim.Ts differs (" << a.s.sim.Ts << " vs " << b.s.sim.Ts << ")";
-  else if (a.s.sim.steps() != b.s.sim.steps())
-    why << "sim.T differs (" << a.s.sim.T << " vs " << b.s.sim.T << ")";
-  else if (a.s.sim.substeps != b.s.sim.substeps)
-    why << "sim.substeps differs";
-  else if (a.params.mapping != b.params.mapping)
-    why << "controller.mapping differs";
-  for (int c = 0; c < runtime::kChannels && why.str().empty(); ++c) {
+  // A stream only for a message with numbers: this runs for every lane of
+  // every batch, and nearly always finds no difference.
+  const auto values = [](double x, double y) {
+    std::ostringstream o;
+    o << " (" << x << " vs " << y << ")";
+    return o.str();
+  };
+  if (a.s.sim.Ts != b.s.sim.Ts) return "sim.Ts differs" + values(a.s.sim.Ts, b.s.sim.Ts);
+  if (a.s.sim.steps() != b.s.sim.steps()) return "sim.T differs" + values(a.s.sim.T, b.s.sim.T);
+  if (a.s.sim.substeps != b.s.sim.substeps) return "sim.substeps differs";
+  if (a.params.mapping != b.params.mapping) return "controller.mapping differs";
+  for (int c = 0; c < runtime::kChannels; ++c) {
     const runtime::ChannelParams<double>& p = a.params.channel[c];
     const runtime::ChannelParams<double>& q = b.params.channel[c];
     const runtime::ObserverParams<double>& o = p.observer;
@@ -78,13 +100,13 @@ std::string Differ(const Lane& a, const Lane& b) {
     if (o.form != r.form || o.n != r.n || o.output_index != r.output_index ||
         o.p_index != r.p_index || o.v_index != r.v_index || o.f_index != r.f_index ||
         o.integral != r.integral)
-      why << "channel " << c << ": the observer structure differs (variant, form or size)";
-    else if (p.feedforward != q.feedforward)
-      why << "controller.feedforward differs";
-    else if (p.saturate != q.saturate || p.rate_limit != q.rate_limit)
-      why << "channel " << c << ": saturation or rate limit on in one lane only";
+      return "channel " + std::to_string(c) +
+             ": the observer structure differs (variant, form or size)";
+    if (p.feedforward != q.feedforward) return "controller.feedforward differs";
+    if (p.saturate != q.saturate || p.rate_limit != q.rate_limit)
+      return "channel " + std::to_string(c) + ": saturation or rate limit on in one lane only";
   }
-  return why.str();
+  return "";
 }
 
 bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b) {

@@ -110,12 +110,10 @@ struct Lane {
   std::shared_ptr<const DisturbanceTable> table;  // null: τ_w independent of time
   runtime::AdrcParams<double> params;
 };
-// The discrete observers designed so far, by every bit of what a design
-// depends on (ObserverSpec, ω0, Ts, form): the lanes of a robust cost share
-// their gains, so a batch designs each distinct channel once.
-using DesignMemo = std::vector<std::pair<std::vector<std::uint64_t>, DiscreteEso<double>>>;
-// Validates (std::invalid_argument) and designs; refuses an unbatchable one.
-Lane MakeLane(const Scenario& s, DesignMemo* memo = nullptr);
+// Validates (std::invalid_argument) and designs (each distinct channel once
+// per thread while it is among the last designs: batch_simulator.cc);
+// refuses an unbatchable one.
+Lane MakeLane(const Scenario& s);
 // "" when the two lanes can run in one batch, else the first difference.
 std::string Differ(const Lane& a, const Lane& b);
 std::string Incompatible(const Scenario& a, const Scenario& b);
@@ -235,9 +233,8 @@ BatchSimulator<K>::BatchSimulator(std::span<const Scenario* const> scenarios) {
   if (used_ < 1 || used_ > K)
     throw std::invalid_argument("BatchSimulator: needs 1 … " + std::to_string(K) + " scenarios");
   lanes_.reserve(K);
-  batch_detail::DesignMemo designs;
   for (int l = 0; l < used_; ++l) {
-    lanes_.push_back(batch_detail::MakeLane(*scenarios[l], &designs));
+    lanes_.push_back(batch_detail::MakeLane(*scenarios[l]));
     if (l == 0) continue;
     const std::string why = batch_detail::Differ(lanes_[0], lanes_[l]);
     if (!why.empty())
