@@ -49,10 +49,9 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # simulate, tune's gains and costs, bench, verify, export and replay give a
 # generic build's bytes. Still off by default (benchmarks/RESULTS.md,
 # "h1-native"): the loop margins (analysis/loop_analysis.cc: Eigen's complex
-# LU and eigenvalue solvers) differ in the last digits; `identify` aborts
-# (double free), since with AVX Eigen's default alignment is 32, so its
-# EIGEN_MALLOC_ALREADY_ALIGNED becomes 0 in our code and stays 1 in Debian's
-# Ceres; and the whole suite has not run natively.
+# LU and eigenvalue solvers) differ in the last digits, and the whole suite
+# has not run natively. `identify`'s double free is fixed below
+# (EIGEN_MALLOC_ALREADY_ALIGNED).
 option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
 
 if(USVTUNE_NATIVE)
@@ -74,6 +73,20 @@ if(USVTUNE_NATIVE)
   # the libraries (usvtune_library) so a consumer of the installed headers
   # sees the same layout.
   add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+  # EIGEN_MAX_ALIGN_BYTES does not lower EIGEN_DEFAULT_ALIGN_BYTES, which
+  # stays at AVX's 32 (Eigen 3.4, ConfigureVectorization.h, "Dynamic
+  # alignment control"), and Memory.h trusts glibc's malloc only when that is
+  # 16: our objects would allocate dynamic matrices with Eigen's offset
+  # scheme (handmade_aligned_malloc) while Debian's Ceres, built generic,
+  # frees them with plain free (a double free in `usvtune identify`). A
+  # dynamic-size matrix assumes EIGEN_MAX_ALIGN_BYTES = 16 only
+  # (XprHelper.h, compute_default_alignment<T, Dynamic>), which glibc's
+  # malloc gives on x86-64, so tell our code what Ceres already assumes. The
+  # one place Eigen 3.4 assumes 32 of aligned_malloc is an outer product's
+  # heap buffer above EIGEN_STACK_ALLOCATION_LIMIT (128 KiB,
+  # ProductEvaluators.h, outer_product_selector_run), which this project
+  # does not form. Exported with EIGEN_MAX_ALIGN_BYTES (usvtune_library).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 if(USVTUNE_SANITIZE)
@@ -133,7 +146,8 @@ function(usvtune_library target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} ${scope} ${ARG_LINKS})
   if(USVTUNE_NATIVE)
-    target_compile_definitions(${target} ${scope} $<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=16>)
+    target_compile_definitions(${target} ${scope} $<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=16>
+      $<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
   endif()
   target_compile_features(${target} ${scope} cxx_std_${ARG_STD})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT})
