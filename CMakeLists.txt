@@ -47,12 +47,14 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # configs. The observer design, where Eigen's order followed its packet
 # width, now sums in a fixed order (core/estimation/fixed_order_expm.h), and
 # simulate, tune's gains and costs, bench, verify, export and replay give a
-# generic build's bytes. Still off by default (benchmarks/RESULTS.md,
-# "h1-native"): the loop margins (analysis/loop_analysis.cc: Eigen's complex
-# LU and eigenvalue solvers) differ in the last digits, and the whole suite
-# has not run natively. `identify`'s double free is fixed below
-# (EIGEN_MALLOC_ALREADY_ALIGNED).
-option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
+# generic build's bytes; the loop margins (Eigen's complex LU and eigenvalue
+# solvers, analysis/loop_analysis.cc) and identify's estimate (Ceres from its
+# start) may differ in their last digits, within the bounds that
+# compare_native.sh states and checks. The whole suite passes in both builds
+# (benchmarks/RESULTS.md, "h1-nativeon"). On by default for a source build;
+# -DUSVTUNE_NATIVE=OFF for a binary that runs on any x86-64 (a package, a
+# cluster of mixed CPUs). The sanitizer build in .ci/run keeps it off.
+option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" ON)
 
 if(USVTUNE_NATIVE)
   # Every target of this project (libraries, apps, tests, benchmarks): the

@@ -128,16 +128,23 @@ ClosedLoop Close(const Siso& c, double g, double Ts) {
 }
 
 // Σ h_k² of the impulse response, by the discrete Lyapunov sum
-// W = Σ (Aᵏ B)(Aᵏ B)ᵀ doubled until it converges.
+// W = Σ (Aᵏ B)(Aᵏ B)ᵀ doubled until it converges. +inf when it does not
+// within the 60 doublings (2⁶⁰ terms): the ESO's closed loop has an n-fold
+// pole (a Jordan block), and squaring its powers can amplify the rounding
+// until the computed A^(2^k) grows; W then overflows or ends at a huge
+// finite value whose bits depend on the build (benchmarks/RESULTS.md,
+// "h1-nativeon"). Neither is the norm, so both are reported as not finite.
 double H2Norm(const ClosedLoop& cl) {
   Eigen::MatrixXd Ak = cl.A, W = cl.B * cl.B.transpose();
-  for (int i = 0; i < 60; ++i) {
+  bool converged = false;
+  for (int i = 0; i < 60 && !converged; ++i) {
     const Eigen::MatrixXd next = W + Ak * W * Ak.transpose();
     Ak = Ak * Ak;
-    const bool done = (next - W).norm() <= 1e-15 * next.norm();
+    converged = (next - W).norm() <= 1e-15 * next.norm();
     W = next;
-    if (done || !W.allFinite()) break;
+    if (!W.allFinite()) break;
   }
+  if (!converged) return kInf;
   return std::sqrt(cl.D * cl.D + (cl.C * W * cl.C.transpose())(0));
 }
 
