@@ -48,13 +48,16 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # width, now sums in a fixed order (core/estimation/fixed_order_expm.h), and
 # simulate, tune's gains and costs, bench, verify, export and replay give a
 # generic build's bytes; the loop margins (Eigen's complex LU and eigenvalue
-# solvers, analysis/loop_analysis.cc) and identify's estimate (Ceres from its
-# start) may differ in their last digits, within the bounds that
-# compare_native.sh states and checks. The whole suite passes in both builds
-# (benchmarks/RESULTS.md, "h1-nativeon"). On by default for a source build;
-# -DUSVTUNE_NATIVE=OFF for a binary that runs on any x86-64 (a package, a
-# cluster of mixed CPUs). The sanitizer build in .ci/run keeps it off.
-option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" ON)
+# solvers, analysis/loop_analysis.cc) and identify's estimate may differ in
+# their last digits, within the bounds that compare_native.sh states and
+# checks. Still off by default (benchmarks/RESULTS.md, "h1-nativeon"): the
+# whole native suite fails 3 tests. EIGEN_MALLOC_ALREADY_ALIGNED below ends
+# identify's double free, but Eigen with AVX still assumes 32-byte blocks
+# from its aligned_malloc, which glibc's malloc does not give (a vmovapd
+# fault in an outer product of identification_start_rate_test); and the
+# noise H2 norm of one tune_robust channel is `null` in one build and a huge
+# finite number in the other (the doubling in loop_analysis.cc diverges).
+option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
 
 if(USVTUNE_NATIVE)
   # Every target of this project (libraries, apps, tests, benchmarks): the
@@ -83,11 +86,15 @@ if(USVTUNE_NATIVE)
   # frees them with plain free (a double free in `usvtune identify`). A
   # dynamic-size matrix assumes EIGEN_MAX_ALIGN_BYTES = 16 only
   # (XprHelper.h, compute_default_alignment<T, Dynamic>), which glibc's
-  # malloc gives on x86-64, so tell our code what Ceres already assumes. The
-  # one place Eigen 3.4 assumes 32 of aligned_malloc is an outer product's
-  # heap buffer above EIGEN_STACK_ALLOCATION_LIMIT (128 KiB,
-  # ProductEvaluators.h, outer_product_selector_run), which this project
-  # does not form. Exported with EIGEN_MAX_ALIGN_BYTES (usvtune_library).
+  # malloc gives on x86-64, so tell our code what Ceres already assumes.
+  # Not enough: Eigen's own buffers above EIGEN_STACK_ALLOCATION_LIMIT
+  # (128 KiB) come from aligned_malloc and are used as 32-byte aligned
+  # (Memory.h, local_nested_eval_wrapper's Map<…, EIGEN_DEFAULT_ALIGN_BYTES>
+  # in outer_product_selector_run; the GEMM packing buffers): the equation-
+  # error start's ColPivHouseholderQR on 36,000 rows faults on a vmovapd
+  # (identification_start_rate_test). What is left: an allocation that is
+  # 32-byte aligned and freed by plain free (aligned_alloc), which Eigen 3.4
+  # offers no hook for. Exported with EIGEN_MAX_ALIGN_BYTES (usvtune_library).
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 

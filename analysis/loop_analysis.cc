@@ -127,25 +127,39 @@ ClosedLoop Close(const Siso& c, double g, double Ts) {
   return cl;
 }
 
-// Σ h_k² of the impulse response, by the discrete Lyapunov sum
-// W = Σ (Aᵏ B)(Aᵏ B)ᵀ doubled until it converges. +inf when it does not
-// within the 60 doublings (2⁶⁰ terms): the ESO's closed loop has an n-fold
-// pole (a Jordan block), and squaring its powers can amplify the rounding
-// until the computed A^(2^k) grows; W then overflows or ends at a huge
-// finite value whose bits depend on the build (benchmarks/RESULTS.md,
-// "h1-nativeon"). Neither is the norm, so both are reported as not finite.
+// Σ h_k² of the impulse response h_0 = D, h_k = C A^(k−1) B, summed step by
+// step until h_k² has stayed below 1e-32 of the sum for 1000 steps (the
+// state itself need not decay: the N-variants' loop keeps a mode at z = 1
+// that the noise reaches and U does not); +inf when it has not within 10⁷
+// steps or overflows. Not the doubling W ← W + A^(2^k) W (A^(2^k))ᵀ it replaces: the
+// ESO's closed loop has an n-fold pole (a Jordan block), and squaring its
+// powers amplified the rounding until the computed A^(2^k) grew although
+// ρ(A) < 1, so the sum diverged (1.8e19 for loop_analysis_test's NLESO in a
+// native build, null or 5e100 for a tune_robust channel; benchmarks/
+// RESULTS.md, "h1-nativeon"). Here each step multiplies by A itself. The
+// dot products are plain loops: Eigen's reductions follow the packet width,
+// its column-major matrix-vector product sums each row in column order.
 double H2Norm(const ClosedLoop& cl) {
-  Eigen::MatrixXd Ak = cl.A, W = cl.B * cl.B.transpose();
-  bool converged = false;
-  for (int i = 0; i < 60 && !converged; ++i) {
-    const Eigen::MatrixXd next = W + Ak * W * Ak.transpose();
-    Ak = Ak * Ak;
-    converged = (next - W).norm() <= 1e-15 * next.norm();
-    W = next;
-    if (!W.allFinite()) break;
+  constexpr long kMaxSteps = 10'000'000;
+  const int n = static_cast<int>(cl.A.rows());
+  Eigen::VectorXd x = cl.B, next(n);
+  const auto dot = [n](const auto& a, const auto& b) {
+    double s = 0.0;
+    for (int i = 0; i < n; ++i) s += a[i] * b[i];
+    return s;
+  };
+  double sum = cl.D * cl.D;
+  int quiet = 0;  // steps in a row with h_k² ≤ 1e-32 Σ
+  for (long k = 0; k < kMaxSteps; ++k) {
+    const double h = dot(cl.C, x);
+    sum += h * h;
+    if (!std::isfinite(sum)) return kInf;
+    quiet = h * h <= 1e-32 * sum ? quiet + 1 : 0;
+    if (quiet == 1000) return std::sqrt(sum);
+    next.noalias() = cl.A * x;
+    x.swap(next);
   }
-  if (!converged) return kInf;
-  return std::sqrt(cl.D * cl.D + (cl.C * W * cl.C.transpose())(0));
+  return kInf;
 }
 
 // Bisection of f's sign change on [a, b] in log ω.
