@@ -47,12 +47,16 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # configs. The observer design, where Eigen's order followed its packet
 # width, now sums in a fixed order (core/estimation/fixed_order_expm.h), and
 # simulate, tune's gains and costs, bench, verify, export and replay give a
-# generic build's bytes. Still off by default (benchmarks/RESULTS.md,
-# "h1-native"): the loop margins (analysis/loop_analysis.cc: Eigen's complex
-# LU and eigenvalue solvers) differ in the last digits; `identify` aborts
-# (double free), since with AVX Eigen's default alignment is 32, so its
-# EIGEN_MALLOC_ALREADY_ALIGNED becomes 0 in our code and stays 1 in Debian's
-# Ceres; and the whole suite has not run natively.
+# generic build's bytes; the loop margins (Eigen's complex LU and eigenvalue
+# solvers, analysis/loop_analysis.cc) and identify's estimate may differ in
+# their last digits, within the bounds that compare_native.sh states and
+# checks. Still off by default (benchmarks/RESULTS.md, "h1-nativeon"): the
+# whole native suite fails 3 tests. EIGEN_MALLOC_ALREADY_ALIGNED below ends
+# identify's double free, but Eigen with AVX still assumes 32-byte blocks
+# from its aligned_malloc, which glibc's malloc does not give (a vmovapd
+# fault in an outer product of identification_start_rate_test); and the
+# noise H2 norm of one tune_robust channel is `null` in one build and a huge
+# finite number in the other (the doubling in loop_analysis.cc diverges).
 option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
 
 if(USVTUNE_NATIVE)
@@ -74,6 +78,24 @@ if(USVTUNE_NATIVE)
   # the libraries (usvtune_library) so a consumer of the installed headers
   # sees the same layout.
   add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+  # EIGEN_MAX_ALIGN_BYTES does not lower EIGEN_DEFAULT_ALIGN_BYTES, which
+  # stays at AVX's 32 (Eigen 3.4, ConfigureVectorization.h, "Dynamic
+  # alignment control"), and Memory.h trusts glibc's malloc only when that is
+  # 16: our objects would allocate dynamic matrices with Eigen's offset
+  # scheme (handmade_aligned_malloc) while Debian's Ceres, built generic,
+  # frees them with plain free (a double free in `usvtune identify`). A
+  # dynamic-size matrix assumes EIGEN_MAX_ALIGN_BYTES = 16 only
+  # (XprHelper.h, compute_default_alignment<T, Dynamic>), which glibc's
+  # malloc gives on x86-64, so tell our code what Ceres already assumes.
+  # Not enough: Eigen's own buffers above EIGEN_STACK_ALLOCATION_LIMIT
+  # (128 KiB) come from aligned_malloc and are used as 32-byte aligned
+  # (Memory.h, local_nested_eval_wrapper's Map<…, EIGEN_DEFAULT_ALIGN_BYTES>
+  # in outer_product_selector_run; the GEMM packing buffers): the equation-
+  # error start's ColPivHouseholderQR on 36,000 rows faults on a vmovapd
+  # (identification_start_rate_test). What is left: an allocation that is
+  # 32-byte aligned and freed by plain free (aligned_alloc), which Eigen 3.4
+  # offers no hook for. Exported with EIGEN_MAX_ALIGN_BYTES (usvtune_library).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 if(USVTUNE_SANITIZE)
@@ -135,7 +157,8 @@ function(usvtune_library target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} ${scope} ${ARG_LINKS})
   if(USVTUNE_NATIVE)
-    target_compile_definitions(${target} ${scope} $<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=16>)
+    target_compile_definitions(${target} ${scope} $<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=16>
+      $<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
   endif()
   target_compile_features(${target} ${scope} cxx_std_${ARG_STD})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT})
