@@ -225,7 +225,11 @@ LoopMargins Analyze(const Siso& c, double g, double Ts, bool stable,
       const double wc = Refine(mag, w[i], w[i + 1]);
       const double pm = std::arg(-L(wc));  // 180° + ∠L, wrapped to (−π, π]
       const double pm_deg = pm * 180.0 / std::numbers::pi;
-      if (std::isnan(m.phase_margin_deg) || pm_deg < m.phase_margin_deg) {
+      // The smallest margin is the crossover nearest −1, the smallest |PM|
+      // (MATLAB's margin does the same). By the signed value, a crossover
+      // with L near +1 (PM −163° for tune_robust's NHESO) won over one at
+      // 32°, and the margin read as lost on a loop that is stable.
+      if (std::isnan(m.phase_margin_deg) || std::abs(pm_deg) < std::abs(m.phase_margin_deg)) {
         m.phase_margin_deg = pm_deg;
         m.gain_crossover_rad_s = wc;
       }

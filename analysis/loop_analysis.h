@@ -26,9 +26,10 @@ struct LoopMargins {
   // the loop gain may fall (a double integrator with integral action is
   // conditionally stable) [dB, ≤ 0]; −inf without such a crossover.
   double gain_reduction_margin_db = 0.0;
-  // Phase margin: the smallest 180° + ∠L at a gain crossover |L| = 1 [deg],
-  // its frequency [rad/s], and the delay margin PM / ω_gc [s], the smallest
-  // over the crossovers. NaN without a gain crossover.
+  // Phase margin: 180° + ∠L (wrapped to (−180°, 180°]) at the gain
+  // crossover |L| = 1 nearest −1, the smallest |PM| [deg], its frequency
+  // [rad/s], and the delay margin PM / ω_gc [s], the smallest over the
+  // crossovers with PM > 0. NaN without a gain crossover.
   double phase_margin_deg = 0.0;
   double gain_crossover_rad_s = 0.0;
   double delay_margin_s = 0.0;

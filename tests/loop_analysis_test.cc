@@ -172,5 +172,54 @@ TEST(LoopAnalysis, MarginsRespectTheSensitivityPeakBounds) {
   }
 }
 
+// A loop with several gain crossovers: NHESO at the gains `usvtune tune
+// --config configs/tune_robust.json` gives it (ω0 6.75, ωc 2.13, ωd 4.44).
+// One crossover has L near +1 (180° + ∠L = −163° wrapped), far from −1;
+// another carries the small margin. The phase margin is the crossover
+// nearest −1, so |PM| is the smallest |180° + ∠L| over all crossovers of a
+// dense scan, and it obeys the |1 + L| ≥ 1/Ms bound (a signed minimum
+// reported −163° against Ms 2.16's bound of 26.8°).
+TEST(LoopAnalysis, PhaseMarginIsTheGainCrossoverNearestMinusOne) {
+  Channel ch;
+  ch.spec.kind = ObserverKind::kNheso;
+  ch.spec.omegad = {4.440403544925835};
+  ch.eso = DesignDiscreteEso<double>(ch.spec, 6.748522907934843, kTs, ObserverForm::kCurrent);
+  ch.law = ChannelLaw::FromBandwidth(2.1278989211452077, 1.0, false);
+  ch.kappa = 1.0;
+  const LoopMargins m = AnalyzeChannelLoop(ch.eso, ch.spec, ch.law, ch.kappa, kTs);
+  ASSERT_TRUE(m.closed_loop_stable);
+  const auto L = [&](double w) {
+    return ChannelLoopGain(ch.eso, ch.spec, ch.law, ch.kappa, kTs, w);
+  };
+  const double w_hi = std::numbers::pi / kTs * (1 - 1e-9), w_lo = 1e-4 * w_hi;
+  const int n = 200000;
+  double nearest = 1e300, farthest = 0;
+  int crossovers = 0;
+  double w_prev = w_lo, mag_prev = std::abs(L(w_lo));
+  for (int i = 1; i < n; ++i) {
+    const double w = w_lo * std::pow(w_hi / w_lo, double(i) / (n - 1));
+    const double mag = std::abs(L(w));
+    if ((mag < 1) != (mag_prev < 1)) {
+      ++crossovers;
+      // Neighbours are 4.6e-5 apart in ln ω: the phase moves by far less
+      // than the 0.05° tolerance below between them.
+      const double at = std::abs(mag - 1) < std::abs(mag_prev - 1) ? w : w_prev;
+      const double pm = std::abs(std::arg(-L(at))) * 180 / std::numbers::pi;
+      nearest = std::min(nearest, pm);
+      farthest = std::max(farthest, pm);
+    }
+    w_prev = w;
+    mag_prev = mag;
+  }
+  ASSERT_GE(crossovers, 2);
+  ASSERT_GT(farthest, 90.0);  // the case exercises the choice
+  EXPECT_NEAR(std::abs(m.phase_margin_deg), nearest, 0.05);
+  EXPECT_GE(m.phase_margin_deg, 2 * std::asin(1 / (2 * m.ms)) * 180 / std::numbers::pi - 1e-6);
+  // A positive PM at ω_gc delays the loop to marginal stability by PM/ω_gc
+  // at the latest, so DM can be no longer.
+  EXPECT_LE(m.delay_margin_s,
+            m.phase_margin_deg * std::numbers::pi / 180 / m.gain_crossover_rad_s * (1 + 1e-12));
+}
+
 }  // namespace
 }  // namespace usvtune
