@@ -50,13 +50,9 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # generic build's bytes; the loop margins (Eigen's complex LU and eigenvalue
 # solvers, analysis/loop_analysis.cc) and identify's estimate may differ in
 # their last digits, within the bounds that compare_native.sh states and
-# checks. Still off by default (benchmarks/RESULTS.md, "h1-nativeon"): the
-# whole native suite fails 3 tests. EIGEN_MALLOC_ALREADY_ALIGNED below ends
-# identify's double free, but Eigen with AVX still assumes 32-byte blocks
-# from its aligned_malloc, which glibc's malloc does not give (a vmovapd
-# fault in an outer product of identification_start_rate_test); and the
-# noise H2 norm of one tune_robust channel is `null` in one build and a huge
-# finite number in the other (the doubling in loop_analysis.cc diverges).
+# checks. The native build once crashed and summed by heap address because
+# Eigen vectorized with AVX (benchmarks/RESULTS.md, "h1-nativeon"); it now
+# shows Eigen SSE only (the block below, "h1b-nativesse").
 option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
 
 if(USVTUNE_NATIVE)
@@ -69,33 +65,32 @@ if(USVTUNE_NATIVE)
   # -mno-avx512f: AVX-512F carries its own FMA instructions, and Eigen refuses
   # AVX-512 without -mfma (ConfigureVectorization.h, its bug 1638).
   add_compile_options(-march=native -mno-fma -mno-fma4 -mno-avx512f -ffp-contract=off)
-  # With AVX, Eigen would align fixed-size types (Vector4d, Matrix3d, …) to
-  # 32 bytes, while Debian's Ceres is built for generic x86-64 and its inline
-  # Eigen templates assume 16. Both copies of an inline template are linked
-  # as one, and a struct with an Eigen member would have two layouts. Keep
-  # Eigen's generic-x86-64 alignment; the vector units still get AVX
-  # instructions (unaligned loads cost nothing on these cores). Exported on
-  # the libraries (usvtune_library) so a consumer of the installed headers
-  # sees the same layout.
-  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
-  # EIGEN_MAX_ALIGN_BYTES does not lower EIGEN_DEFAULT_ALIGN_BYTES, which
-  # stays at AVX's 32 (Eigen 3.4, ConfigureVectorization.h, "Dynamic
-  # alignment control"), and Memory.h trusts glibc's malloc only when that is
-  # 16: our objects would allocate dynamic matrices with Eigen's offset
-  # scheme (handmade_aligned_malloc) while Debian's Ceres, built generic,
-  # frees them with plain free (a double free in `usvtune identify`). A
-  # dynamic-size matrix assumes EIGEN_MAX_ALIGN_BYTES = 16 only
-  # (XprHelper.h, compute_default_alignment<T, Dynamic>), which glibc's
-  # malloc gives on x86-64, so tell our code what Ceres already assumes.
-  # Not enough: Eigen's own buffers above EIGEN_STACK_ALLOCATION_LIMIT
-  # (128 KiB) come from aligned_malloc and are used as 32-byte aligned
-  # (Memory.h, local_nested_eval_wrapper's Map<…, EIGEN_DEFAULT_ALIGN_BYTES>
-  # in outer_product_selector_run; the GEMM packing buffers): the equation-
-  # error start's ColPivHouseholderQR on 36,000 rows faults on a vmovapd
-  # (identification_start_rate_test). What is left: an allocation that is
-  # 32-byte aligned and freed by plain free (aligned_alloc), which Eigen 3.4
-  # offers no hook for. Exported with EIGEN_MAX_ALIGN_BYTES (usvtune_library).
-  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # Eigen sees SSE only: -U cancels GCC's built-in __AVX__/__AVX2__, so
+  # Eigen's packets are 16 bytes as in the generic x86-64 build (and in
+  # Debian's Ceres, whose inline Eigen templates are linked with ours), while
+  # GCC still emits AVX for our own code (core/sim/lanes.h's vector types,
+  # autovectorized loops; without -ffast-math no reassociation, so the same
+  # bits). With AVX visible, Eigen 3.4 aligned fixed-size types and its heap
+  # buffers to 32 bytes (EIGEN_DEFAULT_ALIGN_BYTES; its handmade aligned
+  # malloc then meets Ceres's plain free: a double free), and its vectorized
+  # reductions on dynamic data peeled by the runtime address mod 32, so a sum
+  # depended on where the heap put a matrix (RESULTS.md, h1-native and
+  # h1-nativeon). At SSE width Eigen's alignment and malloc assumptions are
+  # generic x86-64's, so neither EIGEN_MAX_ALIGN_BYTES=16 nor
+  # EIGEN_MALLOC_ALREADY_ALIGNED is needed any more. __FMA__ and __AVX512*__
+  # are already absent (-mno-fma, -mno-avx512f). GCC 12's immintrin.h
+  # defines the AVX intrinsics under target pragmas whatever __AVX__ says.
+  add_compile_options(-U__AVX__ -U__AVX2__)
+  # lanes.h's K = 4 (256-bit lanes) cannot test __AVX__ any more: ask the
+  # compiler whether -march=native has AVX on this machine.
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-march=native -mno-avx512f")
+  check_cxx_source_compiles("#ifndef __AVX__\n#error no AVX\n#endif\nint main() { return 0; }"
+    USVTUNE_NATIVE_HAS_AVX)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(USVTUNE_NATIVE_HAS_AVX)
+    add_compile_definitions(USVTUNE_AVX_LANES=1)
+  endif()
 endif()
 
 if(USVTUNE_SANITIZE)
@@ -156,10 +151,6 @@ function(usvtune_library target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/usvtune>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} ${scope} ${ARG_LINKS})
-  if(USVTUNE_NATIVE)
-    target_compile_definitions(${target} ${scope} $<INSTALL_INTERFACE:EIGEN_MAX_ALIGN_BYTES=16>
-      $<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
-  endif()
   target_compile_features(${target} ${scope} cxx_std_${ARG_STD})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_EXPORT})
   # The static libraries are linked into the Python module, a shared object.

@@ -6,11 +6,14 @@
 // inputs (equations.md §9.6).
 //
 // kDefaultLanes: 4 where the compiler may use AVX (256-bit registers), else
-// 2 (SSE2, the x86-64 baseline). Comparisons give a LaneMask; Select,
-// AnyTrue (runtime/real_ops.h's names) and abs, sqrt, min, max are found by
-// argument-dependent lookup, so the runtime's generic code and the vessel
-// model's templates run on Lanes unchanged. Eigen sees Lanes as a scalar
-// type through NumTraits (below), as it sees ceres::Jet.
+// 2 (SSE2, the x86-64 baseline). The native build hides __AVX__ from Eigen
+// (CMakeLists.txt, USVTUNE_NATIVE) and defines USVTUNE_AVX_LANES instead;
+// __AVX__ still counts for a build of these headers with -mavx.
+// Comparisons give a LaneMask; Select, AnyTrue (runtime/real_ops.h's names)
+// and abs, sqrt, min, max are found by argument-dependent lookup, so the
+// runtime's generic code and the vessel model's templates run on Lanes
+// unchanged. Eigen sees Lanes as a scalar type through NumTraits (below), as
+// it sees ceres::Jet.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,9 +25,13 @@
 #include <immintrin.h>
 #endif
 
+#if !defined(USVTUNE_AVX_LANES) && defined(__AVX__)
+#define USVTUNE_AVX_LANES 1
+#endif
+
 namespace usvtune {
 
-#if defined(__AVX__)
+#if defined(USVTUNE_AVX_LANES)
 inline constexpr int kDefaultLanes = 4;
 #else
 inline constexpr int kDefaultLanes = 2;
@@ -69,7 +76,7 @@ struct LaneMask {
   // One test of the whole register where the ISA has it (vptest, movmskpd),
   // not K extractions and branches: the step asks this at every stage.
   friend bool AnyTrue(LaneMask a) {
-#if defined(__AVX__)
+#if defined(USVTUNE_AVX_LANES)
     if constexpr (K == 4) {
       const __m256i m = reinterpret_cast<__m256i>(a.m);
       return !_mm256_testz_si256(m, m);
@@ -148,7 +155,7 @@ struct Lanes {
 template <int D, int K>
 inline void LoadTransposed(const double* const (&p)[K], Lanes<K> (&out)[D]) {
   static_assert(D == 3 || D == 4, "D must be 3 or 4");
-#if defined(__AVX__)
+#if defined(USVTUNE_AVX_LANES)
   if constexpr (K == 4) {
     if constexpr (D == 4) {
       const __m256d r0 = _mm256_loadu_pd(p[0]), r1 = _mm256_loadu_pd(p[1]);
