@@ -46,11 +46,10 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # doubles in the step; tools/compare_native.sh checks that on the shipped
 # configs. The observer design, where Eigen's order followed its packet
 # width, now sums in a fixed order (core/estimation/fixed_order_expm.h), and
-# simulate, tune's gains and costs, bench, verify, export and replay give a
-# generic build's bytes; the loop margins (Eigen's complex LU and eigenvalue
-# solvers, analysis/loop_analysis.cc) and identify's estimate may differ in
-# their last digits, within the bounds that compare_native.sh states and
-# checks. The native build once crashed and summed by heap address because
+# every shipped command (simulate, tune, bench, verify, analyze, export,
+# replay, identify) gives a generic build's bytes, the loop margins and
+# identify's estimate included: Eigen itself is kept at SSE width (below).
+# The native build once crashed and summed by heap address because
 # Eigen vectorized with AVX (benchmarks/RESULTS.md, "h1-nativeon"); it now
 # shows Eigen SSE only (the block below, "h1b-nativesse").
 option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
