@@ -52,7 +52,11 @@ option(USVTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # The native build once crashed and summed by heap address because
 # Eigen vectorized with AVX (benchmarks/RESULTS.md, "h1-nativeon"); it now
 # shows Eigen SSE only (the block below, "h1b-nativesse").
-option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" OFF)
+# On by default for source builds: outputs identical to a generic build
+# (tools/compare_native.sh). -DUSVTUNE_NATIVE=OFF for a portable binary (a
+# package, a cluster of mixed CPUs): a native one may not run on an older
+# x86-64.
+option(USVTUNE_NATIVE "Compile for the build machine's CPU (-march=native, without FMA)" ON)
 
 if(USVTUNE_NATIVE)
   # Every target of this project (libraries, apps, tests, benchmarks): the
