@@ -133,12 +133,19 @@ void WriteBenchLogCsvPerRow(std::span<const StepSample> samples, std::ostream& o
   }
 }
 
-void BM_BenchLogCsv(benchmark::State& state) {
+// The recorded samples of the paper_noise/NHESO run, the log both
+// benchmarks below write (31 numbers a row).
+std::vector<StepSample> PaperNoiseNhesoSamples() {
   const BenchConfig& c = Config();
   std::size_t run = 0;
   while (c.runs[run].scenario != "paper_noise" || c.runs[run].variant != "NHESO") ++run;
   std::vector<StepSample> samples;
   RunBenchCase(c.runs[run], &samples);
+  return samples;
+}
+
+void BM_BenchLogCsv(benchmark::State& state) {
+  const std::vector<StepSample> samples = PaperNoiseNhesoSamples();
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("usvtune_bench_log_" + std::to_string(::getpid()) + ".csv"))
                                .string();
@@ -163,11 +170,7 @@ BENCHMARK(BM_BenchLogCsv)->Arg(0)->Arg(1)->ArgName("block")->Unit(benchmark::kMi
 // conversion alone, into one buffer, in one binary (the two give the same
 // bytes, tests/shortest_number_test.cc).
 void BM_ShortestNumber(benchmark::State& state) {
-  const BenchConfig& c = Config();
-  std::size_t run = 0;
-  while (c.runs[run].scenario != "paper_noise" || c.runs[run].variant != "NHESO") ++run;
-  std::vector<StepSample> samples;
-  RunBenchCase(c.runs[run], &samples);
+  const std::vector<StepSample> samples = PaperNoiseNhesoSamples();
   std::vector<double> numbers;
   for (const StepSample& s : samples) {
     for (double x : ToRunLogRow(s)) numbers.push_back(x);
