@@ -115,7 +115,7 @@ BENCHMARK(BM_MainMatrix)
 void WriteBenchLogCsvPerRow(std::span<const StepSample> samples, std::ostream& out) {
   out << BenchLogHeader() << '\n';
   std::string line;
-  char buf[kShortestNumberChars];
+  char buf[kShortestNumberRoom];
   for (const StepSample& s : samples) {
     line.clear();
     const RunLogRow row = ToRunLogRow(s);
@@ -177,7 +177,7 @@ void BM_ShortestNumber(benchmark::State& state) {
     for (const Eigen::Vector3d* v : {&s.f, &s.p_hat, &s.v_hat})
       for (int i = 0; i < 3; ++i) numbers.push_back((*v)[i]);
   }
-  std::vector<char> text(numbers.size() * (kShortestNumberChars + 1));
+  std::vector<char> text(numbers.size() * (kShortestNumberChars + 1) + kShortestNumberRoom);
   const bool ours = state.range(0) != 0;
   std::size_t bytes = 0;
   for (auto _ : state) {

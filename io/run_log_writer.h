@@ -57,8 +57,10 @@ class RunLogRecorder {
 void WriteRunLogHeader(std::ostream& out);
 
 // Room for one formatted row: 22 numbers of at most 24 characters
-// ("-1.2345678901234567e-308"), their commas and the newline.
-inline constexpr std::size_t kRunLogRowChars = kRunLogColumns * (kShortestNumberChars + 1) + 1;
+// ("-1.2345678901234567e-308"), their commas and the newline, and the
+// scratch room the last number's conversion writes past its text.
+inline constexpr std::size_t kRunLogRowChars =
+    kRunLogColumns * (kShortestNumberChars + 1) + kShortestNumberRoom;
 
 // Formats `row` as one CSV line ending in '\n' into `buf`; returns its
 // length. No allocation, no locale (std::to_chars).

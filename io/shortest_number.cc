@@ -18,13 +18,19 @@
 // usvtune_io. fmt::detail is not a stable API: written against Debian's
 // fmt 9.1; a change would fail to compile or fail the test.
 #define FMT_HEADER_ONLY
+// The full table of 10^k significands (9.9 KiB) instead of every 27th and a
+// multiplication to recover the rest: 1.2× on the conversion (RESULTS.md).
+#define FMT_USE_FULL_CACHE_DRAGONBOX 1
 #include <fmt/format.h>
 
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
+static_assert(std::endian::native == std::endian::little,
+              "the digit words are stored little-endian");
 static_assert(FMT_VERSION >= 80000, "fmt::detail::dragonbox::to_decimal is in fmt 8 and later");
 
 namespace usvtune {
@@ -63,38 +69,46 @@ int DigitCount(std::uint64_t s) {
   return t - (s < kPow10[t]) + 1;
 }
 
-void WritePair(std::uint32_t v, char* out) { std::memcpy(out, kDigitPairs + 2 * v, 2); }
-
-// The 8 digits of v < 10^8, leading zeros included: two independent 4-digit
-// halves, each two pairs (short dependency chains, 32-bit divisions).
-void WriteEightDigits(std::uint32_t v, char* out) {
-  const std::uint32_t high = v / 10000;
-  const std::uint32_t low = v % 10000;
-  WritePair(high / 100, out);
-  WritePair(high % 100, out + 2);
-  WritePair(low / 100, out + 4);
-  WritePair(low % 100, out + 6);
+// The 8 digits of v < 10^8 as ASCII, leading zeros included, the first in
+// the lowest byte (so that a little-endian store writes them in order).
+// SWAR: two 4-digit halves in 32-bit lanes, split into pairs in 16-bit
+// lanes, then into digits in bytes, each split a multiply-shift that is the
+// exact quotient in its range ((x·10486) >> 20 = ⌊x/100⌋ for x < 43699,
+// (x·103) >> 10 = ⌊x/10⌋ for x < 179) and no lane's product reaching the
+// next lane. Registers only: the digits are stored once, where they go, and
+// never read back (a wide load of narrow stores stalls store forwarding,
+// which cost more than the digits did).
+std::uint64_t EightDigits(std::uint32_t v) {
+  const std::uint64_t halves = (v / 10000) | (std::uint64_t{v % 10000} << 32);
+  const std::uint64_t hundreds = ((halves * 10486) >> 20) & 0x0000007F0000007Full;
+  const std::uint64_t pairs = ((halves - hundreds * 100) << 16) | hundreds;
+  const std::uint64_t tens = ((pairs * 103) >> 10) & 0x000F000F000F000Full;
+  const std::uint64_t digits = ((pairs - tens * 10) << 8) | tens;
+  return digits | 0x3030303030303030ull;
 }
 
-// Writes the decimal digits of s so that the last one is at last[-1]:
-// eight at a time while more than eight remain (a 17-digit significand
-// is two 64-bit divisions, not eight), then pairs.
-void WriteDigitsEndingAt(std::uint64_t s, char* last) {
-  while (s >= 100000000) {
-    last -= 8;
-    WriteEightDigits(static_cast<std::uint32_t>(s % 100000000), last);
-    s /= 100000000;
-  }
-  auto v = static_cast<std::uint32_t>(s);
-  while (v >= 100) {
-    last -= 2;
-    WritePair(v % 100, last);
-    v /= 100;
-  }
-  if (v >= 10)
-    WritePair(v, last - 2);
-  else
-    last[-1] = static_cast<char>('0' + v);
+void Store(char* out, std::uint64_t word) { std::memcpy(out, &word, sizeof word); }
+
+// The 17 digits of t < 10^17, leading zeros included: the first one and two
+// words of eight (`head`, `middle`, `tail`), the same work for every t.
+struct SeventeenDigits {
+  char head;
+  std::uint64_t middle;  // digits 1–8
+  std::uint64_t tail;    // digits 9–16
+};
+
+SeventeenDigits DigitsOf(std::uint64_t t) {
+  constexpr std::uint64_t kTen16 = 10000000000000000ull;
+  const std::uint64_t head = t / kTen16;
+  const std::uint64_t rest = t - head * kTen16;
+  return {static_cast<char>('0' + head), EightDigits(static_cast<std::uint32_t>(rest / 100000000)),
+          EightDigits(static_cast<std::uint32_t>(rest % 100000000))};
+}
+
+void Store(char* out, const SeventeenDigits& d) {
+  out[0] = d.head;
+  Store(out + 1, d.middle);
+  Store(out + 9, d.tail);
 }
 
 }  // namespace
@@ -118,10 +132,14 @@ char* WriteShortestNumber(char* first, double x) {
     return p + 1;
   }
   const auto dec = fmt::detail::dragonbox::to_decimal(x);
-  const std::uint64_t s = dec.significand;
-  const int e = dec.exponent;  // |x| ≈ s·10^e, s without trailing zeros
+  const std::uint64_t s = dec.significand;  // < 10^17: at most 17 digits
+  const int e = dec.exponent;               // |x| ≈ s·10^e, s without trailing zeros
   const int n = DigitCount(s);
   const int exp10 = n - 1 + e;  // the scientific exponent
+  // s's digits first, then zeros: s·10^(17−n) written with 17 digits. Every
+  // form below stores these fixed-size words at fixed offsets (the bytes
+  // past the text are overwritten by what follows: kShortestNumberRoom).
+  const SeventeenDigits d = DigitsOf(s * kPow10[17 - n]);
   // d[.ddd]e±XX, the exponent with at least two digits (printf's %e); a
   // third one only below 1e-99 (here |x| < 2^53 < 1e16).
   const int scientific_chars = n + (n > 1) + 4 + (exp10 <= -100);
@@ -129,33 +147,36 @@ char* WriteShortestNumber(char* first, double x) {
   const int fixed_chars = e >= 0 ? n + e : n + e > 0 ? n + 1 : 2 - e;
   if (fixed_chars <= scientific_chars) {
     if (e >= 0) {
-      WriteDigitsEndingAt(s, p + n);
-      std::memset(p + n, '0', static_cast<std::size_t>(e));
+      // s and e zeros: d has 17 − n ≥ e + 1 of them, as n + e ≤ 16
+      // (|x| < 2^53 < 10^16).
+      Store(p, d);
       return p + n + e;
     }
     if (n + e > 0) {
-      // The digits one place to the right, then the integer part moved
-      // back over the gap that takes the point.
-      const int integer_digits = n + e;
-      WriteDigitsEndingAt(s, p + n + 1);
-      std::memmove(p, p + 1, static_cast<std::size_t>(integer_digits));
-      p[integer_digits] = '.';
+      // ddd.ddd: all digits, then the fraction's, from digit k on, again one
+      // place to the right (a word shifted by whole bytes), then the point.
+      const int k = n + e;  // the integer digits, 1 ≤ k ≤ 16
+      Store(p, d);
+      if (k <= 8) {
+        Store(p + k + 1, d.middle >> (8 * (k - 1)));
+        Store(p + 10, d.tail);
+      } else {
+        Store(p + k + 1, d.tail >> (8 * (k - 9)));
+      }
+      p[k] = '.';
       return p + n + 1;
     }
-    p[0] = '0';
-    p[1] = '.';
-    std::memset(p + 2, '0', static_cast<std::size_t>(-e - n));
-    WriteDigitsEndingAt(s, p + 2 - e);
+    // 0.000ddd: fixed is not longer than d.ddde-XX only with at most
+    // 2 + (n > 1) zeros after the point.
+    std::memcpy(p, "0.000000", 8);
+    Store(p + 2 - e - n, d);
     return p + 2 - e;
   }
-  WriteDigitsEndingAt(s, p + n + 1);
-  p[0] = p[1];
-  if (n > 1) {
-    p[1] = '.';
-    p += n + 1;
-  } else {
-    p += 1;
-  }
+  p[0] = d.head;
+  p[1] = '.';
+  Store(p + 2, d.middle);
+  Store(p + 10, d.tail);
+  p += n + (n > 1);
   *p++ = 'e';
   *p++ = exp10 < 0 ? '-' : '+';
   unsigned a = static_cast<unsigned>(exp10 < 0 ? -exp10 : exp10);

@@ -14,8 +14,14 @@ namespace usvtune {
 // picks the fixed form only when it is not longer than the scientific one).
 inline constexpr std::size_t kShortestNumberChars = 24;
 
+// The room WriteShortestNumber needs from `first`: it stores its digits as
+// whole 8-byte words at fixed offsets (shortest_number.cc), so it may write
+// scratch bytes past the end it returns, up to first + 26.
+inline constexpr std::size_t kShortestNumberRoom = 32;
+
 // Writes x at `first` and returns one past its last character; needs
-// kShortestNumberChars of room. The bytes are those of std::to_chars(first,
+// kShortestNumberRoom of room (the bytes past the returned end are not
+// kept: the next number or separator overwrites them). The bytes are those of std::to_chars(first,
 // last, x), except that NaN is always "nan" (to_chars would keep a sign
 // bit, which no reader needs); ±inf is "inf"/"-inf", -0 is "-0". Faster
 // than libstdc++'s to_chars (shortest_number.cc), which is what the bench's

@@ -185,7 +185,7 @@ std::vector<double> AwkwardValues() {
 
 TEST(ShortestNumber, AwkwardValuesRoundTripShortest) {
   for (double x : AwkwardValues()) {
-    char buf[kShortestNumberChars];
+    char buf[kShortestNumberRoom];
     const std::string text(buf, WriteShortestNumber(buf, x));
     ASSERT_LE(text.size(), kShortestNumberChars);
     if (std::isnan(x)) {
@@ -202,7 +202,7 @@ TEST(RunLogStreamSink, WidestRowFits) {
   row.fill(-1.2345678901234567e-308);  // 17 digits, a sign and a 3-digit exponent
   char buf[kRunLogRowChars];
   const std::size_t n = FormatRunLogRow(row, buf);
-  // 22 numbers of 24 characters, 21 commas and the newline: one spare.
+  // 22 numbers of 24 characters, 21 commas and the newline.
   EXPECT_EQ(n, kRunLogColumns * (kShortestNumberChars + 1));
   for (const std::string& cell : SplitCsvLine(std::string(buf, n - 1)))
     ExpectShortestRoundTrip(cell, row[0]);

@@ -20,12 +20,13 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace usvtune {
 namespace {
 
 std::string Ours(double x) {
-  char buf[kShortestNumberChars];
+  char buf[kShortestNumberRoom];
   return std::string(buf, WriteShortestNumber(buf, x));
 }
 
@@ -152,6 +153,40 @@ TEST(ShortestNumber, RandomValuesInTheLogsRangesAsToChars) {
     c.Check(std::strtod(buf, nullptr));
   }
   EXPECT_EQ(c.failures(), 0);
+}
+
+// The digits are stored as whole words at fixed offsets, so bytes past the
+// text are scratch; nothing may be written before `first` or from first +
+// kShortestNumberRoom on (the caller's neighbouring numbers). The values
+// reach each form's farthest store: 16 integer digits and a fraction
+// digit, 17-digit scientific forms with a sign and a 3-digit exponent,
+// 0.000ddd with 17 digits, integers with 5 zeros, and random patterns.
+TEST(ShortestNumber, WritesOnlyInsideItsRoom) {
+  constexpr std::size_t kBefore = 32;
+  std::vector<double> values = {1234567890123456.5,
+                                -1234567890123456.5,
+                                4503599627370495.5,
+                                -1.2345678901234567e-308,
+                                -1.2345678901234567e+15,
+                                -0.00012345678901234567,
+                                -0.0012345678901234567,
+                                -12345e5,
+                                -9e15,
+                                -0.1,
+                                1.0,
+                                -std::numeric_limits<double>::denorm_min()};
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 100000; ++i) values.push_back(FromBits(rng()));
+  for (const double x : values) {
+    char buf[kBefore + kShortestNumberRoom + 32];
+    std::memset(buf, '#', sizeof buf);
+    char* const end = WriteShortestNumber(buf + kBefore, x);
+    ASSERT_LE(end - (buf + kBefore), static_cast<std::ptrdiff_t>(kShortestNumberChars));
+    for (std::size_t i = 0; i < sizeof buf; ++i)
+      if (i < kBefore || i >= kBefore + kShortestNumberRoom) {
+        ASSERT_EQ(buf[i], '#') << "x = " << Std(x) << " wrote byte " << i - kBefore;
+      }
+  }
 }
 
 }  // namespace

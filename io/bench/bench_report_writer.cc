@@ -55,13 +55,19 @@ constexpr int RunLogColumn(std::string_view name) {
 // row (ψd and the step of a constant reference, a saturated τ, an exact 0)
 // or, for the measured pose, the true pose of the same row (x_meas = x
 // without noise). Together ≈ 14 % of paper_bench's 11.5 M logged numbers
-// (4.7 % and 8.9 %); a copy is a fixed 24-byte move, a conversion ≈ 30 ns.
+// (4.7 % and 8.9 %); a copy is a fixed 24-byte move, a conversion ≈ 20 ns.
 // Comparing bits, not values, keeps -0 apart from 0: the text is exactly
-// what WriteShortestNumber writes.
+// what WriteShortestNumber writes. A cell points at its text where it was
+// written, in this row or the previous one: both stay in the caller's block
+// until the next row is written (WriteBenchLogCsv starts a new block at
+// its beginning, far from the previous row at its end). Copying the text
+// into the cell instead read back bytes just stored as words, which stalls
+// store forwarding.
 class BenchLogRowWriter {
  public:
   // Writes the row's numbers separated by ',' at `p` (kBenchLogColumns ×
-  // (kShortestNumberChars + 1) of room) and returns one past the last.
+  // (kShortestNumberChars + 1) + kShortestNumberRoom of room) and returns
+  // one past the last. The previous row, if any, must be unchanged.
   char* Write(const BenchLogRow& row, char* p) {
     for (int c = 0; c < kBenchLogColumns; ++c) {
       if (c) *p++ = ',';
@@ -73,15 +79,15 @@ class BenchLogRowWriter {
       if (copy != nullptr) {
         // The whole 24 bytes (a fixed-size move), then the pointer moves
         // by the text's length: the rest is overwritten by what follows.
+        // The cell then points at this copy, so that it is never older than
+        // the previous row.
         std::memcpy(p, copy->text, kShortestNumberChars);
+        cells_[c] = {bits, copy->size, p};
         p += copy->size;
-        if (copy != &cells_[c]) cells_[c] = *copy;
         continue;
       }
       char* const end = WriteShortestNumber(p, row[c]);
-      cells_[c].bits = bits;
-      cells_[c].size = static_cast<int>(end - p);
-      std::memcpy(cells_[c].text, p, kShortestNumberChars);
+      cells_[c] = {bits, static_cast<int>(end - p), p};
       p = end;
     }
     return p;
@@ -91,7 +97,7 @@ class BenchLogRowWriter {
   struct Cell {
     std::uint64_t bits = 0;
     int size = 0;  // 0: nothing formatted yet
-    char text[kShortestNumberChars];
+    const char* text = nullptr;
   };
   // Per column, an earlier column of the same row that often holds the
   // same double, or -1.
@@ -108,7 +114,7 @@ class BenchLogRowWriter {
 
 // The shortest form that reads back to the same double (io/shortest_number.h).
 void AppendNumber(double x, std::string* line) {
-  char buf[kShortestNumberChars];
+  char buf[kShortestNumberRoom];
   line->append(buf, WriteShortestNumber(buf, x));
 }
 
@@ -536,7 +542,8 @@ void WriteBenchLogCsv(std::span<const StepSample> samples, std::ostream& out) {
   // stream in one write, which a file stream hands to the kernel as one
   // write(2) instead of copying it through its 8 KiB buffer: the log's
   // cost is then the shortest-decimal conversion itself (issue 12 point 5).
-  constexpr std::size_t kRowChars = kBenchLogColumns * (kShortestNumberChars + 1) + 1;
+  constexpr std::size_t kRowChars =
+      kBenchLogColumns * (kShortestNumberChars + 1) + kShortestNumberRoom;
   constexpr std::size_t kLogBlockRows = 512;
   const std::string header = BenchLogHeader();
   std::vector<char> block(std::max(kLogBlockRows * kRowChars, header.size() + 1));

@@ -112,7 +112,7 @@ void WriteVerifyOutputs(const std::filesystem::path& dir, const VerifyConfig& co
     for (std::string_view n : HullParams::kNames) out << ",plant_" << n;
     out << "\n";
     // The shortest form that reads back to the same double, as the other CSVs.
-    char b[kShortestNumberChars];
+    char b[kShortestNumberRoom];
     const auto num = [&](double x) {
       return std::isfinite(x) ? std::string(b, WriteShortestNumber(b, x)) : std::string();
     };
