@@ -14,7 +14,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/model/disturbance.h"
@@ -202,6 +204,49 @@ TEST(DisturbanceTableTest, CacheSharesEqualScenariosOnlyAndSkipsStaticOnes) {
   huge.sim.T = 1e5;
   EXPECT_GT(DisturbanceTable::Bytes(*sa.sum, 1, huge.sim.steps()), kMaxDisturbanceTableBytes);
   EXPECT_EQ(SharedDisturbanceFor(huge).table, nullptr);
+}
+
+// A wave train's ζ is computed once per (draw, grid) and copied into every
+// table that has that train (SharedDisturbanceFor): each cached table must
+// hold, bit for bit, what a table built from scratch for its own scenario
+// holds. The scenarios share or differ in one thing each: the wind or the
+// direction (same ζ, other forces), or one field of the draw (another ζ),
+// in an order in which a key missing a draw field would hand over the
+// previous train's ζ and fail the comparison.
+TEST(DisturbanceTableTest, SharedWaveElevationsGiveTheTablesBitForBit) {
+  ClearDisturbanceTableCache();
+  WindOptions wind;
+  wind.speed_m_s = 6.0;
+  SinusoidDisturbance sine;
+  sine.amplitude = {1.0, 0.5, 0.1};
+  sine.omega = {0.8, 0.8, 1.1};
+  std::vector<std::vector<DisturbanceTerm>> lists = {
+      {Waves(50, 2)}, {wind, Waves(50, 2)}, {Waves(50, 2), sine, Waves(20, 5)}};
+  WaveOptions direction = Waves(50, 2), seed = Waves(50, 2), height = Waves(50, 2),
+              period = Waves(50, 2), peak = Waves(50, 2), count = Waves(50, 2);
+  direction.direction_rad = 1.2;
+  seed.seed = 9;
+  height.hs_m = 0.081;
+  period.tp_s *= 1.01;
+  peak.gamma = 2.0;
+  count.components = 49;
+  for (const WaveOptions& w : {direction, seed, height, period, peak, count})
+    lists.push_back({wind, w});
+  for (const std::vector<DisturbanceTerm>& terms : lists) {
+    Scenario s = Base(ObserverKind::kHeso, 2);
+    s.disturbances = terms;
+    const SharedDisturbance shared = SharedDisturbanceFor(s);
+    ASSERT_NE(shared.table, nullptr);
+    const DisturbanceTable fresh(*shared.sum, s.sim.Ts, s.sim.substeps, s.sim.steps());
+    const int stride = DisturbanceTable::Stride(*shared.sum);
+    long differing = 0;
+    for (long j = 0; j < s.sim.steps() * s.sim.substeps; ++j)
+      for (int st = 0; st < 3; ++st)
+        for (int c = 0; c < stride; ++c)
+          differing += std::bit_cast<std::uint64_t>(shared.table->Stage(j, st)[c]) !=
+                       std::bit_cast<std::uint64_t>(fresh.Stage(j, st)[c]);
+    EXPECT_EQ(differing, 0) << terms.size() << " terms";
+  }
 }
 
 }  // namespace

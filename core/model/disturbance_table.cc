@@ -1,6 +1,7 @@
 #include "core/model/disturbance_table.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace usvtune {
 
@@ -10,7 +11,13 @@ std::size_t DisturbanceTable::Bytes(const DisturbanceSum& sum, int substeps, lon
 }
 
 DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int substeps, long periods)
+    : DisturbanceTable(sum, Ts, substeps, periods, {}) {}
+
+DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int substeps, long periods,
+                                   std::span<const double* const> elevations)
     : Ts_(Ts), substeps_(substeps), periods_(periods), stride_(Stride(sum)) {
+  if (!elevations.empty() && elevations.size() != static_cast<std::size_t>(sum.wave_count()))
+    throw std::invalid_argument("DisturbanceTable: one elevation series per wave train");
   data_.resize(Bytes(sum, substeps, periods) / sizeof(double));
   const double h = Ts / substeps;
   const bool phased = sum.phasable();
@@ -24,27 +31,41 @@ DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int sub
   double t_end = 0.0;
   long j = 0;
   for (long k = 0; k < periods; ++k) {
-    const double t = static_cast<double>(k) * Ts;
     for (int i = 0; i < substeps; ++i, ++j) {
-      const double t0 = t + i * h;
-      const bool reuse = CarriesTo(age, t_end, t0);
+      double ts[3];
+      StageTimes(Ts, h, k, i, ts);
+      const bool reuse = CarriesTo(age, t_end, ts[0]);
       if (!reuse) age = 0;
-      if (phased) sum.FillStagePhasors(t0, reuse, half_step, stage);
-      // The stage times exactly as Rk4Step forms them.
-      const double half = h / 2.0;
-      const double ts[3] = {t0, t0 + half, t0 + h};
+      if (phased) sum.FillStagePhasors(ts[0], reuse, half_step, stage);
       for (int s = 0; s < 3; ++s) {
         double* out = data_.data() + (static_cast<std::size_t>(j) * 3 + s) * stride_;
         const Eigen::Vector3d f = sum.TimeForce(ts[s], phased ? &stage[s] : nullptr);
         out[0] = f[0];
         out[1] = f[1];
         out[2] = f[2];
-        for (int w = 0; w < sum.wave_count(); ++w) out[3 + w] = sum.wave(w).Elevation(ts[s]);
+        for (int w = 0; w < sum.wave_count(); ++w)
+          out[3 + w] = elevations.empty() ? sum.wave(w).Elevation(ts[s])
+                                          : elevations[w][static_cast<std::size_t>(j) * 3 + s];
       }
       ++age;
-      t_end = t0 + h;
+      t_end = ts[0] + h;
     }
   }
+}
+
+std::vector<double> DisturbanceTable::Elevations(const WaveTrain& wave, double Ts, int substeps,
+                                                 long periods) {
+  std::vector<double> zeta(static_cast<std::size_t>(periods) * static_cast<std::size_t>(substeps) *
+                           3);
+  const double h = Ts / substeps;
+  std::size_t at = 0;
+  for (long k = 0; k < periods; ++k)
+    for (int i = 0; i < substeps; ++i) {
+      double ts[3];
+      StageTimes(Ts, h, k, i, ts);
+      for (double t : ts) zeta[at++] = wave.Elevation(t);
+    }
+  return zeta;
 }
 
 }  // namespace usvtune

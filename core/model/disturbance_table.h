@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "core/model/disturbance.h"
@@ -30,6 +31,18 @@ class DisturbanceTable {
   // Tabulates `sum` for periods k = 0 … periods − 1 of Ts, each of
   // `substeps` RK4 substeps (substeps ≥ 1, periods ≥ 0).
   DisturbanceTable(const DisturbanceSum& sum, double Ts, int substeps, long periods);
+  // The same table, with wave train w's ζ column copied from elevations[w]
+  // (one per wave train, each Elevations(sum.wave(w), Ts, substeps,
+  // periods): the values the constructor above sums) instead of summed
+  // again. Scenarios that differ in anything but a wave train (wind on or
+  // off, another sinusoid) share its ζ: each value is 50 cosines.
+  DisturbanceTable(const DisturbanceSum& sum, double Ts, int substeps, long periods,
+                   std::span<const double* const> elevations);
+
+  // ζ of `wave` at the three stage times of every substep, in the table's
+  // order (substep j, stage s at index 3 j + s).
+  static std::vector<double> Elevations(const WaveTrain& wave, double Ts, int substeps,
+                                        long periods);
 
   // Stage s ∈ {0: t0, 1: t0 + h/2, 2: t0 + h} of substep j.
   const double* Stage(long j, int s) const {
@@ -50,6 +63,16 @@ class DisturbanceTable {
   // in the last bit; phasors 1 ulp of t apart are the same to rounding.
   static bool CarriesTo(int age, double t_end, double t) {
     return age < kRefreshSteps && std::abs(t - t_end) <= 4e-16 * std::abs(t);
+  }
+
+  // The stage times of substep i of period k exactly as Rk4Step forms them
+  // (t0 = k Ts + i h, t0 + h/2, t0 + h): one definition for the table and
+  // Elevations, so that a copied ζ is the summed one bit for bit.
+  static void StageTimes(double Ts, double h, long k, int i, double ts[3]) {
+    const double t0 = static_cast<double>(k) * Ts + i * h;
+    ts[0] = t0;
+    ts[1] = t0 + h / 2.0;
+    ts[2] = t0 + h;
   }
 
  private:

@@ -3,6 +3,7 @@
 #include <bit>
 #include <cstdint>
 #include <list>
+#include <memory>
 #include <mutex>
 #include <type_traits>
 #include <utility>
@@ -65,10 +66,20 @@ struct Entry {
   std::size_t bytes;
 };
 
+// A wave train's ζ at the stage times of a grid (DisturbanceTable::
+// Elevations), shared by the tables of scenarios that differ elsewhere
+// (bench_paper's "waves" and "wind_waves").
+struct ElevationEntry {
+  Key key;
+  std::shared_ptr<const std::vector<double>> zeta;
+};
+
 struct Cache {
   std::mutex mutex;
   std::list<Entry> entries;  // most recently used first
   std::size_t bytes = 0;
+  std::list<ElevationEntry> elevations;  // most recently used first
+  std::size_t elevation_bytes = 0;
 };
 
 Cache& TheCache() {
@@ -84,6 +95,47 @@ const SharedDisturbance* Find(Cache& cache, const Key& key) {
     return &cache.entries.front().value;
   }
   return nullptr;
+}
+
+// ζ depends on the train's draw only: H_s, T_p, γ, N and the seed
+// (WaveTrain's constructor), not on its direction or gain.
+Key ElevationKey(const WaveOptions& o, const Scenario& s) {
+  Key key;
+  Put(&key, s.sim.Ts);
+  key.push_back(static_cast<std::uint64_t>(s.sim.substeps));
+  key.push_back(static_cast<std::uint64_t>(s.sim.steps()));
+  for (double v : {o.hs_m, o.tp_s, o.gamma}) Put(&key, v);
+  key.push_back(static_cast<std::uint64_t>(o.components));
+  key.push_back(o.seed);
+  return key;
+}
+
+// The ζ series of `wave` on the scenario's grid, computed on first use
+// (outside the lock, as the tables) and kept while the cache's bytes allow.
+std::shared_ptr<const std::vector<double>> ElevationsFor(const WaveTrain& wave, const Scenario& s) {
+  Key key = ElevationKey(wave.options(), s);
+  Cache& cache = TheCache();
+  {
+    const std::lock_guard<std::mutex> lock(cache.mutex);
+    for (auto it = cache.elevations.begin(); it != cache.elevations.end(); ++it) {
+      if (it->key != key) continue;
+      cache.elevations.splice(cache.elevations.begin(), cache.elevations, it);
+      return it->zeta;
+    }
+  }
+  auto zeta = std::make_shared<const std::vector<double>>(
+      DisturbanceTable::Elevations(wave, s.sim.Ts, s.sim.substeps, s.sim.steps()));
+  const std::lock_guard<std::mutex> lock(cache.mutex);
+  for (const ElevationEntry& e : cache.elevations)
+    if (e.key == key) return e.zeta;
+  cache.elevations.push_front({std::move(key), zeta});
+  cache.elevation_bytes += zeta->size() * sizeof(double);
+  while (cache.elevations.size() > 1 && (cache.elevation_bytes > kDisturbanceCacheBytes ||
+                                         cache.elevations.size() > kMaxDisturbanceCacheEntries)) {
+    cache.elevation_bytes -= cache.elevations.back().zeta->size() * sizeof(double);
+    cache.elevations.pop_back();
+  }
+  return zeta;
 }
 
 }  // namespace
@@ -102,9 +154,16 @@ SharedDisturbance SharedDisturbanceFor(const Scenario& scenario) {
   auto sum = std::make_shared<const DisturbanceSum>(scenario.disturbances);
   const long periods = scenario.sim.steps();
   if (sum->time_dependent() &&
-      DisturbanceTable::Bytes(*sum, scenario.sim.substeps, periods) <= kMaxDisturbanceTableBytes)
+      DisturbanceTable::Bytes(*sum, scenario.sim.substeps, periods) <= kMaxDisturbanceTableBytes) {
+    std::vector<std::shared_ptr<const std::vector<double>>> zeta;
+    std::vector<const double*> columns;
+    for (int w = 0; w < sum->wave_count(); ++w) {
+      zeta.push_back(ElevationsFor(sum->wave(w), scenario));
+      columns.push_back(zeta.back()->data());
+    }
     built.table = std::make_shared<const DisturbanceTable>(*sum, scenario.sim.Ts,
-                                                           scenario.sim.substeps, periods);
+                                                           scenario.sim.substeps, periods, columns);
+  }
   built.sum = std::move(sum);
   const std::size_t bytes = built.table ? built.table->bytes() : 0;
   const std::lock_guard<std::mutex> lock(cache.mutex);
@@ -128,6 +187,8 @@ void ClearDisturbanceTableCache() {
   const std::lock_guard<std::mutex> lock(cache.mutex);
   cache.entries.clear();
   cache.bytes = 0;
+  cache.elevations.clear();
+  cache.elevation_bytes = 0;
 }
 
 }  // namespace usvtune
