@@ -1,6 +1,7 @@
 #include "core/model/disturbance_table.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace usvtune {
@@ -59,11 +60,21 @@ std::vector<double> DisturbanceTable::Elevations(const WaveTrain& wave, double T
                            3);
   const double h = Ts / substeps;
   std::size_t at = 0;
+  // A substep's first stage time is often the previous one's last
+  // (k Ts = (k − 1) Ts + Ts unless the rounding differs): the same t, the
+  // same ζ, without its cosines again.
+  double last_t = std::numeric_limits<double>::quiet_NaN(), last_zeta = 0.0;
   for (long k = 0; k < periods; ++k)
     for (int i = 0; i < substeps; ++i) {
       double ts[3];
       StageTimes(Ts, h, k, i, ts);
-      for (double t : ts) zeta[at++] = wave.Elevation(t);
+      for (double t : ts) {
+        if (t != last_t) {
+          last_t = t;
+          last_zeta = wave.Elevation(t);
+        }
+        zeta[at++] = last_zeta;
+      }
     }
   return zeta;
 }
