@@ -216,7 +216,10 @@ std::vector<std::vector<std::size_t>> BenchBatches(std::span<const BenchRun> run
   for (std::size_t i = 0; i < runs.size(); ++i) {
     batch_detail::Lane lane;
     try {
-      lane = batch_detail::MakeLane(runs[i].config);
+      // Without its disturbance: the tables are built by the workers, in
+      // parallel with other batches, not here on one thread before any
+      // starts (bench_paper's wave tables were 43 ms of a 0.31 s matrix).
+      lane = batch_detail::MakeLane(runs[i].config, /*with_disturbance=*/false);
     } catch (const std::invalid_argument&) {
       // Not batchable (PID, open loop, an untabulated time-dependent
       // disturbance) or invalid: alone, on the scalar path.

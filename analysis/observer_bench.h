@@ -120,6 +120,9 @@ BenchResult RunBenchCase(const BenchRun& run, std::vector<StepSample>* samples);
 // runs of a batch can share a BatchSimulator (first fit: a run joins the
 // first unfilled batch whose first run it is compatible with); a batch of
 // one runs on the scalar Simulator, as does every run that cannot batch.
+// The disturbances are not built here: one that cannot batch (a table over
+// kMaxDisturbanceTableBytes) is found when its batch's simulator is built,
+// and that batch then runs on the scalar path (the same bits, slower).
 std::vector<std::vector<std::size_t>> BenchBatches(std::span<const BenchRun> runs);
 
 std::vector<BenchResult> RunObserverBench(std::span<const BenchRun> runs,

@@ -53,13 +53,18 @@ DiscreteEso<double> Design(const ObserverSpec& spec, double omega0, double Ts, O
 
 }  // namespace
 
-Lane MakeLane(const Scenario& s) {
+Lane MakeLane(const Scenario& s, bool with_disturbance) {
   std::string error;
   if (!s.IsValid(&error)) throw std::invalid_argument(error);
   if (s.controller.type != ControllerOptions::Type::kAdrc)
     throw std::invalid_argument("BatchSimulator: controller.type must be adrc");
   Lane lane;
   lane.s = s;
+  const AdrcOptions& o = s.controller.adrc;
+  std::array<DiscreteEso<double>, 3> designs;
+  for (int i = 0; i < 3; ++i) designs[i] = Design(o.ChannelSpec(i), o.omega0[i], s.sim.Ts, o.form);
+  lane.params = AdrcRuntimeParams(s, designs);
+  if (!with_disturbance) return lane;
   SharedDisturbance shared = SharedDisturbanceFor(s);
   lane.sum = std::move(shared.sum);
   lane.table = std::move(shared.table);
@@ -73,10 +78,6 @@ Lane MakeLane(const Scenario& s) {
     throw std::invalid_argument(
         "BatchSimulator: a time-dependent disturbance without a table (larger than "
         "kMaxDisturbanceTableBytes)");
-  const AdrcOptions& o = s.controller.adrc;
-  std::array<DiscreteEso<double>, 3> designs;
-  for (int i = 0; i < 3; ++i) designs[i] = Design(o.ChannelSpec(i), o.omega0[i], s.sim.Ts, o.form);
-  lane.params = AdrcRuntimeParams(s, designs);
   return lane;
 }
 

@@ -112,8 +112,11 @@ struct Lane {
 };
 // Validates (std::invalid_argument) and designs (each distinct channel once
 // per thread while it is among the last designs: batch_simulator.cc);
-// refuses an unbatchable one.
-Lane MakeLane(const Scenario& s);
+// refuses an unbatchable one. Without the disturbance (sum and table left
+// null): what Differ compares, for grouping runs into batches without
+// tabulating their disturbances first; a disturbance that cannot batch is
+// then found by BatchSimulator's constructor.
+Lane MakeLane(const Scenario& s, bool with_disturbance = true);
 // "" when the two lanes can run in one batch, else the first difference.
 std::string Differ(const Lane& a, const Lane& b);
 std::string Incompatible(const Scenario& a, const Scenario& b);
