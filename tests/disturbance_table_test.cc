@@ -33,6 +33,15 @@ struct Recorder {
   void operator()(const StepSample& s) { samples.push_back(s); }
 };
 
+// Also asks for τ_w and the true disturbance f, which the simulator then
+// computes at every sample (SampleDisturbance: ζ read from the table).
+struct DisturbanceRecorder {
+  static constexpr bool kWantsDisturbance = true;
+  static constexpr bool kWantsTrueDisturbance = true;
+  std::vector<StepSample> samples;
+  void operator()(const StepSample& s) { samples.push_back(s); }
+};
+
 double RelDiff(double a, double b) {
   return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300});
 }
@@ -120,6 +129,30 @@ TEST(DisturbanceTableTest, ClosedLoopMatchesDirectEvaluationForEveryDisturbance)
         EXPECT_TRUE(same_length) << c.name;
         EXPECT_LE(d, 1e-12) << c.name << ", substeps " << substeps;
       }
+}
+
+// The logged τ_w and f of a tabulated run (ζ(t_k) read from the table)
+// against the direct run's (every cosine summed): the same bits, up to the
+// file's 1e-12 for a build that fuses a product in one path only.
+TEST(DisturbanceTableTest, LoggedDisturbanceMatchesDirectEvaluation) {
+  for (const Case& c : Cases())
+    for (ControllerOptions::Type type :
+         {ControllerOptions::Type::kAdrc, ControllerOptions::Type::kPid}) {
+      Scenario s = Base(ObserverKind::kHeso, 2);
+      s.disturbances = c.terms;
+      s.controller.type = type;
+      DisturbanceRecorder tab, dir;
+      Simulator(s, DisturbancePath::kTabulated).Run(tab);
+      Simulator(s, DisturbancePath::kDirect).Run(dir);
+      ASSERT_EQ(tab.samples.size(), dir.samples.size()) << c.name;
+      double d = 0.0;
+      for (std::size_t k = 0; k < tab.samples.size(); ++k)
+        for (int i = 0; i < 3; ++i) {
+          d = std::max(d, RelDiff(tab.samples[k].tau_w[i], dir.samples[k].tau_w[i]));
+          d = std::max(d, RelDiff(tab.samples[k].f[i], dir.samples[k].f[i]));
+        }
+      EXPECT_LE(d, 1e-12) << c.name;
+    }
 }
 
 TEST(DisturbanceTableTest, OpenLoopAndPidMatchDirectEvaluation) {

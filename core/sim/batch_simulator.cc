@@ -123,22 +123,7 @@ bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b) {
 void LaneDisturbance(const Lane& lane, long k, double t, const State6& x,
                      const Eigen::Vector3d& tau_b, const Eigen::Vector3d& u_applied,
                      Eigen::Vector3d* tau_w, Eigen::Vector3d* f) {
-  const DisturbanceSum& sum = *lane.sum;
-  if (lane.table && k < lane.table->periods()) {
-    // DisturbanceSum::Evaluate(t, ψ, ν) with ζ_w(t) read: the same terms in
-    // the same order (time-only force, winds, waves).
-    const double cos_psi = std::cos(x[2]), sin_psi = std::sin(x[2]);
-    const Eigen::Vector3d nu_b = x.tail<3>();
-    const double* stage = lane.table->Stage(k * lane.table->substeps(), 0);
-    Eigen::Vector3d tau = sum.TimeForce(t, nullptr);
-    for (int w = 0; w < sum.wind_count(); ++w)
-      tau += WindForce(sum.wind(w), cos_psi, sin_psi, nu_b);
-    for (int w = 0; w < sum.wave_count(); ++w)
-      tau += sum.wave(w).ForceFromElevation(stage[3 + w], cos_psi, sin_psi);
-    *tau_w = tau;
-  } else {
-    *tau_w = sum.Evaluate(t, x[2], x.tail<3>());
-  }
+  *tau_w = SampleDisturbance(*lane.sum, lane.table.get(), k, t, x);
   if (f)
     *f = TrueDisturbanceOf(lane.s.plant, x, tau_b + *tau_w, u_applied, lane.s.controller.adrc.b0);
 }

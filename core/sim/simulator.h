@@ -96,6 +96,26 @@ inline Eigen::Vector3d TrueDisturbanceOf(const HullParams& plant, const State6& 
          b0 * u_applied;
 }
 
+// τ_w(t_k, x) for the sample of period k (t = k Ts): DisturbanceSum::
+// Evaluate(t, ψ, ν)'s terms in its order (time-only force, winds, waves),
+// with each wave train's ζ(t_k) read from the table where there is one
+// (its stage 0 of substep k·substeps, whose time k Ts + 0·h is t). The same
+// bits as Evaluate, without 50 cosines per wave train and logged sample.
+// The scalar simulator's and each batch lane's.
+inline Eigen::Vector3d SampleDisturbance(const DisturbanceSum& sum, const DisturbanceTable* table,
+                                         long k, double t, const State6& x) {
+  if (!table || k >= table->periods() || sum.wave_count() == 0)
+    return sum.Evaluate(t, x[2], x.tail<3>());
+  const double cos_psi = std::cos(x[2]), sin_psi = std::sin(x[2]);
+  const Eigen::Vector3d nu_b = x.tail<3>();
+  const double* stage = table->Stage(k * table->substeps(), 0);
+  Eigen::Vector3d tau = sum.TimeForce(t, nullptr);
+  for (int w = 0; w < sum.wind_count(); ++w) tau += WindForce(sum.wind(w), cos_psi, sin_psi, nu_b);
+  for (int w = 0; w < sum.wave_count(); ++w)
+    tau += sum.wave(w).ForceFromElevation(stage[3 + w], cos_psi, sin_psi);
+  return tau;
+}
+
 class Simulator {
  public:
   // Validates (throws std::invalid_argument naming the field) and designs
@@ -115,6 +135,10 @@ class Simulator {
   // τ_w(t, x) as the plant sees it (equations.md §3.1), evaluated directly.
   Eigen::Vector3d Disturbance(double t, const State6& x) const {
     return disturbance_->Evaluate(t, x[2], x.tail<3>());
+  }
+  // The same for the sample of period k (t = k Ts), as it is logged.
+  Eigen::Vector3d SampleDisturbance(long k, double t, const State6& x) const {
+    return usvtune::SampleDisturbance(*disturbance_, table_.get(), k, t, x);
   }
 
  private:
@@ -221,7 +245,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
     }
     using SinkType = std::remove_cvref_t<Sink>;
     if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
-      smp.tau_w = Disturbance(t, smp.x);
+      smp.tau_w = SampleDisturbance(k, t, smp.x);
     if constexpr (WantsTrueDisturbance<SinkType>)
       smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, smp.u_applied, o.b0);
     sink(std::as_const(smp));
@@ -276,7 +300,7 @@ RunStatus Simulator::RunPid(Sink& sink) const {
     smp.u_applied = in.u_applied;
     using SinkType = std::remove_cvref_t<Sink>;
     if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
-      smp.tau_w = Disturbance(t, smp.x);
+      smp.tau_w = SampleDisturbance(k, t, smp.x);
     // U is an acceleration: b0 = 1 in f = η̈ − b0 U_applied.
     if constexpr (WantsTrueDisturbance<SinkType>)
       smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, smp.u_applied, 1.0);
@@ -318,7 +342,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
     smp.tau_b = input.Evaluate(t);
     using SinkType = std::remove_cvref_t<Sink>;
     if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
-      smp.tau_w = Disturbance(t, smp.x);
+      smp.tau_w = SampleDisturbance(k, t, smp.x);
     if constexpr (WantsTrueDisturbance<SinkType>)
       smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, Eigen::Vector3d::Zero(), 1.0);
     sink(std::as_const(smp));
