@@ -183,9 +183,15 @@ TEST(DisturbanceTableTest, EntriesAreTheForceAndElevationAtTheStageTimes) {
   const long periods = 500;
   const DisturbanceTable table(sum, Ts, substeps, periods);
   EXPECT_EQ(table.bytes(), DisturbanceTable::Bytes(sum, substeps, periods));
-  EXPECT_EQ(table.bytes(), std::size_t(periods * substeps * 3 * 4 * 8));
+  // 3 stages of 4 doubles per substep, and the 3 of the sample force per
+  // period.
+  EXPECT_EQ(table.bytes(), std::size_t((periods * substeps * 3 * 4 + periods * 3) * 8));
   const double h = Ts / substeps;
-  for (long k = 0; k < periods; k += 37)
+  for (long k = 0; k < periods; k += 37) {
+    // The sample force is the direct evaluation at t = k Ts, bit for bit
+    // (the simulators log it as τ_w's time-only part).
+    const Eigen::Vector3d direct = sum.TimeForce(static_cast<double>(k) * Ts, nullptr);
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(table.SampleForce(k)[d], direct[d]) << k;
     for (int i = 0; i < substeps; ++i) {
       const double t0 = static_cast<double>(k) * Ts + i * h;
       const double ts[3] = {t0, t0 + h / 2.0, t0 + h};
@@ -196,6 +202,7 @@ TEST(DisturbanceTableTest, EntriesAreTheForceAndElevationAtTheStageTimes) {
         EXPECT_EQ(e[3], sum.wave(0).Elevation(ts[st]));
       }
     }
+  }
 }
 
 TEST(DisturbanceTableTest, CacheSharesEqualScenariosOnlyAndSkipsStaticOnes) {

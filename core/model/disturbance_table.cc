@@ -7,8 +7,10 @@
 namespace usvtune {
 
 std::size_t DisturbanceTable::Bytes(const DisturbanceSum& sum, int substeps, long periods) {
-  return static_cast<std::size_t>(periods) * static_cast<std::size_t>(substeps) * 3 *
-         static_cast<std::size_t>(Stride(sum)) * sizeof(double);
+  const auto p = static_cast<std::size_t>(periods);
+  return (p * static_cast<std::size_t>(substeps) * 3 * static_cast<std::size_t>(Stride(sum)) +
+          p * 3) *
+         sizeof(double);
 }
 
 DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int substeps, long periods)
@@ -19,7 +21,14 @@ DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int sub
     : Ts_(Ts), substeps_(substeps), periods_(periods), stride_(Stride(sum)) {
   if (!elevations.empty() && elevations.size() != static_cast<std::size_t>(sum.wave_count()))
     throw std::invalid_argument("DisturbanceTable: one elevation series per wave train");
-  data_.resize(Bytes(sum, substeps, periods) / sizeof(double));
+  data_.resize(static_cast<std::size_t>(periods) * static_cast<std::size_t>(substeps) * 3 *
+               static_cast<std::size_t>(stride_));
+  sample_force_.resize(static_cast<std::size_t>(periods) * 3);
+  for (long k = 0; k < periods; ++k) {
+    // The sample time as the simulators form it (t = k Ts).
+    const Eigen::Vector3d f = sum.TimeForce(static_cast<double>(k) * Ts, nullptr);
+    for (int i = 0; i < 3; ++i) sample_force_[static_cast<std::size_t>(k) * 3 + i] = f[i];
+  }
   const double h = Ts / substeps;
   const bool phased = sum.phasable();
   DisturbanceSum::Phasors half_step{}, stage[3]{};

@@ -25,7 +25,8 @@ class DisturbanceTable {
  public:
   // The doubles of one stage: the time-only force, then one ζ per wave train.
   static int Stride(const DisturbanceSum& sum) { return 3 + sum.wave_count(); }
-  // The bytes a table of `periods` periods of `substeps` substeps needs.
+  // The bytes a table of `periods` periods of `substeps` substeps needs
+  // (its stages and its sample forces).
   static std::size_t Bytes(const DisturbanceSum& sum, int substeps, long periods);
 
   // Tabulates `sum` for periods k = 0 … periods − 1 of Ts, each of
@@ -48,10 +49,17 @@ class DisturbanceTable {
   const double* Stage(long j, int s) const {
     return data_.data() + (static_cast<std::size_t>(j) * 3 + s) * stride_;
   }
+  // The time-only force at the sample time k Ts (k < periods) as the
+  // direct evaluation gives it, DisturbanceSum::TimeForce(k Ts) without
+  // phasors: what a logged τ_w sums (SampleDisturbance), once per scenario
+  // instead of once per run and lane (each sinusoid group is a sincos).
+  const double* SampleForce(long k) const {
+    return sample_force_.data() + static_cast<std::size_t>(k) * 3;
+  }
   double Ts() const { return Ts_; }
   int substeps() const { return substeps_; }
   long periods() const { return periods_; }
-  std::size_t bytes() const { return data_.size() * sizeof(double); }
+  std::size_t bytes() const { return (data_.size() + sample_force_.size()) * sizeof(double); }
 
   // Kept equal to PlantStepper's: the phasors are recomputed exactly every
   // this many carried steps, and the table reproduces that sequence.
@@ -81,6 +89,7 @@ class DisturbanceTable {
   long periods_;
   int stride_;
   std::vector<double> data_;
+  std::vector<double> sample_force_;  // 3 per period
 };
 
 }  // namespace usvtune

@@ -123,9 +123,8 @@ bool SameReference(const ReferenceOptions& a, const ReferenceOptions& b) {
 void LaneDisturbance(const Lane& lane, long k, double t, const State6& x,
                      const Eigen::Vector3d& tau_b, const Eigen::Vector3d& u_applied,
                      Eigen::Vector3d* tau_w, Eigen::Vector3d* f) {
-  *tau_w = SampleDisturbance(*lane.sum, lane.table.get(), k, t, x);
-  if (f)
-    *f = TrueDisturbanceOf(lane.s.plant, x, tau_b + *tau_w, u_applied, lane.s.controller.adrc.b0);
+  SampleDisturbance(*lane.sum, lane.table.get(), lane.s.plant, k, t, x, tau_b, u_applied,
+                    lane.s.controller.adrc.b0, tau_w, f);
 }
 
 std::string Incompatible(const Scenario& a, const Scenario& b) {

@@ -23,10 +23,11 @@ namespace usvtune {
 enum class DisturbancePath { kTabulated, kDirect };
 
 // The largest table built [bytes]; a scenario whose table would be larger
-// is simulated with the direct evaluation (same result, slower). A substep
-// with one wave train takes 3 stages × (3 + 1) doubles = 96 B, so 64 MiB
-// holds 699,050 substeps: T ≈ 6,990 s at Ts = 0.01 s (the shipped configs'
-// sizes are in docs/equations.md §9.1).
+// is simulated with the direct evaluation (same result, slower). A period
+// of one substep with one wave train takes 3 stages × (3 + 1) doubles and
+// its sample force 3 more, 120 B, so 64 MiB holds 559,240 periods: T ≈
+// 5,592 s at Ts = 0.01 s (the shipped configs' sizes are in
+// docs/equations.md §9.1).
 inline constexpr std::size_t kMaxDisturbanceTableBytes = std::size_t{64} << 20;
 // The most bytes the cache keeps alive between runs; the least recently
 // used tables go first (tables in use stay alive through their holders).

@@ -86,34 +86,36 @@ concept WantsTrueDisturbance = requires {
   requires Sink::kWantsTrueDisturbance;
 };
 
-// f = η̈ − b0 U_applied (StepSample::f) at state x under the total force
-// τ + τ_w: the scalar simulator's and each batch lane's.
-inline Eigen::Vector3d TrueDisturbanceOf(const HullParams& plant, const State6& x,
-                                         const Eigen::Vector3d& tau_total_b,
-                                         const Eigen::Vector3d& u_applied, double b0) {
-  const Eigen::Vector3d nu = x.tail<3>();
-  return EarthAcceleration<double>(plant, std::cos(x[2]), std::sin(x[2]), nu, tau_total_b) -
-         b0 * u_applied;
-}
-
-// τ_w(t_k, x) for the sample of period k (t = k Ts): DisturbanceSum::
-// Evaluate(t, ψ, ν)'s terms in its order (time-only force, winds, waves),
-// with each wave train's ζ(t_k) read from the table where there is one
-// (its stage 0 of substep k·substeps, whose time k Ts + 0·h is t). The same
-// bits as Evaluate, without 50 cosines per wave train and logged sample.
-// The scalar simulator's and each batch lane's.
-inline Eigen::Vector3d SampleDisturbance(const DisturbanceSum& sum, const DisturbanceTable* table,
-                                         long k, double t, const State6& x) {
-  if (!table || k >= table->periods() || sum.wave_count() == 0)
-    return sum.Evaluate(t, x[2], x.tail<3>());
+// τ_w(t_k, x) for the sample of period k (t = k Ts) and, when `f` is not
+// null, the true total disturbance f = η̈ − b0 U_applied under τ + τ_w
+// (StepSample::f, equations.md §6): DisturbanceSum::Evaluate(t, ψ, ν)'s
+// terms in its order (time-only force, winds, waves), with what depends on
+// t_k alone read from the table where there is one: the time-only force
+// at t_k (SampleForce, summed as Evaluate sums it) and each wave train's
+// ζ(t_k) (stage 0 of substep k·substeps, whose time k Ts + 0·h is t_k);
+// cos ψ, sin ψ once for both. The same bits as Evaluate, without the
+// sinusoids' sincos and the waves' cosines at every logged sample of every
+// run. The scalar simulator's and each batch lane's.
+inline void SampleDisturbance(const DisturbanceSum& sum, const DisturbanceTable* table,
+                              const HullParams& plant, long k, double t, const State6& x,
+                              const Eigen::Vector3d& tau_b, const Eigen::Vector3d& u_applied,
+                              double b0, Eigen::Vector3d* tau_w, Eigen::Vector3d* f) {
   const double cos_psi = std::cos(x[2]), sin_psi = std::sin(x[2]);
   const Eigen::Vector3d nu_b = x.tail<3>();
-  const double* stage = table->Stage(k * table->substeps(), 0);
-  Eigen::Vector3d tau = sum.TimeForce(t, nullptr);
-  for (int w = 0; w < sum.wind_count(); ++w) tau += WindForce(sum.wind(w), cos_psi, sin_psi, nu_b);
-  for (int w = 0; w < sum.wave_count(); ++w)
-    tau += sum.wave(w).ForceFromElevation(stage[3 + w], cos_psi, sin_psi);
-  return tau;
+  if (table && k < table->periods()) {
+    const double* time_force = table->SampleForce(k);
+    const double* stage = table->Stage(k * table->substeps(), 0);
+    Eigen::Vector3d tau(time_force[0], time_force[1], time_force[2]);
+    for (int w = 0; w < sum.wind_count(); ++w)
+      tau += WindForce(sum.wind(w), cos_psi, sin_psi, nu_b);
+    for (int w = 0; w < sum.wave_count(); ++w)
+      tau += sum.wave(w).ForceFromElevation(stage[3 + w], cos_psi, sin_psi);
+    *tau_w = tau;
+  } else {
+    *tau_w = sum.Evaluate(t, cos_psi, sin_psi, nu_b, nullptr);
+  }
+  if (f)
+    *f = EarthAcceleration<double>(plant, cos_psi, sin_psi, nu_b, tau_b + *tau_w) - b0 * u_applied;
 }
 
 class Simulator {
@@ -136,15 +138,19 @@ class Simulator {
   Eigen::Vector3d Disturbance(double t, const State6& x) const {
     return disturbance_->Evaluate(t, x[2], x.tail<3>());
   }
-  // The same for the sample of period k (t = k Ts), as it is logged.
-  Eigen::Vector3d SampleDisturbance(long k, double t, const State6& x) const {
-    return usvtune::SampleDisturbance(*disturbance_, table_.get(), k, t, x);
-  }
 
  private:
-  Eigen::Vector3d TrueDisturbance(const State6& x, const Eigen::Vector3d& tau_total_b,
-                                  const Eigen::Vector3d& u_applied, double b0) const {
-    return TrueDisturbanceOf(s_.plant, x, tau_total_b, u_applied, b0);
+  // τ_w and, for a sink that wants it, f of the sample of period k (t =
+  // k Ts), as they are logged (usvtune::SampleDisturbance); nothing for a
+  // sink that wants neither.
+  template <typename Sink>
+  void SampleDisturbance(long k, double t, const Eigen::Vector3d& u_applied, double b0,
+                         StepSample* smp) const {
+    using SinkType = std::remove_cvref_t<Sink>;
+    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
+      usvtune::SampleDisturbance(*disturbance_, table_.get(), s_.plant, k, t, smp->x, smp->tau_b,
+                                 u_applied, b0, &smp->tau_w,
+                                 WantsTrueDisturbance<SinkType> ? &smp->f : nullptr);
   }
 
   // Step 1 (equations.md §4.1, (4.1)): y_k = η(t_k) + n_k, the noise drawn
@@ -243,11 +249,7 @@ RunStatus Simulator::RunAdrc(Sink& sink) const {
       smp.f_hat[i] = controller.disturbance(i);
       smp.u_applied[i] = controller.applied_virtual_input(i);
     }
-    using SinkType = std::remove_cvref_t<Sink>;
-    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
-      smp.tau_w = SampleDisturbance(k, t, smp.x);
-    if constexpr (WantsTrueDisturbance<SinkType>)
-      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, smp.u_applied, o.b0);
+    SampleDisturbance<Sink>(k, t, smp.u_applied, o.b0, &smp);
     sink(std::as_const(smp));
     ++status.samples;
     if (const RunFailure f = Check(smp); f != RunFailure::kNone) {
@@ -298,12 +300,8 @@ RunStatus Simulator::RunPid(Sink& sink) const {
                                : mapper.Map(u, smp.y[2], smp.tau_b);
     smp.tau_b = in.tau_b;
     smp.u_applied = in.u_applied;
-    using SinkType = std::remove_cvref_t<Sink>;
-    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
-      smp.tau_w = SampleDisturbance(k, t, smp.x);
     // U is an acceleration: b0 = 1 in f = η̈ − b0 U_applied.
-    if constexpr (WantsTrueDisturbance<SinkType>)
-      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, smp.u_applied, 1.0);
+    SampleDisturbance<Sink>(k, t, smp.u_applied, 1.0, &smp);
     sink(std::as_const(smp));
     ++status.samples;
     if (const RunFailure f = Check(smp); f != RunFailure::kNone) {
@@ -340,11 +338,7 @@ RunStatus Simulator::RunOpenLoop(Sink& sink) const {
     smp.y = Measure(smp.x, noisy, rng);
     smp.ref = reference.At(k);
     smp.tau_b = input.Evaluate(t);
-    using SinkType = std::remove_cvref_t<Sink>;
-    if constexpr (WantsDisturbance<SinkType> || WantsTrueDisturbance<SinkType>)
-      smp.tau_w = SampleDisturbance(k, t, smp.x);
-    if constexpr (WantsTrueDisturbance<SinkType>)
-      smp.f = TrueDisturbance(smp.x, smp.tau_b + smp.tau_w, Eigen::Vector3d::Zero(), 1.0);
+    SampleDisturbance<Sink>(k, t, Eigen::Vector3d::Zero(), 1.0, &smp);
     sink(std::as_const(smp));
     ++status.samples;
     // Open loop has no tracking task: only finiteness and velocity count.
