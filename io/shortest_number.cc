@@ -29,6 +29,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 static_assert(std::endian::native == std::endian::little,
               "the digit words are stored little-endian");
 static_assert(FMT_VERSION >= 80000, "fmt::detail::dragonbox::to_decimal is in fmt 8 and later");
@@ -69,6 +73,82 @@ int DigitCount(std::uint64_t s) {
   return t - (s < kPow10[t]) + 1;
 }
 
+// Every digit split below is a multiply-shift: for a divisor d and
+// m = ⌈2^k/d⌉, ⌊v·m/2^k⌋ = ⌊v/d⌋ for every 0 ≤ v < 2^k/(m·d − 2^k), because
+// v·m/2^k = v/d + v·(m·d − 2^k)/(d·2^k) exceeds v/d by less than 1/d, and
+// v/d is at least 1/d below the next integer.
+
+constexpr std::uint64_t kTen8 = 100000000;
+constexpr std::uint64_t kTen16 = 10000000000000000ull;
+
+void Store(char* out, std::uint64_t word) { std::memcpy(out, &word, sizeof word); }
+
+#if defined(__SSE2__)
+
+// The 16 digits of hi·10^8 + lo (hi, lo < 10^8) as ASCII bytes in one xmm,
+// the first in the lowest byte, leading zeros included. The splits run in
+// the vector units (pmuludq, pmulhuw, pmullw: x86-64 baseline), beside the
+// scalar multiplies of Dragonbox and the split of t into hi and lo, which
+// were the bottleneck (RESULTS.md "h5-digits"). The three splits, each
+// exact in its range by the rule above:
+//   ÷10^4 in 64-bit lanes: m = 3518437209, k = 45, exact for v < 3.0·10^10
+//     (v < 10^8; v·m < 3.6·10^17 fits the 64-bit product);
+//   ÷100 in 16-bit lanes: m = 5243, k = 16 + 3 (the high half, then >> 3),
+//     exact for v < 43690 (v < 10^4);
+//   ÷10 in 16-bit lanes: m = 6554, k = 16 (the high half), exact for
+//     v < 16384 (v < 100).
+// Each remainder is v − d·⌊v/d⌋ in lanes wide enough for v.
+__m128i SixteenDigits(std::uint32_t hi, std::uint32_t lo) {
+  const __m128i v = _mm_set_epi64x(lo, hi);  // 64-bit lanes {hi, lo}
+  const __m128i q4 = _mm_srli_epi64(_mm_mul_epu32(v, _mm_set1_epi64x(3518437209)), 45);
+  const __m128i r4 = _mm_sub_epi64(v, _mm_mul_epu32(q4, _mm_set1_epi64x(10000)));
+  // 32-bit lanes {abcd, efgh, ijkl, mnop}, each < 10^4 (its upper 16 bits 0).
+  const __m128i quads = _mm_or_si128(q4, _mm_slli_epi64(r4, 32));
+  const __m128i q2 = _mm_srli_epi16(_mm_mulhi_epu16(quads, _mm_set1_epi32(5243)), 3);
+  const __m128i r2 = _mm_sub_epi16(quads, _mm_mullo_epi16(q2, _mm_set1_epi32(100)));
+  // 16-bit lanes {ab, cd, ef, ..., op}, each < 100 (the zero upper 16 bits
+  // of each 32-bit lane gave 0 quotients there; r2 shifted fills them).
+  const __m128i pairs = _mm_or_si128(q2, _mm_slli_epi32(r2, 16));
+  const __m128i tens = _mm_mulhi_epu16(pairs, _mm_set1_epi16(6554));
+  // (pairs << 8) − tens·(10·256 − 1) = ((pairs − 10·tens) << 8) + tens: the
+  // units in the high byte and the tens in the low one, no lane borrowing
+  // (the result is < 2^16, so the wrap of pmullw is exact).
+  const __m128i digits =
+      _mm_sub_epi16(_mm_slli_epi16(pairs, 8), _mm_mullo_epi16(tens, _mm_set1_epi16(2559)));
+  return _mm_or_si128(digits, _mm_set1_epi8('0'));
+}
+
+// The 17 digits of t < 10^17, leading zeros included: the first one and the
+// other 16 in an xmm (`rest`), the same work for every t.
+struct SeventeenDigits {
+  char head;
+  __m128i rest;  // digits 1–16, digit 1 in the lowest byte
+};
+
+SeventeenDigits DigitsOf(std::uint64_t t) {
+  const std::uint64_t head = t / kTen16;
+  const std::uint64_t rest = t - head * kTen16;
+  const std::uint64_t hi = rest / kTen8;
+  return {
+      static_cast<char>('0' + head),
+      SixteenDigits(static_cast<std::uint32_t>(hi), static_cast<std::uint32_t>(rest - hi * kTen8))};
+}
+
+// Digits 1–8 and 9–16 as words (the layout shifts them by whole bytes).
+std::uint64_t Middle(const SeventeenDigits& d) {
+  return static_cast<std::uint64_t>(_mm_cvtsi128_si64(d.rest));
+}
+std::uint64_t Tail(const SeventeenDigits& d) {
+  return static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(d.rest, d.rest)));
+}
+
+// Digits 1–16 at out.
+void StoreRest(char* out, const SeventeenDigits& d) {
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out), d.rest);
+}
+
+#else  // no SSE2: the same digits with scalar multiplies
+
 // The 8 digits of v < 10^8 as ASCII, leading zeros included, the first in
 // the lowest byte (so that a little-endian store writes them in order).
 // SWAR: two 4-digit halves in 32-bit lanes, split into pairs in 16-bit
@@ -87,10 +167,8 @@ std::uint64_t EightDigits(std::uint32_t v) {
   return digits | 0x3030303030303030ull;
 }
 
-void Store(char* out, std::uint64_t word) { std::memcpy(out, &word, sizeof word); }
-
 // The 17 digits of t < 10^17, leading zeros included: the first one and two
-// words of eight (`head`, `middle`, `tail`), the same work for every t.
+// words of eight (`middle`, `tail`), the same work for every t.
 struct SeventeenDigits {
   char head;
   std::uint64_t middle;  // digits 1–8
@@ -98,17 +176,25 @@ struct SeventeenDigits {
 };
 
 SeventeenDigits DigitsOf(std::uint64_t t) {
-  constexpr std::uint64_t kTen16 = 10000000000000000ull;
   const std::uint64_t head = t / kTen16;
   const std::uint64_t rest = t - head * kTen16;
-  return {static_cast<char>('0' + head), EightDigits(static_cast<std::uint32_t>(rest / 100000000)),
-          EightDigits(static_cast<std::uint32_t>(rest % 100000000))};
+  return {static_cast<char>('0' + head), EightDigits(static_cast<std::uint32_t>(rest / kTen8)),
+          EightDigits(static_cast<std::uint32_t>(rest % kTen8))};
 }
+
+std::uint64_t Middle(const SeventeenDigits& d) { return d.middle; }
+std::uint64_t Tail(const SeventeenDigits& d) { return d.tail; }
+
+void StoreRest(char* out, const SeventeenDigits& d) {
+  Store(out, d.middle);
+  Store(out + 8, d.tail);
+}
+
+#endif
 
 void Store(char* out, const SeventeenDigits& d) {
   out[0] = d.head;
-  Store(out + 1, d.middle);
-  Store(out + 9, d.tail);
+  StoreRest(out + 1, d);
 }
 
 }  // namespace
@@ -158,10 +244,10 @@ char* WriteShortestNumber(char* first, double x) {
       const int k = n + e;  // the integer digits, 1 ≤ k ≤ 16
       Store(p, d);
       if (k <= 8) {
-        Store(p + k + 1, d.middle >> (8 * (k - 1)));
-        Store(p + 10, d.tail);
+        Store(p + k + 1, Middle(d) >> (8 * (k - 1)));
+        Store(p + 10, Tail(d));
       } else {
-        Store(p + k + 1, d.tail >> (8 * (k - 9)));
+        Store(p + k + 1, Tail(d) >> (8 * (k - 9)));
       }
       p[k] = '.';
       return p + n + 1;
@@ -174,8 +260,7 @@ char* WriteShortestNumber(char* first, double x) {
   }
   p[0] = d.head;
   p[1] = '.';
-  Store(p + 2, d.middle);
-  Store(p + 10, d.tail);
+  StoreRest(p + 2, d);
   p += n + (n > 1);
   *p++ = 'e';
   *p++ = exp10 < 0 ? '-' : '+';
