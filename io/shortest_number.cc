@@ -29,7 +29,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
 #endif
 
@@ -79,18 +79,17 @@ int DigitCount(std::uint64_t s) {
 // v/d is at least 1/d below the next integer.
 
 constexpr std::uint64_t kTen8 = 100000000;
-constexpr std::uint64_t kTen16 = 10000000000000000ull;
 
 void Store(char* out, std::uint64_t word) { std::memcpy(out, &word, sizeof word); }
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
 
-// The 16 digits of hi·10^8 + lo (hi, lo < 10^8) as ASCII bytes in one xmm,
-// the first in the lowest byte, leading zeros included. The splits run in
-// the vector units (pmuludq, pmulhuw, pmullw: x86-64 baseline), beside the
-// scalar multiplies of Dragonbox and the split of t into hi and lo, which
-// were the bottleneck (RESULTS.md "h5-digits"). The three splits, each
-// exact in its range by the rule above:
+// The 16 digits of hi·10^8 + lo (hi, lo < 10^8, in the 64-bit lanes of v)
+// as ASCII bytes in one xmm, the first in the lowest byte, leading zeros
+// included. The splits run in the vector units (pmuludq, pmulhuw, pmullw:
+// the x86-64 baseline) instead of ten scalar multiplies beside Dragonbox's
+// (RESULTS.md "h5-digits"). The three splits, each exact in its range by
+// the rule above:
 //   ÷10^4 in 64-bit lanes: m = 3518437209, k = 45, exact for v < 3.0·10^10
 //     (v < 10^8; v·m < 3.6·10^17 fits the 64-bit product);
 //   ÷100 in 16-bit lanes: m = 5243, k = 16 + 3 (the high half, then >> 3),
@@ -98,8 +97,7 @@ void Store(char* out, std::uint64_t word) { std::memcpy(out, &word, sizeof word)
 //   ÷10 in 16-bit lanes: m = 6554, k = 16 (the high half), exact for
 //     v < 16384 (v < 100).
 // Each remainder is v − d·⌊v/d⌋ in lanes wide enough for v.
-__m128i SixteenDigits(std::uint32_t hi, std::uint32_t lo) {
-  const __m128i v = _mm_set_epi64x(lo, hi);  // 64-bit lanes {hi, lo}
+__m128i SixteenDigitsOf(__m128i v) {  // 64-bit lanes {hi, lo}
   const __m128i q4 = _mm_srli_epi64(_mm_mul_epu32(v, _mm_set1_epi64x(3518437209)), 45);
   const __m128i r4 = _mm_sub_epi64(v, _mm_mul_epu32(q4, _mm_set1_epi64x(10000)));
   // 32-bit lanes {abcd, efgh, ijkl, mnop}, each < 10^4 (its upper 16 bits 0).
@@ -126,12 +124,15 @@ struct SeventeenDigits {
 };
 
 SeventeenDigits DigitsOf(std::uint64_t t) {
-  const std::uint64_t head = t / kTen16;
-  const std::uint64_t rest = t - head * kTen16;
-  const std::uint64_t hi = rest / kTen8;
-  return {
-      static_cast<char>('0' + head),
-      SixteenDigits(static_cast<std::uint32_t>(hi), static_cast<std::uint32_t>(rest - hi * kTen8))};
+  // One scalar split (digits 0–8 and 9–16), the head in the vector too.
+  const std::uint64_t top = t / kTen8;  // < 10^9 < 2^30
+  const __m128i v =
+      _mm_set_epi64x(static_cast<std::int64_t>(t - top * kTen8), static_cast<std::int64_t>(top));
+  // ÷10^8 of lane 0: m = 1441151881, k = 57, exact for v < 5.9·10^9
+  // (v·m < 1.5·10^18 fits); lane 1 is multiplied by 0 and keeps lo.
+  const __m128i head = _mm_srli_epi64(_mm_mul_epu32(v, _mm_set_epi64x(0, 1441151881)), 57);
+  const __m128i hi_lo = _mm_sub_epi64(v, _mm_mul_epu32(head, _mm_set1_epi64x(100000000)));
+  return {static_cast<char>('0' + _mm_cvtsi128_si32(head)), SixteenDigitsOf(hi_lo)};
 }
 
 // Digits 1–8 and 9–16 as words (the layout shifts them by whole bytes).
@@ -147,7 +148,7 @@ void StoreRest(char* out, const SeventeenDigits& d) {
   _mm_storeu_si128(reinterpret_cast<__m128i*>(out), d.rest);
 }
 
-#else  // no SSE2: the same digits with scalar multiplies
+#else  // not x86-64: the same digits with scalar multiplies
 
 // The 8 digits of v < 10^8 as ASCII, leading zeros included, the first in
 // the lowest byte (so that a little-endian store writes them in order).
@@ -176,6 +177,7 @@ struct SeventeenDigits {
 };
 
 SeventeenDigits DigitsOf(std::uint64_t t) {
+  constexpr std::uint64_t kTen16 = 10000000000000000ull;
   const std::uint64_t head = t / kTen16;
   const std::uint64_t rest = t - head * kTen16;
   return {static_cast<char>('0' + head), EightDigits(static_cast<std::uint32_t>(rest / kTen8)),
