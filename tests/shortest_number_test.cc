@@ -155,6 +155,34 @@ TEST(ShortestNumber, RandomValuesInTheLogsRangesAsToChars) {
   EXPECT_EQ(c.failures(), 0);
 }
 
+// The digits are split in vector lanes (io/shortest_number.cc): 10^8 off
+// the top, then 10^4, 100 and 10 in each lane, each a multiply-shift that
+// is exact only up to a bound. Integers below 2^53 are exact doubles whose
+// shortest digits are their own, so 16-digit integers made of 4-digit
+// blocks at the splits' edges (0000, 0001, 0099, 0100, 9999, ...) put each
+// edge into each lane; the same digits scaled by 10^-k (15 significant
+// digits read back exactly, so to_chars keeps them) reach the 0.000ddd,
+// ddd.ddd and scientific forms.
+TEST(ShortestNumber, DigitBlocksAtTheSplitEdgesAsToChars) {
+  Checker c;
+  constexpr long kBlocks[] = {0, 1, 9, 10, 99, 100, 999, 1000, 4369, 5000, 9990, 9999};
+  for (const long a : kBlocks)
+    for (const long b : kBlocks)
+      for (const long d : kBlocks)
+        for (const long f : {1L, 99L, 1000L, 9999L}) {
+          // f·10^12 + a·10^8 + b·10^4 + d < 10^16 < 2^53: 13-16 digits.
+          const long i = ((f * 10000 + a) * 10000 + b) * 10000 + d;
+          c.CheckWithNeighbours(static_cast<double>(i));
+          // Its first 15 digits with the point moved 1 to 22 places left.
+          char buf[40];
+          for (int k = 1; k <= 22; ++k) {
+            std::snprintf(buf, sizeof buf, "%.14e", static_cast<double>(i) * std::pow(10.0, -k));
+            c.Check(std::strtod(buf, nullptr));
+          }
+        }
+  EXPECT_EQ(c.failures(), 0);
+}
+
 // The digits are stored as whole words at fixed offsets, so bytes past the
 // text are scratch; nothing may be written before `first` or from first +
 // kShortestNumberRoom on (the caller's neighbouring numbers). The values
