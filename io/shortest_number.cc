@@ -223,43 +223,44 @@ char* WriteShortestNumber(char* first, double x) {
   const std::uint64_t s = dec.significand;  // < 10^17: at most 17 digits
   const int e = dec.exponent;               // |x| ≈ s·10^e, s without trailing zeros
   const int n = DigitCount(s);
-  const int exp10 = n - 1 + e;  // the scientific exponent
   // s's digits first, then zeros: s·10^(17−n) written with 17 digits. Every
   // form below stores these fixed-size words at fixed offsets (the bytes
   // past the text are overwritten by what follows: kShortestNumberRoom).
   const SeventeenDigits d = DigitsOf(s * kPow10[17 - n]);
-  // d[.ddd]e±XX, the exponent with at least two digits (printf's %e); a
-  // third one only below 1e-99 (here |x| < 2^53 < 1e16).
-  const int scientific_chars = n + (n > 1) + 4 + (exp10 <= -100);
-  // ddd000, ddd.ddd or 0.000ddd.
-  const int fixed_chars = e >= 0 ? n + e : n + e > 0 ? n + 1 : 2 - e;
-  if (fixed_chars <= scientific_chars) {
-    if (e >= 0) {
-      // s and e zeros: d has 17 − n ≥ e + 1 of them, as n + e ≤ 16
-      // (|x| < 2^53 < 10^16).
-      Store(p, d);
-      return p + n + e;
+  // The fixed form ddd000, ddd.ddd or 0.000ddd wherever it is not longer
+  // than the scientific d[.ddd]e±XX (n + (n > 1) + 4 characters, a third
+  // exponent digit only below 1e-99), decided per case, the common ones
+  // first: ddd.ddd (n + 1 characters) always wins, as does 0.000ddd
+  // (2 − e = n + 2 − k) with −k ≤ 2 + (n > 1) zeros after the point, and
+  // ddd000 (n + e) with e ≤ 4 + (n > 1) zeros.
+  const int k = n + e;  // the integer digits of the fixed form (≤ 0: none)
+  if (k > 0 && e < 0) {
+    // ddd.ddd: all digits, then the fraction's, from digit k on, again one
+    // place to the right (a word shifted by whole bytes), then the point.
+    // 1 ≤ k ≤ 16 (|x| < 2^53 < 10^16).
+    Store(p, d);
+    if (k <= 8) {
+      Store(p + k + 1, Middle(d) >> (8 * (k - 1)));
+      Store(p + 10, Tail(d));
+    } else {
+      Store(p + k + 1, Tail(d) >> (8 * (k - 9)));
     }
-    if (n + e > 0) {
-      // ddd.ddd: all digits, then the fraction's, from digit k on, again one
-      // place to the right (a word shifted by whole bytes), then the point.
-      const int k = n + e;  // the integer digits, 1 ≤ k ≤ 16
-      Store(p, d);
-      if (k <= 8) {
-        Store(p + k + 1, Middle(d) >> (8 * (k - 1)));
-        Store(p + 10, Tail(d));
-      } else {
-        Store(p + k + 1, Tail(d) >> (8 * (k - 9)));
-      }
-      p[k] = '.';
-      return p + n + 1;
-    }
-    // 0.000ddd: fixed is not longer than d.ddde-XX only with at most
-    // 2 + (n > 1) zeros after the point.
+    p[k] = '.';
+    return p + n + 1;
+  }
+  if (k <= 0 && -k <= 2 + (n > 1)) {
+    // 0.000ddd: "0.000000" and the digits over it.
     std::memcpy(p, "0.000000", 8);
-    Store(p + 2 - e - n, d);
+    Store(p + 2 - k, d);
     return p + 2 - e;
   }
+  if (e >= 0 && e <= 4 + (n > 1)) {
+    // s and e zeros: d has 17 − n ≥ e + 1 of them, as n + e ≤ 16
+    // (|x| < 2^53 < 10^16).
+    Store(p, d);
+    return p + k;
+  }
+  const int exp10 = k - 1;  // the scientific exponent
   p[0] = d.head;
   p[1] = '.';
   StoreRest(p + 2, d);
