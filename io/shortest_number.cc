@@ -199,26 +199,39 @@ void Store(char* out, const SeventeenDigits& d) {
   StoreRest(out + 1, d);
 }
 
-}  // namespace
-
-char* WriteShortestNumber(char* first, double x) {
+// The rare cases, out of the way of the common one (one branch there).
+[[gnu::noinline]] char* WriteSpecialNumber(char* first, double x) {
   if (std::isnan(x)) {
     std::memcpy(first, "nan", 3);
     return first + 3;
   }
-  // ±inf, and |x| ≥ 2^53, where the fixed form of a large integer may need
-  // digits beyond the shortest ones: left to to_chars (none in the logs).
-  // Below 2^53 the spacing of doubles is at most 1, so the only integer in
-  // x's rounding interval is x itself: an s·10^e with e ≥ 0 is x exactly,
-  // and its fixed form is s followed by e zeros.
-  constexpr double kTwo53 = 9007199254740992.0;
-  if (!(std::fabs(x) < kTwo53)) return std::to_chars(first, first + kShortestNumberChars, x).ptr;
-  char* p = first;
-  if (std::signbit(x)) *p++ = '-';
   if (x == 0) {
+    char* p = first;
+    if (std::signbit(x)) *p++ = '-';
     *p = '0';
     return p + 1;
   }
+  return std::to_chars(first, first + kShortestNumberChars, x).ptr;
+}
+
+}  // namespace
+
+char* WriteShortestNumber(char* first, double x) {
+  // ±0, NaN, ±inf, and |x| ≥ 2^53, where the fixed form of a large integer
+  // may need digits beyond the shortest ones (left to to_chars, none in the
+  // logs), in one test of the bits: the magnitude's bit patterns are ordered
+  // as the magnitudes are (NaN above inf), and 0 − 1 wraps to the top.
+  // Below 2^53 the spacing of doubles is at most 1, so the only integer in
+  // x's rounding interval is x itself: an s·10^e with e ≥ 0 is x exactly,
+  // and its fixed form is s followed by e zeros.
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  const std::uint64_t magnitude = bits & ~(std::uint64_t{1} << 63);
+  constexpr std::uint64_t kTwo53Bits = 0x4340000000000000ull;  // 2^53
+  if (magnitude - 1 >= kTwo53Bits - 1) return WriteSpecialNumber(first, x);
+  // The sign is always stored and kept only for x < 0: for x > 0 every form
+  // below writes its first character over it.
+  *first = '-';
+  char* p = first + (bits >> 63);
   const auto dec = fmt::detail::dragonbox::to_decimal(x);
   const std::uint64_t s = dec.significand;  // < 10^17: at most 17 digits
   const int e = dec.exponent;               // |x| ≈ s·10^e, s without trailing zeros
