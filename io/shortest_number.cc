@@ -23,6 +23,7 @@
 #define FMT_USE_FULL_CACHE_DRAGONBOX 1
 #include <fmt/format.h>
 
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -65,12 +66,39 @@ constexpr std::uint64_t kPow10[] = {1ull,
                                     100000000000000000ull,
                                     1000000000000000000ull};
 
-// The number of decimal digits of s ≥ 1 (s < 10^18): floor(log10(2)·bits)
-// (1233/4096 ≈ log10 2) is the count or one more than it.
-int DigitCount(std::uint64_t s) {
-  const int bits = 64 - __builtin_clzll(s | 1);
-  const int t = (bits * 1233) >> 12;
-  return t - (s < kPow10[t]) + 1;
+// The number of decimal digits n of 1 ≤ s < 10^17 and the multiplier
+// 10^(17−n) that puts its first digit at the top of 17, from the bit length
+// b of s: t = floor(log10(2)·b) (1233/4096 ≈ log10 2) is n or n − 1, and
+// s ≥ 10^t tells which. One table row per b holds both outcomes, so that n
+// and the multiplier are one load and one comparison away from s (the
+// multiply by 1233 and the second lookup cost 1.04×, RESULTS.md
+// "h5-digits").
+struct DigitCountEntry {
+  std::uint64_t threshold;         // 10^t: n = t + (s ≥ 10^t)
+  std::uint64_t multiplier_below;  // 10^(17−t), for n = t
+  std::uint64_t multiplier_above;  // 10^(16−t), for n = t + 1
+  int count_below;                 // t
+};
+
+constexpr auto kDigitCounts = [] {
+  std::array<DigitCountEntry, 58> table{};  // b ≤ 57, as s < 10^17 < 2^57
+  for (int b = 1; b < 58; ++b) {
+    const int t = (b * 1233) >> 12;
+    // t = 17 only for b = 57, where s < 10^17 = 10^t: no multiplier above.
+    table[b] = {kPow10[t], kPow10[17 - t], kPow10[t < 17 ? 16 - t : 0], t};
+  }
+  return table;
+}();
+
+struct LeftAligned {
+  int n;            // the digits of s
+  std::uint64_t t;  // s·10^(17−n) < 10^17
+};
+
+LeftAligned AlignLeft(std::uint64_t s) {
+  const DigitCountEntry& c = kDigitCounts[64 - __builtin_clzll(s)];  // s ≥ 1
+  const bool above = s >= c.threshold;
+  return {c.count_below + above, s * (above ? c.multiplier_above : c.multiplier_below)};
 }
 
 // Every digit split below is a multiply-shift: for a divisor d and
@@ -235,11 +263,12 @@ char* WriteShortestNumber(char* first, double x) {
   const auto dec = fmt::detail::dragonbox::to_decimal(x);
   const std::uint64_t s = dec.significand;  // < 10^17: at most 17 digits
   const int e = dec.exponent;               // |x| ≈ s·10^e, s without trailing zeros
-  const int n = DigitCount(s);
+  const LeftAligned aligned = AlignLeft(s);
+  const int n = aligned.n;
   // s's digits first, then zeros: s·10^(17−n) written with 17 digits. Every
   // form below stores these fixed-size words at fixed offsets (the bytes
   // past the text are overwritten by what follows: kShortestNumberRoom).
-  const SeventeenDigits d = DigitsOf(s * kPow10[17 - n]);
+  const SeventeenDigits d = DigitsOf(aligned.t);
   // The fixed form ddd000, ddd.ddd or 0.000ddd wherever it is not longer
   // than the scientific d[.ddd]e±XX (n + (n > 1) + 4 characters, a third
   // exponent digit only below 1e-99), decided per case, the common ones
