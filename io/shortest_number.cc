@@ -7,10 +7,12 @@
 // fmt::detail::dragonbox::to_decimal): the same specification as the Ryu
 // that libstdc++ runs (the shortest significand s and exponent e with
 // s·10^e inside x's rounding interval, the closest to x, ties to even s).
-// The whole conversion is ≈ 1.2× faster than libstdc++'s to_chars on the
-// bench logs' numbers (benchmarks/RESULTS.md "h3-logfmt"). The layout below
-// is ours; it is tested against std::to_chars on random bit patterns and on
-// the awkward cases (tests/shortest_number_test.cc).
+// The whole conversion is ≈ 2× faster than libstdc++'s to_chars on the
+// bench logs' numbers (benchmarks/RESULTS.md "h3-logfmt", "h5-digits"),
+// three quarters of it Dragonbox, the rest our digits (split in SSE2 lanes
+// on x86-64) and our layout. Both are tested against std::to_chars on
+// random bit patterns and on the awkward cases
+// (tests/shortest_number_test.cc).
 #include "io/shortest_number.h"
 
 // Only to_decimal is used, compiled into this file (header-only mode): no

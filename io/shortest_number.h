@@ -15,8 +15,8 @@ namespace usvtune {
 inline constexpr std::size_t kShortestNumberChars = 24;
 
 // The room WriteShortestNumber needs from `first`: it stores its digits as
-// whole 8-byte words at fixed offsets (shortest_number.cc), so it may write
-// scratch bytes past the end it returns, up to first + 26.
+// whole 8- and 16-byte words at fixed offsets (shortest_number.cc), so it
+// may write scratch bytes past the end it returns, up to first + 26.
 inline constexpr std::size_t kShortestNumberRoom = 32;
 
 // Writes x at `first` and returns one past its last character; needs
