@@ -162,19 +162,22 @@ bool Scenario::IsValid(std::string* error) const {
                              Str(sim.T) + "] (sim.T)");
   }
   for (std::size_t i = 0; i < disturbances.size(); ++i) {
-    const std::string at = "disturbance[" + Str(i) + "]";
+    // Named only on failure: IsValid runs for every simulator a tune or
+    // a bench builds, and the stream behind Str was 2.3 % of a batch run.
+    const auto at = [i] { return "disturbance[" + Str(i) + "]"; };
     if (const auto* w = std::get_if<WaveOptions>(&disturbances[i])) {
-      if (!(w->tp_s > 0.0)) return Fail(error, at + ".tp: " + Str(w->tp_s) + " must be > 0");
-      if (!(w->hs_m >= 0.0)) return Fail(error, at + ".hs: " + Str(w->hs_m) + " must be >= 0");
-      if (!(w->gamma >= 1.0)) return Fail(error, at + ".gamma: " + Str(w->gamma) + " must be >= 1");
+      if (!(w->tp_s > 0.0)) return Fail(error, at() + ".tp: " + Str(w->tp_s) + " must be > 0");
+      if (!(w->hs_m >= 0.0)) return Fail(error, at() + ".hs: " + Str(w->hs_m) + " must be >= 0");
+      if (!(w->gamma >= 1.0))
+        return Fail(error, at() + ".gamma: " + Str(w->gamma) + " must be >= 1");
       if (w->components < 1)
-        return Fail(error, at + ".components: " + Str(w->components) + " must be >= 1");
+        return Fail(error, at() + ".components: " + Str(w->components) + " must be >= 1");
     } else if (const auto* d = std::get_if<WindOptions>(&disturbances[i])) {
       if (!(d->speed_m_s >= 0.0))
-        return Fail(error, at + ".speed: " + Str(d->speed_m_s) + " must be >= 0");
+        return Fail(error, at() + ".speed: " + Str(d->speed_m_s) + " must be >= 0");
       if (!(d->rho_air > 0.0 && d->length_m > 0.0 && d->frontal_area_m2 > 0.0 &&
             d->lateral_area_m2 > 0.0))
-        return Fail(error, at + ": rho, length and the areas must be > 0");
+        return Fail(error, at() + ": rho, length and the areas must be > 0");
     }
   }
   if (!controller.IsValid(error)) return false;
