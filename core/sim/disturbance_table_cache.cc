@@ -60,41 +60,61 @@ Key TableKey(const Scenario& s) {
   return key;
 }
 
-struct Entry {
-  Key key;
-  SharedDisturbance value;
-  std::size_t bytes;
+// Values by key, most recently used first, bounded by their bytes and
+// their number (the least recently used go first, never the newest).
+// Used under the cache's lock.
+template <typename Value>
+class Lru {
+ public:
+  // The value of `key`, moved to the front; null if absent.
+  const Value* Find(const Key& key) {
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+      if (it->key != key) continue;
+      entries_.splice(entries_.begin(), entries_, it);
+      return &entries_.front().value;
+    }
+    return nullptr;
+  }
+  // Adds a value that Find did not find.
+  void Insert(Key key, Value value, std::size_t bytes) {
+    entries_.push_front({std::move(key), std::move(value), bytes});
+    bytes_ += bytes;
+    // Without tables, entries are small; still keep their number bounded.
+    while (entries_.size() > 1 &&
+           (bytes_ > kDisturbanceCacheBytes || entries_.size() > kMaxDisturbanceCacheEntries)) {
+      bytes_ -= entries_.back().bytes;
+      entries_.pop_back();
+    }
+  }
+  void Clear() {
+    entries_.clear();
+    bytes_ = 0;
+  }
+
+ private:
+  struct Entry {
+    Key key;
+    Value value;
+    std::size_t bytes;
+  };
+  std::list<Entry> entries_;
+  std::size_t bytes_ = 0;
 };
 
 // A wave train's ζ at the stage times of a grid (DisturbanceTable::
 // Elevations), shared by the tables of scenarios that differ elsewhere
 // (bench_paper's "waves" and "wind_waves").
-struct ElevationEntry {
-  Key key;
-  std::shared_ptr<const std::vector<double>> zeta;
-};
+using Elevations = std::shared_ptr<const std::vector<double>>;
 
 struct Cache {
   std::mutex mutex;
-  std::list<Entry> entries;  // most recently used first
-  std::size_t bytes = 0;
-  std::list<ElevationEntry> elevations;  // most recently used first
-  std::size_t elevation_bytes = 0;
+  Lru<SharedDisturbance> tables;
+  Lru<Elevations> elevations;
 };
 
 Cache& TheCache() {
   static Cache cache;
   return cache;
-}
-
-// The entry of `key`, moved to the front; null if absent. Under the lock.
-const SharedDisturbance* Find(Cache& cache, const Key& key) {
-  for (auto it = cache.entries.begin(); it != cache.entries.end(); ++it) {
-    if (it->key != key) continue;
-    cache.entries.splice(cache.entries.begin(), cache.entries, it);
-    return &cache.entries.front().value;
-  }
-  return nullptr;
 }
 
 // ζ depends on the train's draw only: H_s, T_p, γ, N and the seed
@@ -112,29 +132,18 @@ Key ElevationKey(const WaveOptions& o, const Scenario& s) {
 
 // The ζ series of `wave` on the scenario's grid, computed on first use
 // (outside the lock, as the tables) and kept while the cache's bytes allow.
-std::shared_ptr<const std::vector<double>> ElevationsFor(const WaveTrain& wave, const Scenario& s) {
+Elevations ElevationsFor(const WaveTrain& wave, const Scenario& s) {
   Key key = ElevationKey(wave.options(), s);
   Cache& cache = TheCache();
   {
     const std::lock_guard<std::mutex> lock(cache.mutex);
-    for (auto it = cache.elevations.begin(); it != cache.elevations.end(); ++it) {
-      if (it->key != key) continue;
-      cache.elevations.splice(cache.elevations.begin(), cache.elevations, it);
-      return it->zeta;
-    }
+    if (const Elevations* found = cache.elevations.Find(key)) return *found;
   }
   auto zeta = std::make_shared<const std::vector<double>>(
       DisturbanceTable::Elevations(wave, s.sim.Ts, s.sim.substeps, s.sim.steps()));
   const std::lock_guard<std::mutex> lock(cache.mutex);
-  for (const ElevationEntry& e : cache.elevations)
-    if (e.key == key) return e.zeta;
-  cache.elevations.push_front({std::move(key), zeta});
-  cache.elevation_bytes += zeta->size() * sizeof(double);
-  while (cache.elevations.size() > 1 && (cache.elevation_bytes > kDisturbanceCacheBytes ||
-                                         cache.elevations.size() > kMaxDisturbanceCacheEntries)) {
-    cache.elevation_bytes -= cache.elevations.back().zeta->size() * sizeof(double);
-    cache.elevations.pop_back();
-  }
+  if (const Elevations* found = cache.elevations.Find(key)) return *found;
+  cache.elevations.Insert(std::move(key), zeta, zeta->size() * sizeof(double));
   return zeta;
 }
 
@@ -145,7 +154,7 @@ SharedDisturbance SharedDisturbanceFor(const Scenario& scenario) {
   Cache& cache = TheCache();
   {
     const std::lock_guard<std::mutex> lock(cache.mutex);
-    if (const SharedDisturbance* found = Find(cache, key)) return *found;
+    if (const SharedDisturbance* found = cache.tables.Find(key)) return *found;
   }
   // Built outside the lock, so that a Monte Carlo campaign's threads (one
   // disturbance seed per run) build theirs in parallel. Two threads that
@@ -155,7 +164,7 @@ SharedDisturbance SharedDisturbanceFor(const Scenario& scenario) {
   const long periods = scenario.sim.steps();
   if (sum->time_dependent() &&
       DisturbanceTable::Bytes(*sum, scenario.sim.substeps, periods) <= kMaxDisturbanceTableBytes) {
-    std::vector<std::shared_ptr<const std::vector<double>>> zeta;
+    std::vector<Elevations> zeta;
     std::vector<const double*> columns;
     for (int w = 0; w < sum->wave_count(); ++w) {
       zeta.push_back(ElevationsFor(sum->wave(w), scenario));
@@ -167,28 +176,16 @@ SharedDisturbance SharedDisturbanceFor(const Scenario& scenario) {
   built.sum = std::move(sum);
   const std::size_t bytes = built.table ? built.table->bytes() : 0;
   const std::lock_guard<std::mutex> lock(cache.mutex);
-  if (const SharedDisturbance* found = Find(cache, key)) return *found;
-  cache.entries.push_front({std::move(key), built, bytes});
-  cache.bytes += bytes;
-  while (cache.bytes > kDisturbanceCacheBytes && cache.entries.size() > 1) {
-    cache.bytes -= cache.entries.back().bytes;
-    cache.entries.pop_back();
-  }
-  // Without tables, entries are small; still keep their number bounded.
-  while (cache.entries.size() > kMaxDisturbanceCacheEntries) {
-    cache.bytes -= cache.entries.back().bytes;
-    cache.entries.pop_back();
-  }
+  if (const SharedDisturbance* found = cache.tables.Find(key)) return *found;
+  cache.tables.Insert(std::move(key), built, bytes);
   return built;
 }
 
 void ClearDisturbanceTableCache() {
   Cache& cache = TheCache();
   const std::lock_guard<std::mutex> lock(cache.mutex);
-  cache.entries.clear();
-  cache.bytes = 0;
-  cache.elevations.clear();
-  cache.elevation_bytes = 0;
+  cache.tables.Clear();
+  cache.elevations.Clear();
 }
 
 }  // namespace usvtune
