@@ -134,11 +134,6 @@ class Simulator {
   template <typename Sink>
   RunStatus Run(Sink&& sink) const;
 
-  // τ_w(t, x) as the plant sees it (equations.md §3.1), evaluated directly.
-  Eigen::Vector3d Disturbance(double t, const State6& x) const {
-    return disturbance_->Evaluate(t, x[2], x.tail<3>());
-  }
-
  private:
   // τ_w and, for a sink that wants it, f of the sample of period k (t =
   // k Ts), as they are logged (usvtune::SampleDisturbance); nothing for a
