@@ -5,11 +5,20 @@
 #include <stdexcept>
 
 namespace usvtune {
+namespace {
+
+// The doubles of the stages (3 per substep, `stride` each) and of the
+// sample forces (3 per period).
+std::size_t StageDoubles(int stride, int substeps, long periods) {
+  return static_cast<std::size_t>(periods) * static_cast<std::size_t>(substeps) * 3 *
+         static_cast<std::size_t>(stride);
+}
+std::size_t SampleForceDoubles(long periods) { return static_cast<std::size_t>(periods) * 3; }
+
+}  // namespace
 
 std::size_t DisturbanceTable::Bytes(const DisturbanceSum& sum, int substeps, long periods) {
-  const auto p = static_cast<std::size_t>(periods);
-  return (p * static_cast<std::size_t>(substeps) * 3 * static_cast<std::size_t>(Stride(sum)) +
-          p * 3) *
+  return (StageDoubles(Stride(sum), substeps, periods) + SampleForceDoubles(periods)) *
          sizeof(double);
 }
 
@@ -21,9 +30,8 @@ DisturbanceTable::DisturbanceTable(const DisturbanceSum& sum, double Ts, int sub
     : Ts_(Ts), substeps_(substeps), periods_(periods), stride_(Stride(sum)) {
   if (!elevations.empty() && elevations.size() != static_cast<std::size_t>(sum.wave_count()))
     throw std::invalid_argument("DisturbanceTable: one elevation series per wave train");
-  data_.resize(static_cast<std::size_t>(periods) * static_cast<std::size_t>(substeps) * 3 *
-               static_cast<std::size_t>(stride_));
-  sample_force_.resize(static_cast<std::size_t>(periods) * 3);
+  data_.resize(StageDoubles(stride_, substeps, periods));
+  sample_force_.resize(SampleForceDoubles(periods));
   for (long k = 0; k < periods; ++k) {
     // The sample time as the simulators form it (t = k Ts).
     const Eigen::Vector3d f = sum.TimeForce(static_cast<double>(k) * Ts, nullptr);
